@@ -1,0 +1,206 @@
+//! The closed loop in one place: sensors → feedback → network → joint targets.
+
+use crate::feedback::{
+    PhaseResetConfig, PhaseResetter, PoseController, PoseCorrection, ResetStep, ResetTrigger,
+    ResetTriggerConfig, SupportChange, SupportDetector,
+};
+use crate::network::{Gene, Network, NetworkInputs, NetworkOutput};
+use crate::oscillator::{Coupling, TimeStep};
+use crate::phase::{PhaseSample, PhaseTracker};
+use crate::{CpgError, Real};
+
+/// Which feedback is on, and how each is tuned.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct ControllerConfig {
+    /// Phase resetting from support-leg changes (§3.1). Default on.
+    pub phase_reset: bool,
+    /// Pose control of BIAS1 (eq. 7). Default on.
+    pub pose_control: bool,
+    /// The resetter's tuning.
+    pub reset: PhaseResetConfig,
+    /// When to reset.
+    pub trigger: ResetTriggerConfig,
+    /// Support-leg detection from foot forces.
+    pub support: SupportDetector,
+    /// Eq. 7's gain and reference.
+    pub pose: PoseController,
+}
+
+impl Default for ControllerConfig {
+    fn default() -> Self {
+        Self {
+            phase_reset: true,
+            pose_control: true,
+            reset: PhaseResetConfig::default(),
+            trigger: ResetTriggerConfig::default(),
+            support: SupportDetector::default(),
+            pose: PoseController::default(),
+        }
+    }
+}
+
+impl ControllerConfig {
+    /// No feedback: the open-loop CPG.
+    pub fn open_loop() -> Self {
+        Self {
+            phase_reset: false,
+            pose_control: false,
+            ..Self::default()
+        }
+    }
+}
+
+/// The sensor readings the feedback uses.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Sensors {
+    /// Total normal force under the left foot, N.
+    pub left_foot_n: Real,
+    /// Total normal force under the right foot, N.
+    pub right_foot_n: Real,
+    /// Trunk pitch, rad (positive forward).
+    pub trunk_pitch_rad: Real,
+}
+
+/// What one controller step did, term by term.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ControllerStep<const N: usize> {
+    /// The network's outputs and joint targets.
+    pub network: NetworkOutput<N>,
+    /// The pacemaker's phase after the step.
+    pub pacemaker: PhaseSample,
+    /// The resetter's feedback during the step.
+    pub reset: ResetStep,
+    /// A support-leg change seen in this step, and its verdict.
+    pub support_change: Option<SupportChange>,
+    /// Whether this step started a phase reset.
+    pub reset_started: bool,
+    /// Eq. 7's correction, when pose control is on.
+    pub pose: Option<PoseCorrection>,
+}
+
+/// A CPG network with its feedback controllers.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CpgController<const N: usize> {
+    network: Network<N>,
+    config: ControllerConfig,
+    tracker: PhaseTracker,
+    resetter: PhaseResetter,
+    trigger: ResetTrigger,
+    support: SupportDetector,
+    resets: u32,
+}
+
+impl<const N: usize> CpgController<N> {
+    /// Wraps a network with the given feedback.
+    pub fn new(network: Network<N>, config: ControllerConfig) -> Result<Self, CpgError> {
+        let resetter = PhaseResetter::new(network.oscillator_params(), config.reset)?;
+        let trigger = ResetTrigger::new(config.trigger)?;
+        PoseController::new(config.pose.k1, config.pose.theta_ref)?;
+        let support =
+            SupportDetector::new(config.support.min_load_n, config.support.switch_margin_n)?;
+        Ok(Self {
+            network,
+            config,
+            tracker: PhaseTracker::new(),
+            resetter,
+            trigger,
+            support,
+            resets: 0,
+        })
+    }
+
+    /// The network.
+    pub fn network(&self) -> &Network<N> {
+        &self.network
+    }
+
+    /// The network, to change its parameters or state.
+    pub fn network_mut(&mut self) -> &mut Network<N> {
+        &mut self.network
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &ControllerConfig {
+        &self.config
+    }
+
+    /// The pacemaker's phase tracker.
+    pub fn tracker(&self) -> &PhaseTracker {
+        &self.tracker
+    }
+
+    /// The phase resetter, e.g. to request a reset by hand.
+    pub fn resetter_mut(&mut self) -> &mut PhaseResetter {
+        &mut self.resetter
+    }
+
+    /// How many phase resets were started.
+    pub fn resets(&self) -> u32 {
+        self.resets
+    }
+
+    /// The gait period: as measured, or the pacemaker's nominal period at
+    /// this `k_f` before a full cycle was seen.
+    pub fn period(&self) -> Real {
+        self.tracker.period().unwrap_or_else(|| {
+            self.resetter
+                .limit_cycle()
+                .period(self.network.params().kf())
+        })
+    }
+
+    /// One control step of `dt` with the latest sensor readings.
+    pub fn step(&mut self, dt: TimeStep, sensors: &Sensors) -> ControllerStep<N> {
+        let pacemaker = self.network.topology().pacemaker();
+        let reset = self.resetter.step(
+            dt,
+            self.network.pacemaker_state(),
+            self.network.oscillator_params(),
+            self.network.time_constants(),
+            Coupling::NONE,
+        );
+        let pose = self.config.pose_control.then(|| {
+            self.config.pose.correct(
+                self.network.params().get(Gene::Bias1),
+                sensors.trunk_pitch_rad,
+            )
+        });
+        let mut inputs = NetworkInputs::<N>::OPEN_LOOP;
+        inputs.feedback[pacemaker] = reset.feedback;
+        inputs.bias1 = pose.map(|p| p.bias1);
+        let network = self.network.step(dt, &inputs);
+        let phase = self.tracker.update(dt, network.output(pacemaker));
+
+        self.trigger.advance(dt.seconds());
+        let mut reset_started = false;
+        let support_change = self
+            .support
+            .update(sensors.left_foot_n, sensors.right_foot_n)
+            .map(|leg| {
+                let period = self.period();
+                let held = self.resetter.is_active();
+                let change = self.trigger.on_support_change(
+                    leg,
+                    Some(period),
+                    if held { None } else { phase.phase },
+                    self.resetter.min_lead(period),
+                );
+                if let (true, Some(lead)) = (self.config.phase_reset, change.reset_lead_s)
+                    && self.resetter.request(lead, period).is_ok()
+                {
+                    reset_started = true;
+                    self.resets += 1;
+                }
+                change
+            });
+        ControllerStep {
+            network,
+            pacemaker: phase,
+            reset,
+            support_change,
+            reset_started,
+            pose,
+        }
+    }
+}

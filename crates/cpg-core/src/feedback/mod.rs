@@ -1,0 +1,12 @@
+//! Feedback into the network (paper §3): phase resetting of the pacemaker
+//! from foot contacts, and pose control of BIAS1 from the trunk pitch.
+
+mod phase_reset;
+mod pose;
+mod support;
+mod trigger;
+
+pub use phase_reset::{PhaseResetConfig, PhaseResetter, ResetStep};
+pub use pose::{PoseController, PoseCorrection};
+pub use support::{Leg, SupportDetector};
+pub use trigger::{ResetTrigger, ResetTriggerConfig, SupportChange, Verdict};

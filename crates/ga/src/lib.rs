@@ -1,0 +1,2 @@
+//! A genetic algorithm over bounded real genes.
+#![warn(missing_docs)]
