@@ -67,8 +67,12 @@ pub struct Sensors {
 pub struct ControllerStep<const N: usize> {
     /// The network's outputs and joint targets.
     pub network: NetworkOutput<N>,
-    /// The pacemaker's phase after the step.
+    /// The pacemaker's zero crossings and measured period after the step.
     pub pacemaker: PhaseSample,
+    /// The pacemaker's phase in `[0, 1)` after the step, reckoned with
+    /// [`CpgController::period`]; `None` before its first zero crossing and
+    /// while a reset is held.
+    pub phase: Option<Real>,
     /// The resetter's feedback during the step.
     pub reset: ResetStep,
     /// A support-leg change seen in this step, and its verdict.
@@ -141,7 +145,8 @@ impl<const N: usize> CpgController<N> {
     }
 
     /// The gait period: as measured, or the pacemaker's nominal period at
-    /// this `k_f` before a full cycle was seen.
+    /// this `k_f` before a full cycle was seen and after a reset (whose
+    /// cycle is not a normal one).
     pub fn period(&self) -> Real {
         self.tracker.period().unwrap_or_else(|| {
             self.resetter
@@ -170,7 +175,12 @@ impl<const N: usize> CpgController<N> {
         inputs.feedback[pacemaker] = reset.feedback;
         inputs.bias1 = pose.map(|p| p.bias1);
         let network = self.network.step(dt, &inputs);
-        let phase = self.tracker.update(dt, network.output(pacemaker));
+        let sample = self.tracker.update(dt, network.output(pacemaker));
+        let phase = if self.resetter.is_active() {
+            None
+        } else {
+            self.tracker.phase_with(self.period())
+        };
 
         self.trigger.advance(dt.seconds());
         let mut reset_started = false;
@@ -179,11 +189,10 @@ impl<const N: usize> CpgController<N> {
             .update(sensors.left_foot_n, sensors.right_foot_n)
             .map(|leg| {
                 let period = self.period();
-                let held = self.resetter.is_active();
                 let change = self.trigger.on_support_change(
                     leg,
                     Some(period),
-                    if held { None } else { phase.phase },
+                    phase,
                     self.resetter.min_lead(period),
                 );
                 if let (true, Some(lead)) = (self.config.phase_reset, change.reset_lead_s)
@@ -191,12 +200,14 @@ impl<const N: usize> CpgController<N> {
                 {
                     reset_started = true;
                     self.resets += 1;
+                    self.tracker.restart();
                 }
                 change
             });
         ControllerStep {
             network,
-            pacemaker: phase,
+            pacemaker: sample,
+            phase,
             reset,
             support_change,
             reset_started,

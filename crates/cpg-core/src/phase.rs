@@ -67,8 +67,13 @@ impl PhaseTracker {
 
     /// The phase in `[0, 1)`, once a period is known.
     pub fn phase(&self) -> Option<Real> {
-        let (since, period) = (self.since_zero?, self.period?);
-        let p = since / period;
+        self.phase_with(self.period?)
+    }
+
+    /// The phase in `[0, 1)` reckoned with a given period (for instance the
+    /// nominal one while none is measured), once a crossing was seen.
+    pub fn phase_with(&self, period: Real) -> Option<Real> {
+        let p = self.since_zero? / period;
         Some(p - (p as i32) as Real)
     }
 
@@ -82,9 +87,11 @@ impl PhaseTracker {
         self.period
     }
 
-    /// Forgets the measured period (after a reset distorted it); the phase
-    /// is again known once the next full cycle is measured.
-    pub fn forget_period(&mut self) {
+    /// Forgets the last crossing and the measured period (a reset makes the
+    /// cycle it falls in abnormal); the period is measured again from the
+    /// next two crossings.
+    pub fn restart(&mut self) {
+        self.since_zero = None;
         self.period = None;
     }
 }

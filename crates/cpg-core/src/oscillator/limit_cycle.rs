@@ -35,6 +35,9 @@ impl LimitCycle {
         let mut prev = output(params, &x);
         let mut t: Real = 0.0;
         let mut crossings: [Option<(Real, OscillatorState)>; 2] = [None, None];
+        // Peak-to-peak output of the last complete cycle, to tell a real
+        // oscillation from rounding noise around a stable equilibrium.
+        let (mut lo, mut hi, mut swing): (Real, Real, Real) = (0.0, 0.0, 0.0);
         for _ in 0..20_000 {
             let next = Integrator::RungeKutta4.step(&x, dt, |s| {
                 derivative(params, tc, s, Coupling::NONE, Feedback::NONE)
@@ -46,14 +49,21 @@ impl LimitCycle {
                 let at = t + frac * dt.seconds();
                 let state = x + (next + x * -1.0) * frac;
                 crossings = [crossings[1], Some((at, state))];
+                swing = hi - lo;
+                (lo, hi) = (o, o);
             }
+            lo = lo.min(o);
+            hi = hi.max(o);
             x = next;
             prev = o;
             t += dt.seconds();
         }
         match crossings {
             [Some((t0, _)), Some((t1, state))]
-                if t1 - t0 > 10.0 * dt.seconds() && x.is_finite() =>
+                if t1 - t0 > 10.0 * dt.seconds()
+                    && t - t1 < 2.0 * (t1 - t0)
+                    && swing > 0.01 * params.ue.abs()
+                    && x.is_finite() =>
             {
                 Ok(Self {
                     period_at_unit_kf: t1 - t0,
