@@ -1,0 +1,110 @@
+//! The reference scenario that the host example `reference_run` and the
+//! Cortex-M4F firmware (`crates/cpg-core/firmware`) both run and print, so
+//! that `scripts/firmware-test` can compare the two outputs digit for digit.
+//!
+//! The paper's network with Table 4's genes and the default feedback (phase
+//! resetting and pose control on) is stepped at 10 ms for 8 s. Synthetic
+//! foot forces switch the support leg every half gait period, as measured
+//! by the controller, so the resetter learns each leg's touchdown phase; one
+//! touchdown then comes late, which must start a phase reset.
+//!
+//! Only `core` and `cpg_core`: this file is compiled into a `no_std`
+//! firmware as well. `{}` formats an `f32` as the shortest decimal that
+//! reads back to the same bits, with the same code on every target, so
+//! equal text means equal bits.
+
+use core::fmt::{self, Write};
+use core::mem::size_of;
+
+use cpg_core::{
+    ControllerConfig, CpgController, CpgParams, PAPER_OSCILLATORS, PaperNetwork, Sensors, TimeStep,
+};
+
+/// Control step, s.
+const DT_S: f32 = 0.01;
+/// Steps run: 8 s, enough to see the gait settle after the reset.
+const STEPS: u32 = 800;
+/// Print every this many steps.
+const PRINT_EVERY: u32 = 10;
+/// The support change (counted from 0) that comes late: after each leg was
+/// seen in step often enough for the trigger to learn its touchdown phase.
+const LATE_CHANGE: u32 = 9;
+/// How late it comes, in half periods; beyond the trigger's default
+/// tolerance of 1.3.
+const LATE_FACTOR: f32 = 1.6;
+/// Normal force under the support foot, N (about the NAO's weight).
+const SUPPORT_N: f32 = 50.0;
+
+/// Runs the scenario and writes its report to `out`: a header, every
+/// `PRINT_EVERY`-th step as `step pacemaker target...` (the 12 CPG-driven
+/// joints in topology order, rad), a line per phase reset, the reset count,
+/// and the sizes of the controller and the network (which differ between
+/// targets with the width of `usize`; every other line must not).
+pub fn run(out: &mut dyn Write) -> fmt::Result {
+    let network = PaperNetwork::paper(CpgParams::TABLE_4);
+    let Ok(mut controller) = CpgController::new(network, ControllerConfig::default()) else {
+        out.write_str("error: the default controller is invalid\n")?;
+        return Err(fmt::Error);
+    };
+    let Ok(dt) = TimeStep::new(DT_S) else {
+        return Err(fmt::Error);
+    };
+    let topology = *controller.network().topology();
+    let pacemaker = topology.pacemaker();
+
+    out.write_str("# step pacemaker")?;
+    for joint in topology.nodes().iter().filter_map(|n| n.joint) {
+        write!(out, " {joint}")?;
+    }
+    out.write_str("\n")?;
+
+    let mut left_support = true;
+    let mut changes: u32 = 0;
+    let mut since_change_s: f32 = 0.0;
+    for step in 0..STEPS {
+        let support_foot = |left: bool| if left { SUPPORT_N } else { 0.0 };
+        let sensors = Sensors {
+            left_foot_n: support_foot(left_support),
+            right_foot_n: support_foot(!left_support),
+            trunk_pitch_rad: 0.0,
+        };
+        let result = controller.step(dt, &sensors);
+
+        if step % PRINT_EVERY == 0 {
+            write!(out, "{step} {}", result.network.output(pacemaker))?;
+            for joint in topology.nodes().iter().filter_map(|n| n.joint) {
+                write!(out, " {}", result.network.targets[joint])?;
+            }
+            out.write_str("\n")?;
+        }
+        if result.reset_started {
+            let lead = result.support_change.and_then(|c| c.reset_lead_s);
+            match lead {
+                Some(lead) => writeln!(out, "# reset at step {step}, lead {lead} s")?,
+                None => writeln!(out, "# reset at step {step}")?,
+            }
+        }
+
+        since_change_s += DT_S;
+        let half_period_s = 0.5 * controller.period();
+        let due_s = if changes == LATE_CHANGE {
+            LATE_FACTOR * half_period_s
+        } else {
+            half_period_s
+        };
+        if since_change_s >= due_s {
+            left_support = !left_support;
+            changes += 1;
+            since_change_s = 0.0;
+        }
+    }
+
+    writeln!(out, "support changes: {changes}")?;
+    writeln!(out, "resets: {}", controller.resets())?;
+    writeln!(
+        out,
+        "size_of CpgController<{PAPER_OSCILLATORS}>: {} B",
+        size_of::<CpgController<PAPER_OSCILLATORS>>()
+    )?;
+    writeln!(out, "size_of PaperNetwork: {} B", size_of::<PaperNetwork>())
+}
