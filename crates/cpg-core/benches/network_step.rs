@@ -5,8 +5,8 @@
 use std::hint::black_box;
 
 use cpg_core::{
-    ControllerConfig, CpgController, CpgParams, Integrator, NetworkInputs, PAPER_OSCILLATORS, PaperNetwork, Sensors,
-    TimeStep,
+    ControllerConfig, CpgController, CpgParams, Integrator, NetworkInputs, PAPER_OSCILLATORS,
+    PaperNetwork, Sensors, TimeStep,
 };
 use criterion::{Criterion, criterion_group, criterion_main};
 
@@ -18,13 +18,28 @@ fn network_step(c: &mut Criterion) {
         size_of::<CpgController<PAPER_OSCILLATORS>>()
     );
     let mut group = c.benchmark_group("network_step");
-    for (name, integrator) in [("rk4", Integrator::RungeKutta4), ("euler", Integrator::ForwardEuler)] {
+    for (name, integrator) in [
+        ("rk4", Integrator::RungeKutta4),
+        ("euler", Integrator::ForwardEuler),
+    ] {
         let mut net = PaperNetwork::paper(CpgParams::TABLE_4).with_integrator(integrator);
-        group.bench_function(name, |b| b.iter(|| black_box(net.step(dt, black_box(&NetworkInputs::OPEN_LOOP)))));
+        group.bench_function(name, |b| {
+            b.iter(|| black_box(net.step(dt, black_box(&NetworkInputs::OPEN_LOOP))))
+        });
     }
-    let mut ctl = CpgController::new(PaperNetwork::paper(CpgParams::TABLE_4), ControllerConfig::default()).unwrap();
-    let sensors = Sensors { left_foot_n: 25.0, right_foot_n: 25.0, trunk_pitch_rad: 0.01 };
-    group.bench_function("controller_rk4", |b| b.iter(|| black_box(ctl.step(dt, black_box(&sensors)))));
+    let mut ctl = CpgController::new(
+        PaperNetwork::paper(CpgParams::TABLE_4),
+        ControllerConfig::default(),
+    )
+    .unwrap();
+    let sensors = Sensors {
+        left_foot_n: 25.0,
+        right_foot_n: 25.0,
+        trunk_pitch_rad: 0.01,
+    };
+    group.bench_function("controller_rk4", |b| {
+        b.iter(|| black_box(ctl.step(dt, black_box(&sensors))))
+    });
     group.finish();
 }
 

@@ -160,7 +160,7 @@ impl<const N: usize> CpgController<N> {
         let pacemaker = self.network.topology().pacemaker();
         let reset = self.resetter.step(
             dt,
-            self.network.pacemaker_state(),
+            &self.network.pacemaker_state(),
             self.network.oscillator_params(),
             self.network.time_constants(),
             Coupling::NONE,

@@ -45,7 +45,7 @@ impl Rig {
         let net = &mut self.net;
         let r = self.resetter.step(
             dt,
-            net.pacemaker_state(),
+            &net.pacemaker_state(),
             net.oscillator_params(),
             net.time_constants(),
             Coupling::NONE,

@@ -10,9 +10,12 @@ pub use genes::{CpgParams, GENE_COUNT, Gene};
 pub use joints::{JOINT_COUNT, Joint, JointAngles};
 pub use topology::{Bias, Gain, Node, PAPER_OSCILLATORS, Topology, Weight};
 
+mod soa;
+
+use soa::NetworkState;
+
 use crate::oscillator::{
-    Coupling, Feedback, Integrator, OscillatorParams, OscillatorState, TimeConstants, TimeStep,
-    derivative, output,
+    Feedback, Integrator, OscillatorParams, OscillatorState, TimeConstants, TimeStep, output,
 };
 use crate::{CpgError, Real};
 
@@ -31,7 +34,11 @@ pub struct Network<const N: usize> {
     tc: TimeConstants,
     fixed: JointAngles,
     integrator: Integrator,
-    state: [OscillatorState; N],
+    /// Each node's master (itself for a root) and the connection's weight
+    /// (0 for a root), flattened from the topology for the inner loop.
+    master: [usize; N],
+    weight: [Real; N],
+    state: NetworkState<N>,
 }
 
 /// Inputs to one network step from the feedback controllers.
@@ -106,6 +113,14 @@ impl<const N: usize> Network<N> {
             });
         }
         let tc = osc.time_constants(params.kf())?;
+        let mut master = [0; N];
+        let mut weight = [0.0; N];
+        for (i, node) in topology.nodes().iter().enumerate() {
+            (master[i], weight[i]) = match node.master {
+                Some((m, w)) => (m, w.value()),
+                None => (i, 0.0),
+            };
+        }
         Ok(Self {
             topology,
             osc,
@@ -113,7 +128,9 @@ impl<const N: usize> Network<N> {
             tc,
             fixed,
             integrator: Integrator::default(),
-            state: [OscillatorState::START; N],
+            master,
+            weight,
+            state: NetworkState::from_states(&[OscillatorState::START; N]),
         })
     }
 
@@ -153,13 +170,18 @@ impl<const N: usize> Network<N> {
     }
 
     /// Every oscillator's state.
-    pub fn states(&self) -> &[OscillatorState; N] {
-        &self.state
+    pub fn states(&self) -> [OscillatorState; N] {
+        self.state.to_states()
+    }
+
+    /// One oscillator's state.
+    pub fn state(&self, i: usize) -> OscillatorState {
+        self.state.get(i)
     }
 
     /// The pacemaker's state.
-    pub fn pacemaker_state(&self) -> &OscillatorState {
-        &self.state[self.topology.pacemaker()]
+    pub fn pacemaker_state(&self) -> OscillatorState {
+        self.state.get(self.topology.pacemaker())
     }
 
     /// Sets every oscillator's state; fails if a variable is not finite.
@@ -171,15 +193,15 @@ impl<const N: usize> Network<N> {
                 requirement: "every state variable must be finite",
             });
         }
-        self.state = states;
+        self.state = NetworkState::from_states(&states);
         Ok(())
     }
 
     /// The current outputs and joint targets, without stepping.
     pub fn current(&self, bias1: Option<Real>) -> NetworkOutput<N> {
         let mut outputs = [0.0; N];
-        for (o, x) in outputs.iter_mut().zip(&self.state) {
-            *o = output(&self.osc, x);
+        for (i, o) in outputs.iter_mut().enumerate() {
+            *o = output(&self.osc, &self.state.get(i));
         }
         NetworkOutput {
             outputs,
@@ -190,18 +212,20 @@ impl<const N: usize> Network<N> {
     /// Advances every oscillator by `dt`, masters and slaves together (the
     /// coupling at each Runge–Kutta stage uses the master's stage state).
     pub fn step(&mut self, dt: TimeStep, inputs: &NetworkInputs<N>) -> NetworkOutput<N> {
-        let nodes = self.topology.nodes();
         let (osc, tc) = (&self.osc, self.tc);
-        self.state = self.integrator.step(&self.state, dt, |x| {
-            let mut rate = [OscillatorState::ZERO; N];
-            for (i, node) in nodes.iter().enumerate() {
-                let coupling = match node.master {
-                    Some((m, w)) => Coupling::from_master(w.value(), &x[m]),
-                    None => Coupling::NONE,
-                };
-                rate[i] = derivative(osc, tc, &x[i], coupling, inputs.feedback[i]);
+        let (master, weight) = (&self.master, &self.weight);
+        let f1: [Real; N] = core::array::from_fn(|i| inputs.feedback[i].f1);
+        let f2: [Real; N] = core::array::from_fn(|i| inputs.feedback[i].f2);
+        self.integrator.step(&mut self.state, dt, |x, rate| {
+            // Gather the masters' potentials first (eq. 3), so that the
+            // derivative below is element-wise and vectorises.
+            let mut s1 = [0.0; N];
+            let mut s2 = [0.0; N];
+            for i in 0..N {
+                s1[i] = weight[i] * x.u1[master[i]];
+                s2[i] = weight[i] * x.u2[master[i]];
             }
-            rate
+            x.rates(osc, tc, [&s1, &s2], [&f1, &f2], rate);
         });
         self.current(inputs.bias1)
     }

@@ -42,55 +42,54 @@ pub enum Integrator {
 }
 
 impl Integrator {
-    /// Advances `x` by `dt` under the rate function `f`.
+    /// Advances `x` by `dt` under the rate function `f`, which writes the
+    /// time derivative of its first argument into its second.
     ///
     /// `S` is any state that can be scaled and added (one oscillator, or a
-    /// whole network as an array). No allocation.
+    /// whole network). No allocation; the stages are updated in place, since
+    /// for a network each copy of the state is a few hundred bytes.
     #[inline]
-    pub fn step<S, F>(self, x: &S, dt: TimeStep, f: F) -> S
+    pub fn step<S, F>(self, x: &mut S, dt: TimeStep, f: F)
     where
         S: Copy + Scaled,
-        F: Fn(&S) -> S,
+        F: Fn(&S, &mut S),
     {
         let h = dt.seconds();
+        let mut k = *x;
+        f(x, &mut k);
         match self {
-            Integrator::ForwardEuler => x.add_scaled(&f(x), h),
+            Integrator::ForwardEuler => x.add_scaled(&k, h),
             Integrator::RungeKutta4 => {
-                let k1 = f(x);
-                let k2 = f(&x.add_scaled(&k1, 0.5 * h));
-                let k3 = f(&x.add_scaled(&k2, 0.5 * h));
-                let k4 = f(&x.add_scaled(&k3, h));
-                // x + h/6 (k1 + 2 k2 + 2 k3 + k4), summed in one fixed order
-                // so that every build gives the same bits.
-                x.add_scaled(&k1, h / 6.0)
-                    .add_scaled(&k2, h / 3.0)
-                    .add_scaled(&k3, h / 3.0)
-                    .add_scaled(&k4, h / 6.0)
+                // x + h/6 (k1 + 2 k2 + 2 k3 + k4), accumulated in this fixed
+                // order so that every build gives the same bits.
+                let x0 = *x;
+                let mut stage = x0;
+                x.add_scaled(&k, h / 6.0);
+                stage.add_scaled(&k, 0.5 * h);
+                f(&stage, &mut k);
+                x.add_scaled(&k, h / 3.0);
+                stage = x0;
+                stage.add_scaled(&k, 0.5 * h);
+                f(&stage, &mut k);
+                x.add_scaled(&k, h / 3.0);
+                stage = x0;
+                stage.add_scaled(&k, h);
+                f(&stage, &mut k);
+                x.add_scaled(&k, h / 6.0);
             }
         }
     }
 }
 
-/// A state that supports `x + k·d`, all the integrator needs.
+/// A state that supports `x += k·d`, all the integrator needs.
 pub trait Scaled {
-    /// Returns `self + k * d`.
-    fn add_scaled(&self, d: &Self, k: Real) -> Self;
+    /// Sets `self` to `self + k * d`.
+    fn add_scaled(&mut self, d: &Self, k: Real);
 }
 
 impl Scaled for super::OscillatorState {
     #[inline]
-    fn add_scaled(&self, d: &Self, k: Real) -> Self {
-        *self + *d * k
-    }
-}
-
-impl<S: Scaled + Copy, const N: usize> Scaled for [S; N] {
-    #[inline]
-    fn add_scaled(&self, d: &Self, k: Real) -> Self {
-        let mut out = *self;
-        for (o, di) in out.iter_mut().zip(d) {
-            *o = o.add_scaled(di, k);
-        }
-        out
+    fn add_scaled(&mut self, d: &Self, k: Real) {
+        *self = *self + *d * k;
     }
 }

@@ -39,8 +39,9 @@ impl LimitCycle {
         // oscillation from rounding noise around a stable equilibrium.
         let (mut lo, mut hi, mut swing): (Real, Real, Real) = (0.0, 0.0, 0.0);
         for _ in 0..20_000 {
-            let next = Integrator::RungeKutta4.step(&x, dt, |s| {
-                derivative(params, tc, s, Coupling::NONE, Feedback::NONE)
+            let mut next = x;
+            Integrator::RungeKutta4.step(&mut next, dt, |s, rate| {
+                *rate = derivative(params, tc, s, Coupling::NONE, Feedback::NONE);
             });
             let o = output(params, &next);
             if prev < 0.0 && o >= 0.0 {

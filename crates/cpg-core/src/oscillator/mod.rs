@@ -62,9 +62,12 @@ impl Feedback {
 }
 
 /// The neurons' firing rates `y = max(0, u)`.
-#[inline]
+///
+/// Written as a comparison rather than `f32::max`, whose NaN handling
+/// keeps the compiler from using a plain vector maximum.
+#[inline(always)]
 pub fn firing(u: Real) -> Real {
-    u.max(0.0)
+    if u > 0.0 { u } else { 0.0 }
 }
 
 /// The output of eq. 4, `o = -m1 y1 + m2 y2`.

@@ -108,8 +108,8 @@ impl Oscillator {
         feedback: Feedback,
     ) -> OscillatorOutput {
         let (p, tc) = (&self.params, self.tc);
-        self.state = self.integrator.step(&self.state, dt, |x| {
-            derivative(p, tc, x, coupling, feedback)
+        self.integrator.step(&mut self.state, dt, |x, rate| {
+            *rate = derivative(p, tc, x, coupling, feedback);
         });
         OscillatorOutput {
             y1: firing(self.state.u1),
