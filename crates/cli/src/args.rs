@@ -45,6 +45,7 @@ pub struct CsvOut {
 }
 
 #[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
 pub struct OscillatorArgs {
     /// Frequency gain k_f (eq. 5); Table 1 gives 0.2193, k_f = 0.2 gives 2.28 Hz.
     #[arg(long, default_value_t = 0.2193, value_name = "K")]
@@ -54,6 +55,7 @@ pub struct OscillatorArgs {
 }
 
 #[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
 pub struct NetworkArgs {
     /// CPG parameters as JSON (the 11 genes, e.g. an `evolve` run's best.json); default: the paper's Table 4.
     #[arg(long, value_name = "FILE")]

@@ -1,0 +1,63 @@
+//! Bad input to the command line is an error on stderr with a non-zero exit
+//! status that names the problem, never a panic.
+
+mod common;
+
+use common::nao_cpg;
+
+fn fails_with(args: &[&str], files: &[(&str, &str)], needle: &str) {
+    let dir = tempfile::tempdir().unwrap();
+    for (name, text) in files {
+        std::fs::write(dir.path().join(name), text).unwrap();
+    }
+    let out = nao_cpg(dir.path(), args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{args:?} succeeded");
+    assert_ne!(out.status.code(), Some(101), "{args:?} panicked: {stderr}");
+    assert!(
+        stderr.contains(needle),
+        "{args:?}: stderr lacks {needle:?}:\n{stderr}"
+    );
+}
+
+#[test]
+fn invalid_numbers_are_named() {
+    fails_with(&["oscillator", "--kf", "-1", "--csv", "-"], &[], "kf");
+    fails_with(&["oscillator", "--kf", "NaN", "--csv", "-"], &[], "kf");
+    fails_with(&["oscillator", "--dt", "0", "--csv", "-"], &[], "time step");
+    fails_with(
+        &["network", "--seconds", "-3", "--csv", "-"],
+        &[],
+        "--seconds",
+    );
+}
+
+#[test]
+fn bad_parameter_files_are_named() {
+    fails_with(
+        &["network", "--params", "missing.json", "--csv", "-"],
+        &[],
+        "missing.json",
+    );
+    fails_with(
+        &["network", "--params", "p.json", "--csv", "-"],
+        &[("p.json", "{not json")],
+        "not valid JSON",
+    );
+    let out_of_bounds = r#"{"kf": 0.9, "GAIN1": 0.5, "GAIN2": 0.2, "GAIN3": 0.1, "GAIN4": 0.1,
+        "GAIN5": 0.1, "GAIN6": 0.5, "BIAS1": -0.3, "BIAS2": 0.8, "BIAS3": -0.4, "BIAS4": 1.2}"#;
+    fails_with(
+        &["network", "--params", "p.json", "--csv", "-"],
+        &[("p.json", out_of_bounds)],
+        "kf",
+    );
+}
+
+#[test]
+fn an_unwritable_output_is_named() {
+    fails_with(
+        &["oscillator", "--csv", "no/such/dir/x.csv"],
+        &[],
+        "no/such/dir/x.csv",
+    );
+}
