@@ -1,0 +1,370 @@
+//! The generational loop.
+
+use std::path::Path;
+use std::time::Instant;
+
+use rand::RngExt;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use crate::checkpoint::{self, Checkpoint};
+use crate::operators::{Roulette, cross, mutate};
+use crate::{Bounds, GaConfig, GaError};
+
+/// A fitness function over genes: the GA knows nothing else of the problem.
+///
+/// `seed` is derived from the run's seed, the generation and the
+/// individual's place in it, for problems that draw random numbers (a
+/// random obstacle course, say). An evaluation must be a pure function of
+/// `genes` and `seed`: that is what makes a run reproducible at any thread
+/// count, resumable, and distributable.
+pub trait Fitness: Sync {
+    /// The fitness of one individual; higher is better. A non-finite value
+    /// counts as 0. An error stops the run (after the last complete
+    /// generation was checkpointed).
+    fn evaluate(&self, genes: &[f64], seed: u64) -> Result<f64, String>;
+}
+
+impl<F> Fitness for F
+where
+    F: Fn(&[f64], u64) -> Result<f64, String> + Sync,
+{
+    fn evaluate(&self, genes: &[f64], seed: u64) -> Result<f64, String> {
+        self(genes, seed)
+    }
+}
+
+/// Genes with their fitness.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Individual {
+    /// The genes, within the bounds.
+    pub genes: Vec<f64>,
+    /// Their fitness.
+    pub fitness: f64,
+    /// The generation it was evaluated in.
+    pub generation: usize,
+}
+
+/// Statistics of one evaluated generation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GenerationStats {
+    /// The generation, from 0.
+    pub generation: usize,
+    /// Its best fitness.
+    pub best: f64,
+    /// Its mean fitness.
+    pub mean: f64,
+    /// The standard deviation of its fitness.
+    pub std: f64,
+    /// How many of its individuals scored 0 or less.
+    pub zero: usize,
+    /// The best fitness of the run so far.
+    pub best_so_far: f64,
+    /// Evaluations in this generation.
+    pub evaluations: usize,
+    /// Wall-clock seconds its evaluation took (not part of the result:
+    /// it differs between runs).
+    pub seconds: f64,
+}
+
+/// How a run ended.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Outcome {
+    /// The best individual found.
+    pub best: Individual,
+    /// Every generation's statistics.
+    pub history: Vec<GenerationStats>,
+    /// The last evaluated population.
+    pub population: Vec<Individual>,
+    /// Whether it stopped early on convergence.
+    pub converged: bool,
+}
+
+/// Seeds for generation `g`: evaluation of individual `i`, and breeding.
+fn mix(seed: u64, a: u64, b: u64) -> u64 {
+    // SplitMix64 finaliser over a simple combination: distinct inputs give
+    // unrelated outputs.
+    let mut z =
+        seed ^ a.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ b.wrapping_mul(0xD1B5_4A32_D192_ED03);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
+}
+
+/// The seed of individual `index` of `generation`, as passed to
+/// [`Fitness::evaluate`].
+pub fn evaluation_seed(run_seed: u64, generation: usize, index: usize) -> u64 {
+    mix(run_seed, generation as u64 + 1, index as u64 + 1)
+}
+
+fn breeding_rng(run_seed: u64, generation: usize) -> ChaCha8Rng {
+    ChaCha8Rng::seed_from_u64(mix(run_seed, generation as u64 + 1, 0))
+}
+
+/// Evaluates every individual; in parallel with the `parallel` feature.
+/// Results come back in population order whatever the thread count.
+pub fn evaluate_population<F: Fitness + ?Sized>(
+    fitness: &F,
+    genes: &[Vec<f64>],
+    run_seed: u64,
+    generation: usize,
+) -> Result<Vec<f64>, GaError> {
+    let one = |(i, g): (usize, &Vec<f64>)| {
+        let f = fitness
+            .evaluate(g, evaluation_seed(run_seed, generation, i))
+            .map_err(GaError::Fitness)?;
+        Ok(if f.is_finite() { f } else { 0.0 })
+    };
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        genes.par_iter().enumerate().map(one).collect()
+    }
+    #[cfg(not(feature = "parallel"))]
+    {
+        genes.iter().enumerate().map(one).collect()
+    }
+}
+
+/// A genetic algorithm over bounded real genes.
+#[derive(Debug, Clone)]
+pub struct Ga {
+    config: GaConfig,
+    bounds: Bounds,
+    problem: String,
+}
+
+/// What the run tells its observer after each generation.
+#[derive(Debug)]
+pub struct Progress<'a> {
+    /// The generation's statistics.
+    pub stats: &'a GenerationStats,
+    /// The best individual so far.
+    pub best: &'a Individual,
+    /// The configured number of generations.
+    pub generations: usize,
+    /// Individuals per generation.
+    pub population: usize,
+}
+
+impl Ga {
+    /// A GA with validated settings. `problem` names the fitness problem
+    /// in checkpoints, so that a checkpoint resumes only the same problem.
+    pub fn new(
+        config: GaConfig,
+        bounds: Bounds,
+        problem: impl Into<String>,
+    ) -> Result<Self, GaError> {
+        config.validate()?;
+        Ok(Self {
+            config,
+            bounds,
+            problem: problem.into(),
+        })
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &GaConfig {
+        &self.config
+    }
+
+    /// Runs from a random initial population. With `checkpoints`, writes a
+    /// checkpoint there after every generation.
+    pub fn run<F: Fitness + ?Sized>(
+        &self,
+        fitness: &F,
+        checkpoints: Option<&Path>,
+        observer: &mut dyn FnMut(&Progress<'_>),
+    ) -> Result<Outcome, GaError> {
+        let mut rng = ChaCha8Rng::seed_from_u64(mix(self.config.seed, 0, 0));
+        let genes: Vec<Vec<f64>> = (0..self.config.population)
+            .map(|_| {
+                self.bounds
+                    .as_slice()
+                    .iter()
+                    .map(|&(lo, hi)| lo + rng.random::<f64>() * (hi - lo))
+                    .collect()
+            })
+            .collect();
+        self.continue_from(fitness, 0, genes, None, Vec::new(), checkpoints, observer)
+    }
+
+    /// Continues the run checkpointed in `dir`, which must be of the same
+    /// problem; its settings are the checkpoint's.
+    pub fn resume<F: Fitness + ?Sized>(
+        problem: &str,
+        fitness: &F,
+        dir: &Path,
+        observer: &mut dyn FnMut(&Progress<'_>),
+    ) -> Result<Outcome, GaError> {
+        let cp = Checkpoint::read(dir)?;
+        if cp.problem != problem {
+            return Err(GaError::ForeignCheckpoint {
+                path: dir.join(checkpoint::FILE_NAME),
+                reason: format!("it is for problem {:?}, not {problem:?}", cp.problem),
+            });
+        }
+        let ga = Ga::new(cp.config, cp.bounds.clone(), problem)?;
+        if cp.finished {
+            return Ok(Outcome {
+                converged: cp.generation + 1 < cp.config.generations,
+                best: cp.best,
+                history: cp.history,
+                population: cp.population,
+            });
+        }
+        let next = ga.breed(&cp.population, cp.generation);
+        ga.continue_from(
+            fitness,
+            cp.generation + 1,
+            next,
+            Some(cp.best),
+            cp.history,
+            Some(dir),
+            observer,
+        )
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn continue_from<F: Fitness + ?Sized>(
+        &self,
+        fitness: &F,
+        first: usize,
+        mut genes: Vec<Vec<f64>>,
+        mut best: Option<Individual>,
+        mut history: Vec<GenerationStats>,
+        checkpoints: Option<&Path>,
+        observer: &mut dyn FnMut(&Progress<'_>),
+    ) -> Result<Outcome, GaError> {
+        let c = &self.config;
+        let mut generation = first;
+        loop {
+            let started = Instant::now();
+            let values = evaluate_population(fitness, &genes, c.seed, generation)?;
+            let population: Vec<Individual> = genes
+                .into_iter()
+                .zip(&values)
+                .map(|(genes, &fitness)| Individual {
+                    genes,
+                    fitness,
+                    generation,
+                })
+                .collect();
+            // The first of equals wins, so ties resolve the same way always.
+            let gen_best =
+                population.iter().fold(
+                    &population[0],
+                    |b, i| if i.fitness > b.fitness { i } else { b },
+                );
+            if best.as_ref().is_none_or(|b| gen_best.fitness > b.fitness) {
+                best = Some(gen_best.clone());
+            }
+            let best_ref = best.as_ref().unwrap_or(gen_best);
+            history.push(stats(
+                generation,
+                &values,
+                best_ref.fitness,
+                started.elapsed().as_secs_f64(),
+            ));
+            let converged = self.converged(&history);
+            let finished = converged || generation + 1 >= c.generations;
+            if let Some(dir) = checkpoints {
+                Checkpoint {
+                    format: checkpoint::FORMAT.into(),
+                    version: checkpoint::VERSION,
+                    problem: self.problem.clone(),
+                    config: *c,
+                    bounds: self.bounds.clone(),
+                    generation,
+                    population: population.clone(),
+                    best: best_ref.clone(),
+                    history: history.clone(),
+                    finished,
+                }
+                .write(dir)?;
+            }
+            observer(&Progress {
+                stats: &history[history.len() - 1],
+                best: best_ref,
+                generations: c.generations,
+                population: c.population,
+            });
+            if finished {
+                let best = best_ref.clone();
+                return Ok(Outcome {
+                    best,
+                    history,
+                    population,
+                    converged,
+                });
+            }
+            genes = self.breed(&population, generation);
+            generation += 1;
+        }
+    }
+
+    /// The next generation: the elites unchanged, the rest bred from
+    /// roulette-selected parents by crossover and mutation.
+    fn breed(&self, population: &[Individual], generation: usize) -> Vec<Vec<f64>> {
+        let c = &self.config;
+        let mut rng = breeding_rng(c.seed, generation);
+        let fitness: Vec<f64> = population.iter().map(|i| i.fitness).collect();
+        let mut order: Vec<usize> = (0..population.len()).collect();
+        // Stable sort: equal fitness keeps population order.
+        order.sort_by(|&a, &b| fitness[b].total_cmp(&fitness[a]));
+        let mut next: Vec<Vec<f64>> = order[..c.elites]
+            .iter()
+            .map(|&i| population[i].genes.clone())
+            .collect();
+        let wheel = Roulette::new(&fitness, c.negative_fitness);
+        while next.len() < c.population {
+            let mut a = population[wheel.spin(&mut rng)].genes.clone();
+            let mut b = population[wheel.spin(&mut rng)].genes.clone();
+            if rng.random_bool(c.crossover_probability) {
+                cross(c.crossover, &mut a, &mut b, &self.bounds, &mut rng);
+            }
+            for child in [a, b] {
+                if next.len() < c.population {
+                    let mut child = child;
+                    mutate(
+                        c.mutation,
+                        &mut child,
+                        c.mutation_probability,
+                        &self.bounds,
+                        &mut rng,
+                    );
+                    next.push(child);
+                }
+            }
+        }
+        next
+    }
+
+    fn converged(&self, history: &[GenerationStats]) -> bool {
+        let conv = self.config.convergence;
+        if conv.epsilon <= 0.0 || history.len() < conv.window {
+            return false;
+        }
+        let recent = &history[history.len() - conv.window..];
+        let hi = recent.iter().map(|s| s.best).fold(f64::MIN, f64::max);
+        let lo = recent.iter().map(|s| s.best).fold(f64::MAX, f64::min);
+        hi > 0.0 && hi - lo < conv.epsilon
+    }
+}
+
+fn stats(generation: usize, values: &[f64], best_so_far: f64, seconds: f64) -> GenerationStats {
+    let n = values.len() as f64;
+    let mean = values.iter().sum::<f64>() / n;
+    let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n;
+    GenerationStats {
+        generation,
+        best: values.iter().copied().fold(f64::MIN, f64::max),
+        mean,
+        std: var.sqrt(),
+        zero: values.iter().filter(|&&v| v <= 0.0).count(),
+        best_so_far,
+        evaluations: values.len(),
+        seconds,
+    }
+}
