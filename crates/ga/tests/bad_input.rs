@@ -103,9 +103,9 @@ fn an_edited_checkpoint_is_corrupt() {
     cp.write(dir.path()).unwrap();
     let err = Ga::resume("p", &fitness, dir.path(), &mut |_| {}).unwrap_err();
     assert!(err.to_string().contains("individuals"), "{err}");
-    let mut cp = Checkpoint::read(&checkpointed_run().path()).unwrap_or_else(|e| panic!("{e}"));
-    cp.population[0].genes[0] = 7.0;
     let dir = checkpointed_run();
+    let mut cp = Checkpoint::read(dir.path()).unwrap();
+    cp.population[0].genes[0] = 7.0;
     cp.write(dir.path()).unwrap();
     assert!(matches!(
         Ga::resume("p", &fitness, dir.path(), &mut |_| {}),
