@@ -1,0 +1,55 @@
+//! The real-time factor of a 16 s open-loop walk of the built-in NAO at the default settings,
+//! on one core: simulated seconds per wall-clock second. Also times the unreduced model and
+//! the reduced model at half the default time step for comparison.
+//!
+//! `cargo bench -p nao-sim --bench realtime_factor`
+
+use std::time::Instant;
+
+use nao_sim::gait::OpenLoopGait;
+use nao_sim::{SimOptions, Simulation, WalkRecorder, nao};
+
+fn walk(options: SimOptions, seconds: f64) -> (f64, f64, usize) {
+    let model = nao::model().expect("built-in model");
+    let mut sim = Simulation::new(&model, options).expect("simulation");
+    let ids = sim.joint_ids(&nao::WALKING_JOINTS).expect("walking joints");
+    let gait = OpenLoopGait::default();
+    let mut recorder = WalkRecorder::new();
+    let start = Instant::now();
+    while sim.time() < seconds {
+        let targets = gait.targets(sim.time() as f32);
+        for (&id, &q) in ids.iter().zip(&targets) {
+            sim.set_target_clamped(id, q);
+        }
+        sim.step();
+        let sensors = sim.sensors();
+        recorder.record(&sim, &sensors);
+    }
+    let wall = start.elapsed().as_secs_f64();
+    (sim.time() / wall, recorder.metrics().distance_m, sim.body_count())
+}
+
+fn main() {
+    // `cargo test --benches` passes `--bench`-less flags; run a short walk then.
+    let full = std::env::args().any(|a| a == "--bench");
+    let seconds = if full { 16.0 } else { 1.0 };
+    let repeats = if full { 5 } else { 1 };
+    let cases: [(&str, SimOptions); 3] = [
+        ("default (reduced, dt 15 ms, 1 substep, 4 PGS iterations)", SimOptions::default()),
+        ("reduced, dt 7.5 ms", SimOptions { dt: SimOptions::default().dt / 2.0, ..SimOptions::default() }),
+        ("unreduced (all 24 revolute joints)", SimOptions::unreduced()),
+    ];
+    for (name, options) in cases {
+        let mut best = 0.0f64;
+        let mut distance = 0.0;
+        let mut bodies = 0;
+        for _ in 0..repeats {
+            let (rtf, d, b) = walk(options.clone(), seconds);
+            best = best.max(rtf);
+            (distance, bodies) = (d, b);
+        }
+        println!(
+            "{name}: {bodies} bodies, {seconds} s walk, {distance:.3} m walked, best of {repeats}: {best:.0}x real time"
+        );
+    }
+}

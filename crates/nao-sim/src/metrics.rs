@@ -1,0 +1,214 @@
+//! Measuring a walk: the torso's path, forward progress, average velocity, lateral deviation,
+//! falls and strong oscillation. Each definition is in the doc of the field or type.
+
+use serde::{Deserialize, Serialize};
+
+use crate::sim::{Sensors, Simulation};
+
+/// Online fall detection, fed once per step.
+///
+/// The robot has fallen when the torso frame drops below `height_fraction` (default 0.6) of
+/// its height at the first sample, or when the trunk's pitch or roll exceeds `max_tilt_rad`
+/// (default 0.8 rad, about 46°). Once fallen it stays fallen.
+#[derive(Clone, Debug)]
+pub struct FallDetector {
+    /// Fraction of the starting torso height below which the robot has fallen.
+    pub height_fraction: f64,
+    /// Largest trunk pitch or roll magnitude, rad, beyond which the robot has fallen.
+    pub max_tilt_rad: f64,
+    start_height: Option<f64>,
+    fall_time: Option<f64>,
+}
+
+impl Default for FallDetector {
+    fn default() -> Self {
+        FallDetector {
+            height_fraction: 0.6,
+            max_tilt_rad: 0.8,
+            start_height: None,
+            fall_time: None,
+        }
+    }
+}
+
+impl FallDetector {
+    /// Feeds one sample (time s, torso height m, trunk pitch and roll rad); returns whether the
+    /// robot has fallen by now.
+    pub fn update(&mut self, time: f64, torso_height: f64, pitch: f64, roll: f64) -> bool {
+        let start = *self.start_height.get_or_insert(torso_height);
+        let fallen = !torso_height.is_finite()
+            || torso_height < self.height_fraction * start
+            || !(pitch.abs() <= self.max_tilt_rad)
+            || !(roll.abs() <= self.max_tilt_rad);
+        if fallen && self.fall_time.is_none() {
+            self.fall_time = Some(time);
+        }
+        self.fall_time.is_some()
+    }
+
+    /// The time of the fall, s, if any.
+    pub fn fall_time(&self) -> Option<f64> {
+        self.fall_time
+    }
+}
+
+/// The measured result of a walk.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct WalkMetrics {
+    /// Forward progress, m: the torso's displacement along +x (the walking direction) from the
+    /// first to the last sample. Negative when the robot walked backwards.
+    pub distance_m: f64,
+    /// Average straight-line velocity, m/s: `distance_m` over the duration.
+    pub velocity_mps: f64,
+    /// Lateral deviation, m: |y_end − y_start| of the torso, the distance from the straight
+    /// walking line through the start point at the end of the walk.
+    pub lateral_deviation_m: f64,
+    /// The largest |y − y_start| reached during the walk, m.
+    pub max_lateral_deviation_m: f64,
+    /// Duration of the measured walk, s (up to the fall, if it fell).
+    pub duration_s: f64,
+    /// Whether the robot fell (see [`FallDetector`]).
+    pub fell: bool,
+    /// Time of the fall, s.
+    pub fall_time_s: Option<f64>,
+    /// Whether the trunk strongly oscillates: the RMS of the trunk's roll and pitch rates (the
+    /// gyrometer's x and y) after the first second exceeds `OSCILLATION_RMS_RATE` (1.5 rad/s),
+    /// or the RMS of pitch or roll about their means exceeds `OSCILLATION_RMS_TILT`
+    /// (0.2 rad, about 11°).
+    pub strongly_oscillates: bool,
+    /// RMS trunk roll/pitch rate after the first second, rad/s.
+    pub rms_trunk_rate: f64,
+    /// The largest of the RMS pitch and roll deviations from their means, rad.
+    pub rms_trunk_tilt: f64,
+    /// The torso's path, `[t, x, y, z]` per sample.
+    pub torso_path: Vec<[f64; 4]>,
+}
+
+/// RMS trunk rate threshold of [`WalkMetrics::strongly_oscillates`], rad/s.
+pub const OSCILLATION_RMS_RATE: f64 = 1.5;
+/// RMS trunk tilt threshold of [`WalkMetrics::strongly_oscillates`], rad.
+pub const OSCILLATION_RMS_TILT: f64 = 0.2;
+
+/// Collects samples during a walk and computes [`WalkMetrics`]. Feed it every step (or every
+/// few steps) with [`WalkRecorder::record`]; stop early when [`WalkRecorder::fell`] says so.
+#[derive(Clone, Debug, Default)]
+pub struct WalkRecorder {
+    /// The fall detector used.
+    pub fall: FallDetector,
+    path: Vec<[f64; 4]>,
+    tilt: Vec<[f64; 2]>,
+    rate_sq: f64,
+    rate_n: usize,
+}
+
+impl WalkRecorder {
+    /// A recorder with the default fall detector.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Records the simulation's current state (and its sensors, which it reads); returns
+    /// whether the robot has fallen.
+    pub fn record(&mut self, sim: &Simulation, sensors: &Sensors) -> bool {
+        let t = sim.time();
+        let p = sim.torso_pose().translation;
+        self.record_sample(t, [f64::from(p.x), f64::from(p.y), f64::from(p.z)], sensors)
+    }
+
+    /// Records one sample given explicitly: time s, torso position m, sensors.
+    pub fn record_sample(&mut self, t: f64, torso: [f64; 3], sensors: &Sensors) -> bool {
+        if self.fall.fall_time().is_some() {
+            return true;
+        }
+        let (pitch, roll) = (
+            f64::from(sensors.trunk_pitch),
+            f64::from(sensors.trunk_roll),
+        );
+        self.path.push([t, torso[0], torso[1], torso[2]]);
+        self.tilt.push([pitch, roll]);
+        if t > 1.0 {
+            let [gx, gy, _] = sensors.gyro.map(f64::from);
+            self.rate_sq += gx * gx + gy * gy;
+            self.rate_n += 1;
+        }
+        self.fall.update(t, torso[2], pitch, roll)
+    }
+
+    /// Whether the robot has fallen.
+    pub fn fell(&self) -> bool {
+        self.fall.fall_time().is_some()
+    }
+
+    /// The metrics of the walk so far.
+    pub fn metrics(&self) -> WalkMetrics {
+        let (first, last) = match (self.path.first(), self.path.last()) {
+            (Some(f), Some(l)) => (*f, *l),
+            _ => ([0.0; 4], [0.0; 4]),
+        };
+        let duration = last[0] - first[0];
+        let distance = last[1] - first[1];
+        let max_dev = self
+            .path
+            .iter()
+            .map(|p| (p[2] - first[2]).abs())
+            .fold(0.0, f64::max);
+        let rms_rate = if self.rate_n > 0 {
+            (self.rate_sq / self.rate_n as f64).sqrt()
+        } else {
+            0.0
+        };
+        let n = self.tilt.len().max(1) as f64;
+        let mean = [0, 1].map(|k| self.tilt.iter().map(|t| t[k]).sum::<f64>() / n);
+        let rms_tilt = [0, 1]
+            .map(|k| {
+                (self
+                    .tilt
+                    .iter()
+                    .map(|t| (t[k] - mean[k]).powi(2))
+                    .sum::<f64>()
+                    / n)
+                    .sqrt()
+            })
+            .into_iter()
+            .fold(0.0, f64::max);
+        WalkMetrics {
+            distance_m: distance,
+            velocity_mps: if duration > 0.0 {
+                distance / duration
+            } else {
+                0.0
+            },
+            lateral_deviation_m: (last[2] - first[2]).abs(),
+            max_lateral_deviation_m: max_dev,
+            duration_s: duration,
+            fell: self.fell(),
+            fall_time_s: self.fall.fall_time(),
+            strongly_oscillates: rms_rate > OSCILLATION_RMS_RATE || rms_tilt > OSCILLATION_RMS_TILT,
+            rms_trunk_rate: rms_rate,
+            rms_trunk_tilt: rms_tilt,
+            torso_path: self.path.clone(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_torso_dropping_to_half_height_is_a_fall_at_that_time() {
+        let mut d = FallDetector::default();
+        assert!(!d.update(0.0, 0.3, 0.0, 0.0));
+        assert!(!d.update(0.5, 0.25, 0.1, 0.0));
+        assert!(d.update(1.0, 0.15, 0.1, 0.0));
+        assert!(d.update(1.5, 0.3, 0.0, 0.0), "a fall is final");
+        assert_eq!(d.fall_time(), Some(1.0));
+    }
+
+    #[test]
+    fn a_tilt_beyond_the_limit_is_a_fall() {
+        let mut d = FallDetector::default();
+        assert!(!d.update(0.0, 0.3, 0.0, 0.0));
+        assert!(d.update(0.1, 0.3, 0.0, -0.9));
+    }
+}

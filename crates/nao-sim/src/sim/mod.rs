@@ -1,0 +1,327 @@
+//! The simulation: a Rapier multibody built from a [`RobotModel`], standing on the terrain.
+
+mod build;
+mod motors;
+mod sensors;
+
+use std::collections::HashMap;
+
+use rapier3d::prelude::*;
+
+pub use sensors::Sensors;
+
+use crate::model::RobotModel;
+use crate::terrain::ObstacleCourse;
+use crate::{Error, Result, nao};
+
+/// Time step, solver and motor settings, the model reduction and the terrain.
+///
+/// The defaults are the fastest settings found that keep the standing, force-balance and
+/// time-step-convergence checks of the test suite true (see the crate README).
+#[derive(Clone, Debug)]
+pub struct SimOptions {
+    /// Time step, s. Default 0.015.
+    pub dt: f32,
+    /// Solver substeps per step (Rapier's `num_solver_iterations`). Default 1.
+    pub substeps: usize,
+    /// Projected Gauss-Seidel iterations per substep (Rapier's
+    /// `num_internal_pgs_iterations`). Default 4.
+    pub pgs_iterations: usize,
+    /// Rapier's `num_internal_stabilization_iterations`: extra velocity passes without the
+    /// position-correction bias. Default 0: with one, friction (solved only in that pass) lets
+    /// the standing feet creep about 1 mm/s.
+    pub stabilization_iterations: usize,
+    /// Position gain of every joint servo, N m/rad. Default 60.
+    pub motor_stiffness: f32,
+    /// Velocity gain of every joint servo, N m s/rad. Default 0.6.
+    pub motor_damping: f32,
+    /// Coulomb friction coefficient between the robot and the terrain. Default 1.0.
+    pub friction: f32,
+    /// Joints held still at the given angle (rad) and merged into their parent body: the model
+    /// reduction. Default [`nao::LOCKED_JOINTS`] (13 bodies, 12 actuated joints + the free
+    /// base). Empty: every revolute joint is simulated and actuated, and a `<mimic>` joint (the
+    /// NAO's RHipYawPitch) is coupled to the joint it mimics. Names absent from the model are
+    /// ignored.
+    pub locked_joints: Vec<(String, f32)>,
+    /// Initial joint angles, rad (also the initial servo targets). Default [`nao::STAND_POSE`];
+    /// joints not listed start at 0 (clamped into their limits). The robot is placed so that its
+    /// lowest foot point touches the ground.
+    pub initial_pose: Vec<(String, f32)>,
+    /// Joints that must exist as revolute joints in the model. Default [`nao::WALKING_JOINTS`].
+    pub required_joints: Vec<String>,
+    /// The two foot links, left then right: their contacts feed the force sensors.
+    /// Default [`nao::FOOT_LINKS`].
+    pub feet: [String; 2],
+    /// FSR positions in each foot frame (x, y), m: front-left, front-right, rear-left,
+    /// rear-right. Default [`nao::FSR_POSITIONS`].
+    pub fsr_positions: [[[f32; 2]; 4]; 2],
+    /// Obstacles on the ground. Default none.
+    pub terrain: ObstacleCourse,
+}
+
+impl Default for SimOptions {
+    fn default() -> Self {
+        let owned = |list: &[(&str, f32)]| list.iter().map(|&(n, q)| (n.to_owned(), q)).collect();
+        SimOptions {
+            dt: 0.015,
+            substeps: 1,
+            pgs_iterations: 4,
+            stabilization_iterations: 0,
+            motor_stiffness: 60.0,
+            motor_damping: 0.6,
+            friction: 1.0,
+            locked_joints: owned(&nao::LOCKED_JOINTS),
+            initial_pose: owned(&nao::STAND_POSE),
+            required_joints: nao::WALKING_JOINTS
+                .iter()
+                .map(|s| (*s).to_owned())
+                .collect(),
+            feet: nao::FOOT_LINKS.map(str::to_owned),
+            fsr_positions: nao::FSR_POSITIONS,
+            terrain: ObstacleCourse::flat(),
+        }
+    }
+}
+
+impl SimOptions {
+    /// The defaults without the model reduction: every revolute joint actuated.
+    pub fn unreduced() -> Self {
+        SimOptions {
+            locked_joints: Vec::new(),
+            ..Self::default()
+        }
+    }
+
+    fn validate(&self) -> Result<()> {
+        let bad = |option, detail: String| Err(Error::BadOption { option, detail });
+        if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 0.05) {
+            return bad("dt", format!("{} s is not in (0, 0.05]", self.dt));
+        }
+        if self.substeps == 0 || self.pgs_iterations == 0 {
+            return bad(
+                "substeps",
+                "substeps and pgs_iterations must be at least 1".into(),
+            );
+        }
+        for (option, v) in [
+            ("motor_stiffness", self.motor_stiffness),
+            ("motor_damping", self.motor_damping),
+            ("friction", self.friction),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return bad(option, format!("{v} must be finite and non-negative"));
+            }
+        }
+        for (name, q) in self.locked_joints.iter().chain(&self.initial_pose) {
+            if !q.is_finite() {
+                return Err(Error::NotFinite {
+                    element: format!("joint `{name}`"),
+                    field: "angle",
+                });
+            }
+        }
+        self.terrain.validate()
+    }
+}
+
+/// A simulated joint.
+#[derive(Clone, Debug)]
+pub(crate) struct SimJoint {
+    name: String,
+    link_id: usize,
+    /// Index of the joint's coordinate in the multibody's generalized vectors.
+    dof: usize,
+    lower: f32,
+    upper: f32,
+    effort: f32,
+    /// Has position limits (revolute, not continuous).
+    limited: bool,
+    /// Driven by its own servo (false for a joint coupled to another by `<mimic>`).
+    actuated: bool,
+}
+
+/// Index of a simulated joint, from [`Simulation::joint_index`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct JointId(pub usize);
+
+/// A NAO (or another biped) on the terrain, stepped at a fixed time step.
+pub struct Simulation {
+    pipeline: PhysicsPipeline,
+    params: IntegrationParameters,
+    islands: IslandManager,
+    broad_phase: BroadPhaseBvh,
+    narrow_phase: NarrowPhase,
+    bodies: RigidBodySet,
+    colliders: ColliderSet,
+    impulse_joints: ImpulseJointSet,
+    multibody_joints: MultibodyJointSet,
+    soft_bodies: SoftBodySet,
+    ccd: CCDSolver,
+    multibody: MultibodyIndex,
+    joints: Vec<SimJoint>,
+    names: HashMap<String, usize>,
+    targets: Vec<f32>,
+    torso: RigidBodyHandle,
+    feet: [sensors::Foot; 2],
+    options: SimOptions,
+    steps: u64,
+    body_count: usize,
+}
+
+impl std::fmt::Debug for Simulation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Simulation")
+            .field("time", &self.time())
+            .field("bodies", &self.body_count)
+            .field("joints", &self.joints.len())
+            .finish_non_exhaustive()
+    }
+}
+
+impl Simulation {
+    /// Builds the robot in its initial pose on the terrain. Fails on bad options, on a missing
+    /// required joint or foot, or on a body left massless by the reduction.
+    pub fn new(model: &RobotModel, options: SimOptions) -> Result<Self> {
+        options.validate()?;
+        build::build(model, options)
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        self.steps as f64 * f64::from(self.options.dt)
+    }
+
+    /// The options this simulation was built with.
+    pub fn options(&self) -> &SimOptions {
+        &self.options
+    }
+
+    /// Number of rigid bodies simulated (after the model reduction).
+    pub fn body_count(&self) -> usize {
+        self.body_count
+    }
+
+    /// Names of the simulated joints, in [`JointId`] order.
+    pub fn joint_names(&self) -> impl Iterator<Item = &str> {
+        self.joints.iter().map(|j| j.name.as_str())
+    }
+
+    /// The id of the simulated joint `name` (look it up once, then use the id every step).
+    pub fn joint_index(&self, name: &str) -> Option<JointId> {
+        self.names.get(name).map(|&i| JointId(i))
+    }
+
+    /// Ids of `names`, in order; fails on the first name that is not a simulated joint.
+    pub fn joint_ids(&self, names: &[&str]) -> Result<Vec<JointId>> {
+        names
+            .iter()
+            .map(|n| {
+                self.joint_index(n).ok_or_else(|| Error::UnknownJoint {
+                    joint: (*n).to_owned(),
+                })
+            })
+            .collect()
+    }
+
+    /// Sets a servo target, rad. Fails if the angle is not finite or outside the joint's limits.
+    pub fn set_target(&mut self, joint: JointId, angle: f32) -> Result<()> {
+        let j = self
+            .joints
+            .get(joint.0)
+            .ok_or_else(|| Error::UnknownJoint {
+                joint: format!("#{}", joint.0),
+            })?;
+        if !angle.is_finite() {
+            return Err(Error::NotFinite {
+                element: format!("joint `{}`", j.name),
+                field: "target",
+            });
+        }
+        if angle < j.lower || angle > j.upper {
+            return Err(Error::BadLimits {
+                joint: j.name.clone(),
+                detail: format!("target {angle} outside [{}, {}]", j.lower, j.upper),
+            });
+        }
+        self.targets[joint.0] = angle;
+        Ok(())
+    }
+
+    /// Sets a servo target, rad, clamped into the joint's limits (a NaN leaves it unchanged).
+    pub fn set_target_clamped(&mut self, joint: JointId, angle: f32) {
+        if let (Some(j), true) = (self.joints.get(joint.0), angle.is_finite()) {
+            self.targets[joint.0] = angle.clamp(j.lower, j.upper);
+        }
+    }
+
+    /// Sets servo targets by joint name, clamped into limits; fails on an unknown name.
+    pub fn set_joint_targets(&mut self, targets: &[(&str, f32)]) -> Result<()> {
+        for &(name, angle) in targets {
+            let id = self.joint_index(name).ok_or_else(|| Error::UnknownJoint {
+                joint: name.to_owned(),
+            })?;
+            self.set_target_clamped(id, angle);
+        }
+        Ok(())
+    }
+
+    /// The current servo targets, rad, in [`JointId`] order.
+    pub fn targets(&self) -> &[f32] {
+        &self.targets
+    }
+
+    /// Advances the simulation by one time step.
+    pub fn step(&mut self) {
+        let (kp, kd) = (self.options.motor_stiffness, self.options.motor_damping);
+        if let Some(mb) = self.multibody_joints.get_multibody_mut(self.multibody) {
+            motors::apply(mb, &self.joints, &self.targets, kp, kd);
+        }
+        self.pipeline.step(
+            Vector::new(0.0, 0.0, -9.81),
+            &self.params,
+            &mut self.islands,
+            &mut self.broad_phase,
+            &mut self.narrow_phase,
+            &mut self.bodies,
+            &mut self.colliders,
+            &mut self.impulse_joints,
+            &mut self.multibody_joints,
+            &mut self.soft_bodies,
+            &mut self.ccd,
+            &(),
+            &(),
+        );
+        self.steps += 1;
+    }
+
+    /// World pose of the torso (root link) frame.
+    pub fn torso_pose(&self) -> Pose {
+        *self.bodies[self.torso].position()
+    }
+
+    /// The joint angles, rad, in [`JointId`] order.
+    pub fn joint_angles(&self) -> Vec<f32> {
+        let Some(mb) = self.multibody_joints.get_multibody(self.multibody) else {
+            return vec![f32::NAN; self.joints.len()];
+        };
+        self.joints
+            .iter()
+            .map(|j| mb.link(j.link_id).map_or(f32::NAN, |l| l.joint.coords()[3]))
+            .collect()
+    }
+
+    /// Total mass of the simulated bodies, kg.
+    pub fn total_mass(&self) -> f32 {
+        self.bodies.iter().map(|(_, b)| b.mass()).sum()
+    }
+
+    /// World position of the whole-body centre of mass, m.
+    pub fn centre_of_mass(&self) -> Vector {
+        let (mut m, mut c) = (0.0, Vector::ZERO);
+        for (_, b) in self.bodies.iter() {
+            m += b.mass();
+            c += b.center_of_mass() * b.mass();
+        }
+        c / m.max(f32::MIN_POSITIVE)
+    }
+}

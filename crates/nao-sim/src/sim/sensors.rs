@@ -1,0 +1,117 @@
+//! The robot's sensors: foot force sensors (FSRs), centre of pressure, inertial unit, encoders.
+
+use rapier3d::glamx::EulerRot;
+use rapier3d::prelude::*;
+
+use super::Simulation;
+
+/// What a foot's sensors need: its body, its frame in that body, its colliders, its FSRs.
+#[derive(Clone, Debug)]
+pub(crate) struct Foot {
+    pub body: RigidBodyHandle,
+    pub link_in_body: Pose,
+    pub colliders: Vec<ColliderHandle>,
+    pub fsr: [[f32; 2]; 4],
+}
+
+/// One reading of all sensors.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sensors {
+    /// Force on each FSR, N, `[left, right]`, each front-left, front-right, rear-left,
+    /// rear-right. Every contact point's normal force is shared among the four sensors by
+    /// bilinear interpolation over the rectangle they span (clamped at its edges), so the four
+    /// always sum to the foot's total force.
+    pub fsr: [[f32; 4]; 2],
+    /// Total normal force under each foot, N.
+    pub foot_total: [f32; 2],
+    /// Centre of pressure of each foot in the foot (ankle) frame, m, `(x, y)`: the
+    /// force-weighted mean of the contact points. `None` when the foot bears no force.
+    pub centre_of_pressure: [Option<[f32; 2]>; 2],
+    /// Trunk pitch, rad: rotation about the world-horizontal y axis, positive leaning forward
+    /// (z-y-x Euler angles of the torso frame).
+    pub trunk_pitch: f32,
+    /// Trunk roll, rad: rotation about the torso's x axis, positive leaning to the right.
+    pub trunk_roll: f32,
+    /// Angular rate of the torso in the torso frame (the gyrometer), rad/s, `[x, y, z]`.
+    pub gyro: [f32; 3],
+    /// Joint angles, rad, in [`super::JointId`] order.
+    pub joint_angles: Vec<f32>,
+}
+
+impl Simulation {
+    /// World poses of the two foot frames, left then right.
+    pub fn foot_poses(&self) -> [Pose; 2] {
+        self.feet
+            .each_ref()
+            .map(|f| *self.bodies[f.body].position() * f.link_in_body)
+    }
+
+    /// Reads every sensor (the forces are those of the last step).
+    pub fn sensors(&self) -> Sensors {
+        let mut fsr = [[0.0; 4]; 2];
+        let mut foot_total = [0.0; 2];
+        let mut centre_of_pressure = [None; 2];
+        let substep_dt = self.options.dt / self.options.substeps as f32;
+        for (side, foot) in self.feet.iter().enumerate() {
+            let (mut total, mut moment) = (0.0f32, Vector::ZERO);
+            for &ch in &foot.colliders {
+                let Some(collider) = self.colliders.get(ch) else {
+                    continue;
+                };
+                let in_link = foot.link_in_body.inverse()
+                    * collider
+                        .position_wrt_parent()
+                        .copied()
+                        .unwrap_or(Pose::IDENTITY);
+                for pair in self.narrow_phase.contact_pairs_with(ch) {
+                    let foot_is_first = pair.collider1 == ch;
+                    for manifold in pair.solver_manifolds() {
+                        for point in &manifold.points {
+                            let force = point.data.impulse / substep_dt;
+                            if !(force > 0.0) {
+                                continue;
+                            }
+                            let local = if foot_is_first {
+                                point.local_p1
+                            } else {
+                                point.local_p2
+                            };
+                            let p = in_link * local;
+                            total += force;
+                            moment += p * force;
+                            share(&mut fsr[side], &foot.fsr, p.x, p.y, force);
+                        }
+                    }
+                }
+            }
+            foot_total[side] = total;
+            if total > 0.0 {
+                centre_of_pressure[side] = Some([moment.x / total, moment.y / total]);
+            }
+        }
+        let torso = &self.bodies[self.torso];
+        let (_, pitch, roll) = torso.rotation().to_euler(EulerRot::ZYX);
+        let gyro = torso.rotation().inverse() * torso.angvel();
+        Sensors {
+            fsr,
+            foot_total,
+            centre_of_pressure,
+            trunk_pitch: pitch,
+            trunk_roll: roll,
+            gyro: gyro.to_array(),
+            joint_angles: self.joint_angles(),
+        }
+    }
+}
+
+/// Shares `force` at `(x, y)` among four sensors at the corners of their bounding rectangle.
+fn share(out: &mut [f32; 4], fsr: &[[f32; 2]; 4], x: f32, y: f32, force: f32) {
+    let (x_rear, x_front) = (fsr[2][0].min(fsr[3][0]), fsr[0][0].max(fsr[1][0]));
+    let (y_right, y_left) = (fsr[1][1].min(fsr[3][1]), fsr[0][1].max(fsr[2][1]));
+    let u = ((x - x_rear) / (x_front - x_rear)).clamp(0.0, 1.0); // 1 at the front
+    let v = ((y - y_right) / (y_left - y_right)).clamp(0.0, 1.0); // 1 at the left
+    out[0] += force * u * v;
+    out[1] += force * u * (1.0 - v);
+    out[2] += force * (1.0 - u) * v;
+    out[3] += force * (1.0 - u) * (1.0 - v);
+}
