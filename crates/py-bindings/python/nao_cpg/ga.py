@@ -1,0 +1,39 @@
+"""The paper's genetic algorithm (section 2.3) over bounded real genes.
+
+``run(fitness, bounds, ...)`` maximises ``fitness(genes, seed) -> float``,
+where ``genes`` is a float64 array and ``seed`` an int derived from the run's
+seed, the generation and the individual (:func:`evaluation_seed`). The same
+seed gives the same result, bit for bit; a run with ``checkpoint_dir``
+writes a checkpoint after each generation and :func:`resume` continues it.
+
+A Python fitness is called serially on the calling thread, with the GIL
+held. To spread a generation over processes or machines, evaluate it
+elsewhere and compare with :func:`evaluate_population`, a pure function of
+the fitness, the genes, the seed and the generation::
+
+    seeds = evaluation_seeds(seed, generation, len(genes))
+    values = [fitness(g, int(s)) for g, s in zip(genes, seeds)]  # e.g. with Ray
+    values = [v if math.isfinite(v) else 0.0 for v in values]
+    assert values == list(evaluate_population(fitness, genes, seed, generation))
+
+Exceptions raised by the fitness or the callback stop the run and propagate
+unchanged; bad settings raise :class:`nao_cpg.InvalidParameterError`, bad
+checkpoints :class:`nao_cpg.CheckpointError`.
+"""
+
+from ._nao_cpg import GaResult, GenerationStats
+from ._nao_cpg import ga_evaluate_population as evaluate_population
+from ._nao_cpg import ga_evaluation_seed as evaluation_seed
+from ._nao_cpg import ga_evaluation_seeds as evaluation_seeds
+from ._nao_cpg import ga_resume as resume
+from ._nao_cpg import ga_run as run
+
+__all__ = [
+    "GaResult",
+    "GenerationStats",
+    "evaluate_population",
+    "evaluation_seed",
+    "evaluation_seeds",
+    "resume",
+    "run",
+]

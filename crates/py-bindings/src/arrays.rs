@@ -1,0 +1,64 @@
+//! Output arrays for batch runs: made by `numpy.zeros` before the run (so a
+//! failed allocation is numpy's `MemoryError`, and large arrays get numpy's
+//! huge-page hint), filled through mutable slices without the GIL.
+
+use numpy::ndarray::Dimension;
+use numpy::{Element, IntoPyArray, PyArray, PyArray1, PyArray2, PyArrayMethods};
+use pyo3::exceptions::PyMemoryError;
+use pyo3::prelude::*;
+use pyo3::types::PyTuple;
+
+use crate::errors;
+
+/// How many steps a batch run was asked for, checked: a negative count is an
+/// `InvalidParameterError`.
+pub fn steps(steps: i64) -> PyResult<usize> {
+    usize::try_from(steps).map_err(|_| errors::invalid(format!("steps = {steps} must be >= 0")))
+}
+
+/// An empty vector with room for `len` values; `MemoryError` if there is none.
+pub fn buffer<T>(len: usize) -> PyResult<Vec<T>> {
+    let mut v = Vec::new();
+    v.try_reserve_exact(len).map_err(|_| {
+        PyMemoryError::new_err(format!(
+            "cannot allocate {len} values of {} bytes",
+            size_of::<T>()
+        ))
+    })?;
+    Ok(v)
+}
+
+/// `numpy.zeros(shape, dtype=T)`.
+pub fn zeros<'py, T: Element, D: Dimension>(
+    py: Python<'py>,
+    shape: &[usize],
+) -> PyResult<Bound<'py, PyArray<T, D>>> {
+    let array = py
+        .import("numpy")?
+        .getattr("zeros")?
+        .call1((PyTuple::new(py, shape)?, numpy::dtype::<T>(py)))?;
+    Ok(array.cast_into::<PyArray<T, D>>()?)
+}
+
+/// The time of every sample, `(i + 1) dt` after step `i`, as float64.
+pub fn times(py: Python<'_>, steps: usize, dt: f32) -> PyResult<Bound<'_, PyArray1<f64>>> {
+    let t = zeros::<f64, _>(py, &[steps])?;
+    {
+        let mut w = t.readwrite();
+        let dt = f64::from(dt);
+        for (i, v) in w.as_slice_mut()?.iter_mut().enumerate() {
+            *v = (i + 1) as f64 * dt;
+        }
+    }
+    Ok(t)
+}
+
+/// A row-major vector as a `rows × cols` array, without a copy.
+pub fn matrix<T: Element>(
+    py: Python<'_>,
+    v: Vec<T>,
+    cols: usize,
+) -> PyResult<Bound<'_, PyArray2<T>>> {
+    let rows = v.len().checked_div(cols).unwrap_or(0);
+    v.into_pyarray(py).reshape([rows, cols])
+}

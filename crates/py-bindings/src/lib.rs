@@ -1,0 +1,61 @@
+//! `nao_cpg._nao_cpg`: the native module of the `nao_cpg` Python package,
+//! binding `cpg-core` (oscillators, the CPG network, feedback and the closed
+//! loop) and `ga` (the genetic algorithm with a Python fitness).
+//!
+//! Built by maturin (`pip install ./crates/py-bindings`); the Python side
+//! (`python/nao_cpg`) re-exports these classes under clean names and ships
+//! the `.pyi` stubs.
+//!
+//! # Conventions
+//! - Signals are float32, the values `cpg-core` computes, unwidened; times
+//!   are float64; GA genes and fitness are float64.
+//! - Batch runs (`Oscillator.run`, `Network.run`, `CpgController.run`)
+//!   release the GIL; their buffers are allocated before (a failed
+//!   allocation is a `MemoryError`) and handed to numpy without a copy.
+//! - Every `CpgError` and `GaError` becomes a `NaoCpgError` subclass
+//!   (see [`errors`]); nothing here unwraps or panics on input.
+//!
+//! # Limitations
+//! - Only the paper's 13-oscillator topology is exposed.
+//! - A Python fitness is evaluated serially on the calling thread (see
+//!   [`ga`](mod@ga)).
+
+mod arrays;
+mod errors;
+mod feedback;
+mod ga;
+mod network;
+mod oscillator;
+
+use pyo3::prelude::*;
+
+#[pymodule]
+fn _nao_cpg(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    errors::register(m)?;
+    m.add_class::<oscillator::PyOscillatorParams>()?;
+    m.add_class::<oscillator::PyOscillator>()?;
+    m.add_class::<oscillator::PyOscillatorRun>()?;
+    m.add_class::<network::PyCpgParams>()?;
+    m.add_class::<network::PyNetwork>()?;
+    m.add_class::<network::PyNetworkRun>()?;
+    m.add_class::<feedback::PyPoseController>()?;
+    m.add_class::<feedback::PyPoseCorrection>()?;
+    m.add_class::<feedback::PyPhaseResetConfig>()?;
+    m.add_class::<feedback::PyResetTriggerConfig>()?;
+    m.add_class::<feedback::PySupportDetector>()?;
+    m.add_class::<feedback::PyResetStep>()?;
+    m.add_class::<feedback::PyPhaseResetter>()?;
+    m.add_class::<feedback::PyCpgController>()?;
+    m.add_class::<feedback::PyControllerRun>()?;
+    m.add_class::<ga::PyGenerationStats>()?;
+    m.add_class::<ga::PyGaResult>()?;
+    m.add("JOINT_NAMES", network::joint_names())?;
+    m.add("GENE_NAMES", network::gene_names())?;
+    m.add_function(wrap_pyfunction!(ga::ga_run, m)?)?;
+    m.add_function(wrap_pyfunction!(ga::ga_resume, m)?)?;
+    m.add_function(wrap_pyfunction!(ga::ga_evaluate_population, m)?)?;
+    m.add_function(wrap_pyfunction!(ga::ga_evaluation_seed, m)?)?;
+    m.add_function(wrap_pyfunction!(ga::ga_evaluation_seeds, m)?)?;
+    m.add_function(wrap_pyfunction!(network::_bench_rust_loop, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,86 @@
+"""Eq. 7 and the closed loop: the pose controller's arithmetic, an open-loop
+controller equal to the bare network, and the documented result arrays."""
+
+import numpy as np
+import pytest
+
+import nao_cpg
+
+
+def test_pose_controller_is_eq_7() -> None:
+    c = nao_cpg.PoseController(k1=10, theta_ref=0.02)
+    r = c.correct(-0.6, 0.05)
+    assert r.error == pytest.approx(0.03)
+    assert r.correction == pytest.approx(0.3)
+    assert r.bias1 == pytest.approx(-0.3)
+    assert nao_cpg.PoseController().k1 == 10
+
+
+def test_open_loop_controller_equals_the_network() -> None:
+    n = 800
+    ctl = nao_cpg.CpgController(phase_reset=False, pose_control=False)
+    run = ctl.run(np.full(n, 20.0), np.full(n, 5.0), np.zeros(n), dt=0.01)
+    bare = nao_cpg.Network().run(n, dt=0.01)
+    np.testing.assert_array_equal(run.targets, bare.targets)
+    np.testing.assert_array_equal(run.outputs, bare.outputs)
+    assert np.all(np.isnan(run.bias1))
+
+
+def test_pose_control_moves_bias1_with_the_trunk() -> None:
+    n = 300
+    pitch = np.full(n, 0.01)
+    run = nao_cpg.CpgController(phase_reset=False).run(np.zeros(n), np.zeros(n), pitch)
+    bias1 = nao_cpg.CpgParams.table_4()["BIAS1"]
+    np.testing.assert_allclose(run.bias1, bias1 + 0.1, rtol=1e-6)
+    # The hip pitch now swings around the corrected offset.
+    hips = run.targets[n // 2 :, nao_cpg.JOINT_NAMES.index("LHipPitch")]
+    assert hips.mean() == pytest.approx(bias1 + 0.1, abs=0.05)
+
+
+def test_result_arrays_and_phase() -> None:
+    n = 1000
+    ctl = nao_cpg.CpgController()
+    run = ctl.run(np.full(n, 30.0), np.zeros(n), np.zeros(n))
+    assert run.targets.shape == (n, 24) and run.phase.shape == (n,)
+    assert run.resets.dtype == np.bool_ and run.support_change.dtype == np.int8
+    # One foot loaded throughout: no support change, no reset.
+    assert not run.resets.any() and np.all(run.support_change == -1) and ctl.resets == 0
+    phase = run.phase[~np.isnan(run.phase)]
+    assert phase.size > n // 2 and np.all((phase >= 0) & (phase < 1))
+    # The phase grows by dt / period between crossings.
+    steps = np.diff(phase)
+    regular = steps[steps > 0]
+    assert np.median(regular) == pytest.approx(0.01 / ctl.period, rel=0.05)
+
+
+def test_support_changes_are_reported() -> None:
+    n = 600
+    t = np.arange(n) * 0.01
+    left = np.where(np.sin(2 * np.pi * t / 1.0) > 0, 30.0, 0.0)
+    right = 30.0 - left
+    run = nao_cpg.CpgController().run(left, right, np.zeros(n))
+    changes = run.support_change[run.support_change >= 0]
+    assert len(changes) >= 8
+    assert set(changes.tolist()) == {0, 1}
+
+
+def test_phase_resetter_is_held_then_released() -> None:
+    r = nao_cpg.PhaseResetter()
+    period = r.period(0.462)
+    r.request(0.5 * period, period)
+    assert r.is_active
+    osc = nao_cpg.Oscillator(kf=0.462)
+    released = False
+    for _ in range(200):
+        s = r.step(osc.state.tolist(), 0.462, dt=0.01)
+        osc.step(0.01, f1=s.f1, f2=s.f2)
+        if s.released:
+            released = True
+            break
+    assert released and not r.is_active
+
+
+def test_support_detector() -> None:
+    d = nao_cpg.SupportDetector()
+    assert d.update(20.0, 0.0) is None and d.support == "left"
+    assert d.update(0.0, 20.0) == "right"

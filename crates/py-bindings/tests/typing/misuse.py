@@ -1,0 +1,9 @@
+"""Calls the stubs must reject (tests/test_typing.py expects mypy errors)."""
+
+import nao_cpg
+from nao_cpg import ga
+
+nao_cpg.Network().run("many")
+nao_cpg.Oscillator(integrator="rk5")
+ga.run(lambda genes: 1.0, [(0.0, 1.0)])
+x: str = nao_cpg.CpgParams().kf
