@@ -315,6 +315,10 @@ fn drive(
     }
 }
 
+/// The largest population `ga_run` accepts: the `ga` crate allocates a
+/// generation up front, and an allocation failure would abort the process.
+const MAX_POPULATION: usize = 10_000_000;
+
 /// Runs the paper's GA (§2.3) maximising `fitness(genes, seed)` over
 /// `bounds`, an array-like of `[lower, upper]` rows.
 #[pyfunction]
@@ -342,6 +346,11 @@ pub fn ga_run(
     callback: Option<Bound<'_, PyAny>>,
 ) -> PyResult<PyGaResult> {
     let fitness = PyFitness::new(fitness)?;
+    if population > MAX_POPULATION {
+        return Err(errors::invalid(format!(
+            "population = {population} is more than the bindings allow ({MAX_POPULATION})"
+        )));
+    }
     let config = GaConfig {
         population,
         generations,

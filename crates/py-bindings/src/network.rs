@@ -326,6 +326,9 @@ impl Writers<'_> {
     }
 }
 
+/// One step's `(outputs, targets)`.
+type StepArrays<'py> = (Bound<'py, PyArray1<f32>>, Bound<'py, PyArray1<f32>>);
+
 /// The paper's network of 13 oscillators (Fig. 3) with the given genes
 /// (Table 4 by default) and oscillator parameters (Table 1 by default).
 #[pyclass(name = "Network", module = "nao_cpg")]
@@ -449,7 +452,7 @@ impl PyNetwork {
         py: Python<'py>,
         dt: f32,
         bias1: Option<f32>,
-    ) -> PyResult<(Bound<'py, PyArray1<f32>>, Bound<'py, PyArray1<f32>>)> {
+    ) -> PyResult<StepArrays<'py>> {
         let h = oscillator::time_step(dt)?;
         let inputs = open_loop(bias1)?;
         let out = self.inner.step(h, &inputs);

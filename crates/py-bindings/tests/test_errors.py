@@ -72,6 +72,7 @@ def test_wrong_gene_count_and_unknown_names() -> None:
     ("call", "match"),
     [
         (lambda: ga.run(fitness, [(0.0, 1.0)], population=1), "at least 2 individuals"),
+        (lambda: ga.run(fitness, [(0.0, 1.0)], population=10**9), "population"),
         (lambda: ga.run(fitness, [(0.0, 1.0)], crossover_probability=1.5), "crossover probability"),
         (lambda: ga.run(fitness, [(0.0, 1.0)], mutation_probability=float("nan")), "mutation probability"),
         (lambda: ga.run(fitness, [(0.0, 1.0)], generations=0), "generations"),
