@@ -12,10 +12,10 @@ pub use topology::{Bias, Gain, Node, PAPER_OSCILLATORS, Topology, Weight};
 
 mod soa;
 
-use soa::NetworkState;
+use soa::{Drive, NetworkState};
 
 use crate::oscillator::{
-    Feedback, Integrator, OscillatorParams, OscillatorState, TimeConstants, TimeStep, output,
+    Feedback, Integrator, OscillatorParams, OscillatorState, TimeConstants, TimeStep, firing,
 };
 use crate::{CpgError, Real};
 
@@ -34,11 +34,47 @@ pub struct Network<const N: usize> {
     tc: TimeConstants,
     fixed: JointAngles,
     integrator: Integrator,
-    /// Each node's master (itself for a root) and the connection's weight
-    /// (0 for a root), flattened from the topology for the inner loop.
+    /// Each node's master (itself for a root) and `a·w`, the oscillators'
+    /// coupling gain times the connection's weight (0 for a root),
+    /// flattened from the topology for the inner loop.
     master: [usize; N],
-    weight: [Real; N],
+    coupling: [Real; N],
+    /// The output mapping, flattened from the topology and the genes.
+    map: OutputMap<N>,
     state: NetworkState<N>,
+}
+
+/// Each node's joint target `bias + gain · o` as a table, so that a step
+/// computes all of them at once instead of matching on the topology.
+#[derive(Debug, Clone, PartialEq)]
+struct OutputMap<const N: usize> {
+    /// The joint's index, or [`JOINT_COUNT`] for a node that drives none.
+    joint: [u8; N],
+    /// The gain: 1 or the gene's value.
+    gain: [Real; N],
+    /// The offset: 0 or the gene's value.
+    bias: [Real; N],
+    /// Whether the offset is BIAS1, which the pose controller may replace.
+    bias1: [bool; N],
+}
+
+impl<const N: usize> OutputMap<N> {
+    fn new(topology: &Topology<N>, params: &CpgParams) -> Self {
+        let nodes = topology.nodes();
+        Self {
+            // JOINT_COUNT (24) and every joint index fit in a byte.
+            joint: nodes.map(|n| n.joint.map_or(JOINT_COUNT, Joint::index) as u8),
+            gain: nodes.map(|n| match n.gain {
+                Gain::Unit => 1.0,
+                Gain::Gene(g) => params.get(g),
+            }),
+            bias: nodes.map(|n| match n.bias {
+                Bias::Zero => 0.0,
+                Bias::Gene(g) => params.get(g),
+            }),
+            bias1: nodes.map(|n| n.bias == Bias::Gene(Gene::Bias1)),
+        }
+    }
 }
 
 /// Inputs to one network step from the feedback controllers.
@@ -114,22 +150,25 @@ impl<const N: usize> Network<N> {
         }
         let tc = osc.time_constants(params.kf())?;
         let mut master = [0; N];
-        let mut weight = [0.0; N];
+        let mut coupling = [0.0; N];
         for (i, node) in topology.nodes().iter().enumerate() {
-            (master[i], weight[i]) = match node.master {
+            let weight;
+            (master[i], weight) = match node.master {
                 Some((m, w)) => (m, w.value()),
                 None => (i, 0.0),
             };
+            coupling[i] = osc.a * weight;
         }
         Ok(Self {
-            topology,
             osc,
             params,
             tc,
             fixed,
             integrator: Integrator::default(),
             master,
-            weight,
+            coupling,
+            map: OutputMap::new(&topology, &params),
+            topology,
             state: NetworkState::from_states(&[OscillatorState::START; N]),
         })
     }
@@ -146,6 +185,7 @@ impl<const N: usize> Network<N> {
         if let Ok(tc) = self.osc.time_constants(params.kf()) {
             self.tc = tc;
             self.params = params;
+            self.map = OutputMap::new(&self.topology, &params);
         }
     }
 
@@ -199,10 +239,11 @@ impl<const N: usize> Network<N> {
 
     /// The current outputs and joint targets, without stepping.
     pub fn current(&self, bias1: Option<Real>) -> NetworkOutput<N> {
-        let mut outputs = [0.0; N];
-        for (i, o) in outputs.iter_mut().enumerate() {
-            *o = output(&self.osc, &self.state.get(i));
-        }
+        // Eq. 4 for every oscillator, `-m1 y1 + m2 y2` as in
+        // [`crate::oscillator::output`].
+        let (m1, m2) = (self.osc.m1, self.osc.m2);
+        let (u1, u2) = (&self.state.u1, &self.state.u2);
+        let outputs: [Real; N] = core::array::from_fn(|i| -m1 * firing(u1[i]) + m2 * firing(u2[i]));
         NetworkOutput {
             outputs,
             targets: self.targets(&outputs, bias1),
@@ -212,39 +253,80 @@ impl<const N: usize> Network<N> {
     /// Advances every oscillator by `dt`, masters and slaves together (the
     /// coupling at each Runge–Kutta stage uses the master's stage state).
     pub fn step(&mut self, dt: TimeStep, inputs: &NetworkInputs<N>) -> NetworkOutput<N> {
-        let (osc, tc) = (&self.osc, self.tc);
-        let (master, weight) = (&self.master, &self.weight);
         let f1: [Real; N] = core::array::from_fn(|i| inputs.feedback[i].f1);
         let f2: [Real; N] = core::array::from_fn(|i| inputs.feedback[i].f2);
-        self.integrator.step(&mut self.state, dt, |x, rate| {
-            // Gather the masters' potentials first (eq. 3), so that the
-            // derivative below is element-wise and vectorises.
-            let mut s1 = [0.0; N];
-            let mut s2 = [0.0; N];
-            for i in 0..N {
-                s1[i] = weight[i] * x.u1[master[i]];
-                s2[i] = weight[i] * x.u2[master[i]];
-            }
-            x.rates(osc, tc, [&s1, &s2], [&f1, &f2], rate);
-        });
+        let drive = Drive::new(&self.osc, self.tc, &self.master, &self.coupling, [&f1, &f2]);
+        // The integrator's arithmetic, fused over the network's arrays (see
+        // `NetworkState::rk4`).
+        match self.integrator {
+            Integrator::RungeKutta4 => self.state.rk4(&drive, dt.seconds()),
+            Integrator::ForwardEuler => self.state.euler(&drive, dt.seconds()),
+        }
         self.current(inputs.bias1)
     }
 
     fn targets(&self, outputs: &[Real; N], bias1: Option<Real>) -> JointAngles {
+        let map = &self.map;
+        let angles: [Real; N] = match bias1 {
+            None => core::array::from_fn(|i| map.bias[i] + map.gain[i] * outputs[i]),
+            Some(b) => core::array::from_fn(|i| {
+                let bias = if map.bias1[i] { b } else { map.bias[i] };
+                bias + map.gain[i] * outputs[i]
+            }),
+        };
         let mut targets = self.fixed;
-        for (node, &o) in self.topology.nodes().iter().zip(outputs) {
-            let Some(joint) = node.joint else { continue };
-            let gain = match node.gain {
-                Gain::Unit => 1.0,
-                Gain::Gene(g) => self.params.get(g),
-            };
-            let bias = match (node.bias, bias1) {
-                (Bias::Zero, _) => 0.0,
-                (Bias::Gene(Gene::Bias1), Some(b)) => b,
-                (Bias::Gene(g), _) => self.params.get(g),
-            };
-            targets.set(joint, bias + gain * o);
+        for (&j, angle) in map.joint.iter().zip(angles) {
+            if let Some(t) = targets.0.get_mut(usize::from(j)) {
+                *t = angle;
+            }
         }
         targets
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::oscillator::output;
+
+    /// The output table against the topology read node by node, with the
+    /// genes changed after construction and BIAS1 both from the gene and
+    /// replaced.
+    #[test]
+    fn the_output_table_matches_the_topology() {
+        let dt = TimeStep::new(0.01).unwrap();
+        let mut net = PaperNetwork::paper(CpgParams::TABLE_4);
+        for _ in 0..37 {
+            net.step(dt, &NetworkInputs::OPEN_LOOP);
+        }
+        let params = CpgParams::TABLE_4
+            .with(Gene::Gain3, 0.3)
+            .and_then(|p| p.with(Gene::Bias1, -0.5))
+            .unwrap();
+        net.set_params(params);
+        for bias1 in [None, Some(-0.4)] {
+            let out = net.current(bias1);
+            let mut expected = JointAngles::table_2();
+            for (i, node) in net.topology().nodes().iter().enumerate() {
+                let o = output(net.oscillator_params(), &net.state(i));
+                assert_eq!(out.outputs[i].to_bits(), o.to_bits(), "output {i}");
+                let Some(joint) = node.joint else { continue };
+                let gain = match node.gain {
+                    Gain::Unit => 1.0,
+                    Gain::Gene(g) => params.get(g),
+                };
+                let bias = match (node.bias, bias1) {
+                    (Bias::Zero, _) => 0.0,
+                    (Bias::Gene(Gene::Bias1), Some(b)) => b,
+                    (Bias::Gene(g), _) => params.get(g),
+                };
+                expected.set(joint, bias + gain * o);
+            }
+            assert_eq!(
+                out.targets.0.map(Real::to_bits),
+                expected.0.map(Real::to_bits),
+                "BIAS1 {bias1:?}"
+            );
+        }
     }
 }

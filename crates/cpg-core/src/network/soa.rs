@@ -1,8 +1,12 @@
-//! The network's state laid out as one array per variable, so that the
-//! integrator's `x + k·d` over all oscillators is a few vector operations.
+//! The network's state laid out as one array per variable, and its
+//! integration: eqs. 1–2 and the Runge–Kutta (or Euler) update over all
+//! oscillators at once, four at a time, which the compiler turns into vector
+//! operations (on targets that have them) with the same bits as the scalar
+//! per-oscillator code.
 
 use crate::Real;
-use crate::oscillator::{OscillatorParams, OscillatorState, Scaled, TimeConstants, firing};
+use crate::oscillator::{OscillatorParams, OscillatorState, TimeConstants, firing};
+use core::array::from_fn;
 
 /// `u1, v1, u2, v2` of `N` oscillators, one array each.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -11,6 +15,126 @@ pub(crate) struct NetworkState<const N: usize> {
     pub v1: [Real; N],
     pub u2: [Real; N],
     pub v2: [Real; N],
+}
+
+/// What the derivative of a network needs besides its state, all of it
+/// constant over a step: the shared parameters, each node's master and
+/// coupling gain `a·w` (see [`Drive::coupling`]), and the feedback.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Drive<'a, const N: usize> {
+    pub w0: Real,
+    pub beta: Real,
+    pub ue: Real,
+    pub inv_tau: Real,
+    pub inv_tau_adapt: Real,
+    /// Each node's master (itself for a root), clamped to the network
+    /// (they are valid anyway) so that the gathers need no bounds checks.
+    pub master: [usize; N],
+    /// `a·w` for each node, `w` its connection's weight (0 for a root).
+    ///
+    /// Eq. 1 adds `a·s = a·(w·u_master)`; since `w` is exactly -1, 0 or 1,
+    /// `(a·w)·u_master` has the same bits (negation and multiplication by
+    /// zero are exact and sign-symmetric), one multiplication fewer.
+    pub coupling: &'a [Real; N],
+    pub f1: &'a [Real; N],
+    pub f2: &'a [Real; N],
+}
+
+impl<'a, const N: usize> Drive<'a, N> {
+    pub fn new(
+        p: &OscillatorParams,
+        tc: TimeConstants,
+        master: &'a [usize; N],
+        coupling: &'a [Real; N],
+        [f1, f2]: [&'a [Real; N]; 2],
+    ) -> Self {
+        Self {
+            w0: p.w0,
+            beta: p.beta,
+            ue: p.ue,
+            inv_tau: tc.inv_tau,
+            inv_tau_adapt: tc.inv_tau_adapt,
+            master: master.map(|j| j.min(N.saturating_sub(1))),
+            coupling,
+            f1,
+            f2,
+        }
+    }
+
+    /// Eqs. 1–2 for oscillators `i..i + L` at `x = [u1, v1, u2, v2]` whose
+    /// masters have potentials `m = [u1, u2]`: element by element exactly
+    /// [`crate::oscillator::derivative`], term for term in the same order,
+    /// so the same bits (a test below holds it to that).
+    #[inline(always)]
+    fn rate<const L: usize>(&self, i: usize, x: Lanes<L>, [m1, m2]: [[Real; L]; 2]) -> Lanes<L> {
+        let (w0, beta, ue) = (self.w0, self.beta, self.ue);
+        let (inv_tau, inv_tau_adapt) = (self.inv_tau, self.inv_tau_adapt);
+        let [u1, v1, u2, v2] = x;
+        let c: [Real; L] = ld(self.coupling, i);
+        let f1: [Real; L] = ld(self.f1, i);
+        let f2: [Real; L] = ld(self.f2, i);
+        let y1 = u1.map(firing);
+        let y2 = u2.map(firing);
+        // Eq. 1 for either neuron `(u, v)`, inhibited by the other's `y`,
+        // with feedback `f` and its master's potential `m`.
+        let du = |u: Real, y: Real, v: Real, f: Real, c: Real, m: Real| {
+            (-u - w0 * y - beta * v + ue + f + c * m) * inv_tau
+        };
+        [
+            from_fn(|l| du(u1[l], y2[l], v1[l], f1[l], c[l], m1[l])),
+            from_fn(|l| (-v1[l] + y1[l]) * inv_tau_adapt),
+            from_fn(|l| du(u2[l], y1[l], v2[l], f2[l], c[l], m2[l])),
+            from_fn(|l| (-v2[l] + y2[l]) * inv_tau_adapt),
+        ]
+    }
+}
+
+/// `[u1, v1, u2, v2]` of `L` consecutive oscillators.
+type Lanes<const L: usize> = [[Real; L]; 4];
+
+/// Elements `i..i + L` of `a`.
+#[inline(always)]
+fn ld<const L: usize, const N: usize>(a: &[Real; N], i: usize) -> [Real; L] {
+    from_fn(|l| a[i + l])
+}
+
+/// `a + k·h`, lane by lane.
+#[inline(always)]
+fn axpy<const L: usize>(a: &Lanes<L>, k: &Lanes<L>, h: Real) -> Lanes<L> {
+    from_fn(|v| from_fn(|l| a[v][l] + k[v][l] * h))
+}
+
+/// How many oscillators [`chunked`] takes at a time: 4 where four `f32`
+/// lanes are one vector, 1 elsewhere (a Cortex-M4F has no vector unit, and
+/// wider chunks would only make its code bigger). The arithmetic, and so
+/// every bit of the result, is the same either way.
+const LANES: usize = if cfg!(any(target_feature = "sse2", target_feature = "neon")) {
+    4
+} else {
+    1
+};
+
+/// Runs `$body` for `$i` in `0..N` in chunks of `$l` = [`LANES`]
+/// oscillators, which the compiler turns into vector operations, then one
+/// at a time for the rest. `$l` is a constant in each expansion.
+macro_rules! chunked {
+    ($n:expr, |$i:ident, $l:ident| $body:block) => {{
+        let mut $i = 0;
+        {
+            const $l: usize = LANES;
+            while $i + $l <= $n {
+                $body
+                $i += $l;
+            }
+        }
+        {
+            const $l: usize = 1;
+            while $i < $n {
+                $body
+                $i += $l;
+            }
+        }
+    }};
 }
 
 impl<const N: usize> NetworkState<N> {
@@ -50,72 +174,127 @@ impl<const N: usize> NetworkState<N> {
         self.u2[i] = x.u2;
         self.v2[i] = x.v2;
     }
-}
 
-impl<const N: usize> NetworkState<N> {
-    /// Eqs. 1–2 for all oscillators at once, given each one's coupling
-    /// `[s1, s2]` and feedback `[f1, f2]`.
-    ///
-    /// Element by element this is exactly [`crate::oscillator::derivative`],
-    /// term for term in the same order, so it gives the same bits (a test
-    /// below holds it to that); it exists because the per-oscillator form
-    /// does not vectorise.
     #[inline(always)]
-    pub fn rates(
-        &self,
-        p: &OscillatorParams,
-        tc: TimeConstants,
-        [s1, s2]: [&[Real; N]; 2],
-        [f1, f2]: [&[Real; N]; 2],
-        r: &mut Self,
-    ) {
-        let (w0, beta, ue, a) = (p.w0, p.beta, p.ue, p.a);
-        let (inv_tau, inv_tau_adapt) = (tc.inv_tau, tc.inv_tau_adapt);
-        // One pass per pair of equations keeps each loop simple enough for
-        // the compiler to vectorise.
-        let y1: [Real; N] = core::array::from_fn(|i| firing(self.u1[i]));
-        let y2: [Real; N] = core::array::from_fn(|i| firing(self.u2[i]));
-        for i in 0..N {
-            r.u1[i] =
-                (-self.u1[i] - w0 * y2[i] - beta * self.v1[i] + ue + f1[i] + a * s1[i]) * inv_tau;
+    fn lanes<const L: usize>(&self, i: usize) -> Lanes<L> {
+        [
+            ld(&self.u1, i),
+            ld(&self.v1, i),
+            ld(&self.u2, i),
+            ld(&self.v2, i),
+        ]
+    }
+
+    #[inline(always)]
+    fn put<const L: usize>(&mut self, i: usize, x: Lanes<L>) {
+        let [u1, v1, u2, v2] = x;
+        self.u1[i..i + L].copy_from_slice(&u1);
+        self.v1[i..i + L].copy_from_slice(&v1);
+        self.u2[i..i + L].copy_from_slice(&u2);
+        self.v2[i..i + L].copy_from_slice(&v2);
+    }
+
+    /// Every node's master's potentials `u1`, `u2` (eq. 3's `u_j`),
+    /// gathered first so that the derivative is element-wise and vectorises.
+    #[inline(always)]
+    fn masters(&self, master: &[usize; N]) -> [[Real; N]; 2] {
+        let mut m = [[0.0; N]; 2];
+        for (i, &j) in master.iter().enumerate() {
+            m[0][i] = self.u1[j];
+            m[1][i] = self.u2[j];
         }
-        for i in 0..N {
-            r.u2[i] =
-                (-self.u2[i] - w0 * y1[i] - beta * self.v2[i] + ue + f2[i] + a * s2[i]) * inv_tau;
-        }
-        for i in 0..N {
-            r.v1[i] = (-self.v1[i] + y1[i]) * inv_tau_adapt;
-            r.v2[i] = (-self.v2[i] + y2[i]) * inv_tau_adapt;
-        }
+        m
+    }
+
+    /// Eqs. 1–2 for all oscillators at once, written into `r`.
+    #[cfg_attr(not(test), allow(dead_code))]
+    pub fn rates(&self, d: &Drive<'_, N>, r: &mut Self) {
+        let [m1, m2] = self.masters(&d.master);
+        chunked!(N, |i, L| {
+            r.put::<L>(i, d.rate(i, self.lanes(i), [ld(&m1, i), ld(&m2, i)]));
+        });
+    }
+
+    /// One forward-Euler step of `h` seconds: `x + h·f(x)`, as
+    /// [`crate::Integrator::ForwardEuler`] computes it.
+    pub fn euler(&mut self, d: &Drive<'_, N>, h: Real) {
+        let x0 = *self;
+        pass(d, &x0, (&x0, h, self), None);
+    }
+
+    /// One classical Runge–Kutta step of `h` seconds, every stage's coupling
+    /// from the masters' stage state, with exactly the arithmetic of
+    /// [`crate::Integrator::RungeKutta4`] (a test below holds it to that),
+    /// but fused: each stage's derivative goes straight into the running
+    /// sum and the next stage. Sums and stages alternate between two
+    /// buffers each, so that no pass writes what it reads.
+    pub fn rk4(&mut self, d: &Drive<'_, N>, h: Real) {
+        let (h6, h3, h2) = (h / 6.0, h / 3.0, 0.5 * h);
+        let (mut sum_a, mut sum_b) = (Self::ZERO, Self::ZERO);
+        let (mut stage_a, mut stage_b) = (Self::ZERO, Self::ZERO);
+        let x0 = &*self;
+        pass(d, x0, (x0, h6, &mut sum_a), Some((x0, h2, &mut stage_a)));
+        pass(
+            d,
+            &stage_a,
+            (&sum_a, h3, &mut sum_b),
+            Some((x0, h2, &mut stage_b)),
+        );
+        pass(
+            d,
+            &stage_b,
+            (&sum_b, h3, &mut sum_a),
+            Some((x0, h, &mut stage_a)),
+        );
+        pass(d, &stage_a, (&sum_a, h6, self), None);
     }
 }
 
-impl<const N: usize> Scaled for NetworkState<N> {
-    #[inline(always)]
-    fn add_scaled(&mut self, d: &Self, k: Real) {
-        for (a, b) in [
-            (&mut self.u1, &d.u1),
-            (&mut self.v1, &d.v1),
-            (&mut self.u2, &d.u2),
-            (&mut self.v2, &d.v2),
-        ] {
-            for (x, dx) in a.iter_mut().zip(b) {
-                *x += dx * k;
-            }
+/// One evaluation of the derivative `k` at `at` and the updates that use
+/// it: `sum_out = sum + c·k` and, if asked, `stage_out = x0 + c'·k`.
+// Inlined where four `f32` lanes are one vector (see `LANES`), so that each
+// pass is specialised to its arguments; elsewhere the four passes share one
+// copy, which keeps the firmware small.
+#[cfg_attr(any(target_feature = "sse2", target_feature = "neon"), inline(always))]
+#[cfg_attr(
+    not(any(target_feature = "sse2", target_feature = "neon")),
+    inline(never)
+)]
+fn pass<const N: usize>(
+    d: &Drive<'_, N>,
+    at: &NetworkState<N>,
+    (sum, c, sum_out): (&NetworkState<N>, Real, &mut NetworkState<N>),
+    mut stage: Option<(&NetworkState<N>, Real, &mut NetworkState<N>)>,
+) {
+    let [m1, m2] = at.masters(&d.master);
+    chunked!(N, |i, L| {
+        let k = d.rate(i, at.lanes::<L>(i), [ld(&m1, i), ld(&m2, i)]);
+        sum_out.put(i, axpy(&sum.lanes(i), &k, c));
+        if let Some((x0, c, stage_out)) = &mut stage {
+            stage_out.put(i, axpy(&x0.lanes(i), &k, *c));
         }
-    }
+    });
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::oscillator::{Coupling, Feedback, derivative};
+    use crate::oscillator::{Coupling, Feedback, Integrator, Scaled, TimeStep, derivative};
 
-    #[test]
-    fn rates_are_bit_identical_to_the_oscillator_derivative() {
-        let p = OscillatorParams::TABLE_1;
-        let tc = p.time_constants(0.3).unwrap();
-        let states: [OscillatorState; 5] = core::array::from_fn(|i| {
+    const P: OscillatorParams = OscillatorParams::TABLE_1;
+
+    /// Five oscillators in a chain and a fork (0 → 1 → 2, 0 → 3, 1 → 4),
+    /// with weights of both signs, every rate term non-zero, and `a` ≠ 1 so
+    /// that the folded coupling gain `a·w` is tested too.
+    fn setup() -> (
+        OscillatorParams,
+        [OscillatorState; 5],
+        [usize; 5],
+        [Real; 5],
+        [Feedback; 5],
+    ) {
+        let p = OscillatorParams { a: 0.7, ..P };
+        let states = core::array::from_fn(|i| {
             let k = i as Real;
             OscillatorState {
                 u1: 0.3 - 0.17 * k,
@@ -124,27 +303,94 @@ mod tests {
                 v2: 0.4 - 0.07 * k,
             }
         });
-        let s1 = [0.0, 0.1, -0.3, 0.25, -0.05];
-        let s2 = [0.0, -0.2, 0.15, 0.05, 0.3];
+        let master = [0, 0, 1, 0, 1];
+        let weight = [0.0, 1.0, -1.0, -1.0, 1.0];
         let f1 = [0.0, -1.0, 0.5, 0.0, 2.0];
         let f2 = [1.0, 0.0, -0.5, 0.3, 0.0];
+        let feedback = core::array::from_fn(|i| Feedback {
+            f1: f1[i],
+            f2: f2[i],
+        });
+        (p, states, master, weight, feedback)
+    }
+
+    /// The per-oscillator reference: eqs. 1–2 through [`derivative`] with
+    /// [`Coupling::from_master`] (a root is its own master with weight 0).
+    fn reference_rates(
+        p: &OscillatorParams,
+        tc: TimeConstants,
+        x: &[OscillatorState; 5],
+        master: &[usize; 5],
+        weight: &[Real; 5],
+        feedback: &[Feedback; 5],
+    ) -> [OscillatorState; 5] {
+        core::array::from_fn(|i| {
+            let coupling = Coupling::from_master(weight[i], &x[master[i]]);
+            derivative(p, tc, &x[i], coupling, feedback[i])
+        })
+    }
+
+    #[test]
+    fn rates_are_bit_identical_to_the_oscillator_derivative() {
+        let (p, states, master, weight, feedback) = setup();
+        let tc = p.time_constants(0.3).unwrap();
+        let coupling = weight.map(|w| p.a * w);
+        let f1 = feedback.map(|f| f.f1);
+        let f2 = feedback.map(|f| f.f2);
+        let d = Drive::new(&p, tc, &master, &coupling, [&f1, &f2]);
         let mut r = NetworkState::ZERO;
-        NetworkState::from_states(&states).rates(&p, tc, [&s1, &s2], [&f1, &f2], &mut r);
-        for i in 0..5 {
-            let d = derivative(
-                &p,
-                tc,
-                &states[i],
-                Coupling {
-                    s1: s1[i],
-                    s2: s2[i],
-                },
-                Feedback {
-                    f1: f1[i],
-                    f2: f2[i],
-                },
-            );
-            assert_eq!(r.get(i), d, "oscillator {i}");
+        NetworkState::from_states(&states).rates(&d, &mut r);
+        let expected = reference_rates(&p, tc, &states, &master, &weight, &feedback);
+        for (i, e) in expected.iter().enumerate() {
+            assert_eq!(r.get(i).u1.to_bits(), e.u1.to_bits(), "u1 of {i}");
+            assert_eq!(r.get(i).v1.to_bits(), e.v1.to_bits(), "v1 of {i}");
+            assert_eq!(r.get(i).u2.to_bits(), e.u2.to_bits(), "u2 of {i}");
+            assert_eq!(r.get(i).v2.to_bits(), e.v2.to_bits(), "v2 of {i}");
+        }
+    }
+
+    /// The fused steps against the generic [`Integrator`] over whole
+    /// networks of [`OscillatorState`]s with the reference derivative, for
+    /// many steps (so that the states visit both signs of every variable).
+    #[test]
+    fn fused_steps_are_bit_identical_to_the_generic_integrator() {
+        #[derive(Clone, Copy)]
+        struct Net([OscillatorState; 5]);
+        impl Scaled for Net {
+            fn add_scaled(&mut self, d: &Self, k: Real) {
+                for (x, dx) in self.0.iter_mut().zip(&d.0) {
+                    x.add_scaled(dx, k);
+                }
+            }
+        }
+        let (p, states, master, weight, feedback) = setup();
+        let tc = p.time_constants(0.3).unwrap();
+        let coupling = weight.map(|w| p.a * w);
+        let f1 = feedback.map(|f| f.f1);
+        let f2 = feedback.map(|f| f.f2);
+        let d = Drive::new(&p, tc, &master, &coupling, [&f1, &f2]);
+        let dt = TimeStep::new(0.01).unwrap();
+        for integrator in [Integrator::RungeKutta4, Integrator::ForwardEuler] {
+            let mut reference = Net(states);
+            let mut fused = NetworkState::from_states(&states);
+            for step in 0..300 {
+                integrator.step(&mut reference, dt, |x, r| {
+                    r.0 = reference_rates(&p, tc, &x.0, &master, &weight, &feedback);
+                });
+                match integrator {
+                    Integrator::RungeKutta4 => fused.rk4(&d, dt.seconds()),
+                    Integrator::ForwardEuler => fused.euler(&d, dt.seconds()),
+                }
+                for (i, e) in reference.0.iter().enumerate() {
+                    let g = fused.get(i);
+                    let bits = |s: &OscillatorState| [s.u1, s.v1, s.u2, s.v2].map(Real::to_bits);
+                    assert_eq!(
+                        bits(&g),
+                        bits(e),
+                        "{integrator:?}, step {step}, oscillator {i}"
+                    );
+                }
+            }
         }
     }
 }
