@@ -102,6 +102,8 @@ pub(super) fn build(model: &RobotModel, options: SimOptions) -> Result<Simulatio
             let ch = colliders.insert_with_parent(collider, handle, &mut bodies);
             collider_links.push((*link, ch));
         }
+        // Mass properties now, not at the first step: forward kinematics needs the centres of mass.
+        bodies[handle].recompute_mass_properties_from_colliders(&colliders);
         handles.push(handle);
     }
 
