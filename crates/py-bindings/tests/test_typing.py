@@ -1,5 +1,5 @@
-"""The shipped stubs type a real use of the package under `mypy --strict`
-and reject misuse."""
+"""The shipped stubs type a real use of the package under `mypy --strict`,
+reject misuse, and match the native module (`mypy.stubtest`)."""
 
 import pathlib
 import subprocess
@@ -31,3 +31,14 @@ def test_misuse_is_rejected() -> None:
     # One error per line of misuse.
     for line in (6, 7, 8, 9):
         assert f"misuse.py:{line}:" in r.stdout, r.stdout
+
+
+def test_stubs_match_the_native_module() -> None:
+    pytest.importorskip("mypy")
+    r = subprocess.run(
+        [sys.executable, "-m", "mypy.stubtest", "nao_cpg._nao_cpg"],
+        capture_output=True,
+        text=True,
+        cwd=HERE,
+    )
+    assert r.returncode == 0, r.stdout + r.stderr

@@ -11,6 +11,40 @@ _F32 = npt.NDArray[np.float32]
 _F64 = npt.NDArray[np.float64]
 _Integrator = Literal["rk4", "euler"]
 
+__all__ = [
+    "CheckpointError",
+    "ControllerRun",
+    "CpgController",
+    "CpgParams",
+    "FitnessError",
+    "GENE_NAMES",
+    "GaResult",
+    "GeneError",
+    "GenerationStats",
+    "InvalidParameterError",
+    "JOINT_NAMES",
+    "NaoCpgError",
+    "Network",
+    "NetworkRun",
+    "NoOscillationError",
+    "Oscillator",
+    "OscillatorParams",
+    "OscillatorRun",
+    "PhaseResetConfig",
+    "PhaseResetter",
+    "PoseController",
+    "PoseCorrection",
+    "ResetStep",
+    "ResetTriggerConfig",
+    "SupportDetector",
+    "_bench_rust_loop",
+    "ga_evaluate_population",
+    "ga_evaluation_seed",
+    "ga_evaluation_seeds",
+    "ga_resume",
+    "ga_run",
+]
+
 JOINT_NAMES: list[str]
 GENE_NAMES: list[str]
 
@@ -27,8 +61,8 @@ class FitnessError(NaoCpgError): ...
 @final
 class OscillatorParams:
     TABLE_1_KF: float
-    def __init__(
-        self,
+    def __new__(
+        cls,
         *,
         tau0: float = 0.28,
         tau0_adapt: float = 0.4977,
@@ -38,7 +72,7 @@ class OscillatorParams:
         m1: float = 1.0,
         m2: float = 1.0,
         a: float = 1.0,
-    ) -> None: ...
+    ) -> OscillatorParams: ...
     @staticmethod
     def table_1() -> OscillatorParams: ...
     @staticmethod
@@ -61,7 +95,7 @@ class OscillatorParams:
     def m2(self) -> float: ...
     @property
     def a(self) -> float: ...
-    def __eq__(self, other: object) -> bool: ...
+    def __eq__(self, other: object, /) -> bool: ...
 
 @final
 class OscillatorRun:
@@ -81,13 +115,13 @@ class OscillatorRun:
 
 @final
 class Oscillator:
-    def __init__(
-        self,
+    def __new__(
+        cls,
         kf: float = 0.2193,
         params: OscillatorParams | None = None,
         *,
         integrator: _Integrator = "rk4",
-    ) -> None: ...
+    ) -> Oscillator: ...
     @property
     def kf(self) -> float: ...
     @property
@@ -116,7 +150,7 @@ class Oscillator:
 @final
 class CpgParams:
     GENE_NAMES: list[str]
-    def __init__(self, genes: Sequence[float] | npt.ArrayLike | None = None) -> None: ...
+    def __new__(cls, genes: Sequence[float] | npt.ArrayLike | None = None) -> CpgParams: ...
     @staticmethod
     def table_4() -> CpgParams: ...
     @staticmethod
@@ -129,9 +163,9 @@ class CpgParams:
     @property
     def kf(self) -> float: ...
     def with_gene(self, gene: str | int, value: float) -> CpgParams: ...
-    def __getitem__(self, gene: str | int) -> float: ...
+    def __getitem__(self, gene: str | int, /) -> float: ...
     def __len__(self) -> int: ...
-    def __eq__(self, other: object) -> bool: ...
+    def __eq__(self, other: object, /) -> bool: ...
 
 @final
 class NetworkRun:
@@ -153,13 +187,13 @@ class Network:
     joint_names: list[str]
     oscillator_joints: list[str | None]
     pacemaker: int
-    def __init__(
-        self,
+    def __new__(
+        cls,
         params: CpgParams | None = None,
         oscillator_params: OscillatorParams | None = None,
         *,
         integrator: _Integrator = "rk4",
-    ) -> None: ...
+    ) -> Network: ...
     @property
     def params(self) -> CpgParams: ...
     @params.setter
@@ -185,7 +219,7 @@ class PoseCorrection:
 
 @final
 class PoseController:
-    def __init__(self, k1: float = 10.0, theta_ref: float = 0.0) -> None: ...
+    def __new__(cls, k1: float = 10.0, theta_ref: float = 0.0) -> PoseController: ...
     @property
     def k1(self) -> float: ...
     @property
@@ -194,14 +228,14 @@ class PoseController:
 
 @final
 class PhaseResetConfig:
-    def __init__(
-        self,
+    def __new__(
+        cls,
         *,
         track_gain: float = 0.5,
         steer_gain: float = 4.0,
         align_fraction: float = 0.04,
         min_lead_fraction: float = 0.2,
-    ) -> None: ...
+    ) -> PhaseResetConfig: ...
     @property
     def track_gain(self) -> float: ...
     @property
@@ -213,14 +247,14 @@ class PhaseResetConfig:
 
 @final
 class ResetTriggerConfig:
-    def __init__(
-        self,
+    def __new__(
+        cls,
         *,
         tolerance: float = 0.3,
         learn_changes: int = 3,
         learn_rate: float = 0.2,
         refractory_changes: int = 2,
-    ) -> None: ...
+    ) -> ResetTriggerConfig: ...
     @property
     def tolerance(self) -> float: ...
     @property
@@ -232,7 +266,7 @@ class ResetTriggerConfig:
 
 @final
 class SupportDetector:
-    def __init__(self, min_load_n: float = 5.0, switch_margin_n: float = 5.0) -> None: ...
+    def __new__(cls, min_load_n: float = 5.0, switch_margin_n: float = 5.0) -> SupportDetector: ...
     @property
     def min_load_n(self) -> float: ...
     @property
@@ -254,9 +288,9 @@ class ResetStep:
 
 @final
 class PhaseResetter:
-    def __init__(
-        self, params: OscillatorParams | None = None, config: PhaseResetConfig | None = None
-    ) -> None: ...
+    def __new__(
+        cls, params: OscillatorParams | None = None, config: PhaseResetConfig | None = None
+    ) -> PhaseResetter: ...
     @property
     def is_active(self) -> bool: ...
     @property
@@ -295,8 +329,8 @@ class ControllerRun:
 
 @final
 class CpgController:
-    def __init__(
-        self,
+    def __new__(
+        cls,
         params: CpgParams | None = None,
         oscillator_params: OscillatorParams | None = None,
         *,
@@ -307,7 +341,7 @@ class CpgController:
         trigger: ResetTriggerConfig | None = None,
         support: SupportDetector | None = None,
         integrator: _Integrator = "rk4",
-    ) -> None: ...
+    ) -> CpgController: ...
     @property
     def resets(self) -> int: ...
     @property
@@ -360,10 +394,10 @@ class GaResult:
     @property
     def converged(self) -> bool: ...
 
-Fitness = Callable[[_F64, int], float]
+_Fitness = Callable[[_F64, int], float]
 
 def ga_run(
-    fitness: Fitness,
+    fitness: _Fitness,
     bounds: npt.ArrayLike,
     *,
     population: int = 200,
@@ -384,14 +418,14 @@ def ga_run(
     callback: Callable[[GenerationStats], Any] | None = None,
 ) -> GaResult: ...
 def ga_resume(
-    fitness: Fitness,
+    fitness: _Fitness,
     checkpoint_dir: str | PathLike[str],
     *,
     problem: str = "python",
     callback: Callable[[GenerationStats], Any] | None = None,
 ) -> GaResult: ...
 def ga_evaluate_population(
-    fitness: Fitness, genes: npt.ArrayLike, seed: int, generation: int
+    fitness: _Fitness, genes: npt.ArrayLike, seed: int, generation: int
 ) -> _F64: ...
 def ga_evaluation_seed(seed: int, generation: int, index: int) -> int: ...
 def ga_evaluation_seeds(seed: int, generation: int, count: int) -> npt.NDArray[np.uint64]: ...
