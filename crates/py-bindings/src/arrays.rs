@@ -62,3 +62,25 @@ pub fn matrix<T: Element>(
     let rows = v.len().checked_div(cols).unwrap_or(0);
     v.into_pyarray(py).reshape([rows, cols])
 }
+
+/// Steps per stretch of a batch run without the GIL; between stretches the
+/// run takes the GIL back and checks for signals, so Ctrl-C stops it.
+const STRETCH: usize = 1 << 16;
+
+/// Calls `step(i)` for `i` in `0..steps`, without the GIL, in stretches of
+/// [`STRETCH`]; a pending signal (`KeyboardInterrupt`) stops the run
+/// between stretches and is raised.
+pub fn without_gil(
+    py: Python<'_>,
+    steps: usize,
+    mut step: impl FnMut(usize) + Send,
+) -> PyResult<()> {
+    let mut start = 0;
+    while start < steps {
+        let end = steps.min(start.saturating_add(STRETCH));
+        py.detach(|| (start..end).for_each(&mut step));
+        py.check_signals()?;
+        start = end;
+    }
+    Ok(())
+}

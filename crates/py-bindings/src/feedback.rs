@@ -486,27 +486,23 @@ impl PyCpgController {
             let mut rows = writers.rows()?;
             let ctl = &mut self.inner;
             let pacemaker = ctl.network().topology().pacemaker();
-            py.detach(|| {
-                for ((&left_foot_n, &right_foot_n), &trunk_pitch_rad) in
-                    left.iter().zip(&right).zip(&pitch)
-                {
-                    let s = ctl.step(
-                        h,
-                        &Sensors {
-                            left_foot_n,
-                            right_foot_n,
-                            trunk_pitch_rad,
-                        },
-                    );
-                    rows.push(&s.network, pacemaker);
-                    phase.push(s.phase.unwrap_or(f32::NAN));
-                    period.push(ctl.period());
-                    bias1.push(s.pose.map_or(f32::NAN, |p| p.bias1));
-                    resets.push(s.reset_started);
-                    released.push(s.reset.released);
-                    support.push(s.support_change.map_or(-1, |c| c.leg.index() as i8));
-                }
-            });
+            arrays::without_gil(py, n, |i| {
+                let s = ctl.step(
+                    h,
+                    &Sensors {
+                        left_foot_n: left[i],
+                        right_foot_n: right[i],
+                        trunk_pitch_rad: pitch[i],
+                    },
+                );
+                rows.push(&s.network, pacemaker);
+                phase.push(s.phase.unwrap_or(f32::NAN));
+                period.push(ctl.period());
+                bias1.push(s.pose.map_or(f32::NAN, |p| p.bias1));
+                resets.push(s.reset_started);
+                released.push(s.reset.released);
+                support.push(s.support_change.map_or(-1, |c| c.leg.index() as i8));
+            })?;
         }
         let base = columns.finish(py, n, dt)?;
         Ok(PyControllerRun {

@@ -10,8 +10,9 @@
 //! - Signals are float32, the values `cpg-core` computes, unwidened; times
 //!   are float64; GA genes and fitness are float64.
 //! - Batch runs (`Oscillator.run`, `Network.run`, `CpgController.run`)
-//!   release the GIL; their buffers are allocated before (a failed
-//!   allocation is a `MemoryError`) and handed to numpy without a copy.
+//!   release the GIL, taking it back between stretches of steps to check
+//!   for signals (Ctrl-C); their arrays are made by numpy before the run (a
+//!   failed allocation is a `MemoryError`) and filled in place.
 //! - Every `CpgError` and `GaError` becomes a `NaoCpgError` subclass
 //!   (see [`errors`]); nothing here unwraps or panics on input.
 //!

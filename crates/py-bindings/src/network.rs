@@ -481,12 +481,10 @@ impl PyNetwork {
             let mut rows = writers.rows()?;
             let net = &mut self.inner;
             let pacemaker = net.topology().pacemaker();
-            py.detach(|| {
-                for _ in 0..n {
-                    let out = net.step(h, &inputs);
-                    rows.push(&out, pacemaker);
-                }
-            });
+            arrays::without_gil(py, n, |_| {
+                let out = net.step(h, &inputs);
+                rows.push(&out, pacemaker);
+            })?;
         }
         columns.finish(py, n, dt)
     }

@@ -325,14 +325,12 @@ impl PyOscillator {
                 output.as_slice_mut()?,
             );
             let osc = &mut self.inner;
-            py.detach(|| {
-                let feedback = Feedback { f1, f2 };
-                for i in 0..n {
-                    let out = osc.step(h, Coupling::NONE, feedback);
-                    let s = osc.state();
-                    (u1[i], v1[i], u2[i], v2[i], output[i]) = (s.u1, s.v1, s.u2, s.v2, out.output);
-                }
-            });
+            let feedback = Feedback { f1, f2 };
+            arrays::without_gil(py, n, |i| {
+                let out = osc.step(h, Coupling::NONE, feedback);
+                let s = osc.state();
+                (u1[i], v1[i], u2[i], v2[i], output[i]) = (s.u1, s.v1, s.u2, s.v2, out.output);
+            })?;
         }
         let [u1, v1, u2, v2, output] = cols.map(Bound::unbind);
         Ok(PyOscillatorRun {

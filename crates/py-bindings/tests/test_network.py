@@ -87,3 +87,23 @@ def test_batch_run_releases_the_gil() -> None:
         thread.join()
     # Holding the GIL would let the counter run only at switch intervals.
     assert during > 1000
+
+
+def test_ctrl_c_stops_a_batch_run_at_a_stretch_boundary() -> None:
+    import _thread
+
+    stretch = 1 << 16
+    steps = 20_000_000  # not a multiple of the stretch
+    net = nao_cpg.Network()
+    threading.Timer(0.1, _thread.interrupt_main).start()
+    with pytest.raises(KeyboardInterrupt):
+        net.run(steps)
+    # The run stopped after a whole number of stretches, short of the end.
+    reference = nao_cpg.Network()
+    for k in range(1, steps // stretch + 1):
+        reference.run(stretch)
+        if np.array_equal(reference.states, net.states):
+            break
+    else:
+        pytest.fail("the interrupted state is not a whole number of stretches")
+    assert k * stretch < steps
