@@ -26,7 +26,11 @@ fn walk(options: SimOptions, seconds: f64) -> (f64, f64, usize) {
         recorder.record(&sim, &sensors);
     }
     let wall = start.elapsed().as_secs_f64();
-    (sim.time() / wall, recorder.metrics().distance_m, sim.body_count())
+    (
+        sim.time() / wall,
+        recorder.metrics().distance_m,
+        sim.body_count(),
+    )
 }
 
 fn main() {
@@ -35,9 +39,21 @@ fn main() {
     let seconds = if full { 16.0 } else { 1.0 };
     let repeats = if full { 5 } else { 1 };
     let cases: [(&str, SimOptions); 3] = [
-        ("default (reduced, dt 15 ms, 1 substep, 4 PGS iterations)", SimOptions::default()),
-        ("reduced, dt 7.5 ms", SimOptions { dt: SimOptions::default().dt / 2.0, ..SimOptions::default() }),
-        ("unreduced (all 24 revolute joints)", SimOptions::unreduced()),
+        (
+            "default (reduced, dt 15 ms, 1 substep, 4 PGS iterations)",
+            SimOptions::default(),
+        ),
+        (
+            "reduced, dt 7.5 ms",
+            SimOptions {
+                dt: SimOptions::default().dt / 2.0,
+                ..SimOptions::default()
+            },
+        ),
+        (
+            "unreduced (all 24 revolute joints)",
+            SimOptions::unreduced(),
+        ),
     ];
     for (name, options) in cases {
         let mut best = 0.0f64;

@@ -23,7 +23,11 @@ pub struct OpenLoopGait {
 impl Default for OpenLoopGait {
     fn default() -> Self {
         OpenLoopGait {
-            frequency_hz: 0.7, hip_pitch: 0.1, knee: 0.3, roll: 0.1, shoulder: 0.2,
+            frequency_hz: 0.7,
+            hip_pitch: 0.1,
+            knee: 0.3,
+            roll: 0.1,
+            shoulder: 0.2,
         }
     }
 }

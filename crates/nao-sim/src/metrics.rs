@@ -38,8 +38,10 @@ impl FallDetector {
         let start = *self.start_height.get_or_insert(torso_height);
         let fallen = !torso_height.is_finite()
             || torso_height < self.height_fraction * start
-            || !(pitch.abs() <= self.max_tilt_rad)
-            || !(roll.abs() <= self.max_tilt_rad);
+            || pitch.is_nan()
+            || pitch.abs() > self.max_tilt_rad
+            || roll.is_nan()
+            || roll.abs() > self.max_tilt_rad;
         if fallen && self.fall_time.is_none() {
             self.fall_time = Some(time);
         }

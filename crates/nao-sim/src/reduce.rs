@@ -99,7 +99,7 @@ pub(crate) fn reduce(model: &RobotModel, locked: &HashMap<&str, f32>) -> Result<
         }
     }
     for body in &bodies {
-        if !(body.mass > 0.0) {
+        if body.mass.is_nan() || body.mass <= 0.0 {
             return Err(Error::MasslessBody {
                 link: model.links[body.link].name.clone(),
             });

@@ -8,16 +8,34 @@ use nao_sim::{JointKind, SimOptions, nao};
 #[test]
 fn the_model_has_the_naoqi_joints_and_the_nao_mass() {
     let model = nao::model().unwrap();
-    assert!((model.total_mass() - 5.30535).abs() < 1e-4, "{}", model.total_mass());
-    let revolute: Vec<&str> =
-        model.joints.iter().filter(|j| j.kind == JointKind::Revolute).map(|j| j.name.as_str()).collect();
+    assert!(
+        (model.total_mass() - 5.30535).abs() < 1e-4,
+        "{}",
+        model.total_mass()
+    );
+    let revolute: Vec<&str> = model
+        .joints
+        .iter()
+        .filter(|j| j.kind == JointKind::Revolute)
+        .map(|j| j.name.as_str())
+        .collect();
     assert_eq!(revolute.len(), 24);
-    for name in nao::WALKING_JOINTS.iter().chain(nao::LOCKED_JOINTS.iter().map(|(n, _)| n)) {
+    for name in nao::WALKING_JOINTS
+        .iter()
+        .chain(nao::LOCKED_JOINTS.iter().map(|(n, _)| n))
+    {
         assert!(revolute.contains(name), "{name} missing");
     }
-    assert!(!revolute.iter().any(|n| n.contains("Hand") || n.contains("Finger") || n.contains("Thumb")));
+    assert!(
+        !revolute
+            .iter()
+            .any(|n| n.contains("Hand") || n.contains("Finger") || n.contains("Thumb"))
+    );
     let knee = model.joint("LKneePitch").unwrap();
-    assert_eq!((knee.limits.lower, knee.limits.upper, knee.limits.effort), (-0.0923279, 2.11255, 3.023));
+    assert_eq!(
+        (knee.limits.lower, knee.limits.upper, knee.limits.effort),
+        (-0.0923279, 2.11255, 3.023)
+    );
     let mimic = model.joint("RHipYawPitch").unwrap().mimic.as_ref().unwrap();
     assert_eq!(mimic.joint, "LHipYawPitch");
     assert_eq!(model.links[model.root].name, "torso");
@@ -32,10 +50,17 @@ fn the_default_reduction_gives_thirteen_bodies_and_twelve_driven_joints() {
     let mut walking = nao::WALKING_JOINTS.to_vec();
     walking.sort_unstable();
     assert_eq!(names, walking);
-    assert!((sim.total_mass() - 5.30535).abs() < 1e-3, "{}", sim.total_mass());
+    assert!(
+        (sim.total_mass() - 5.30535).abs() < 1e-3,
+        "{}",
+        sim.total_mass()
+    );
     // Stand pose: the sole planes at z = 0, the torso about 0.317 m up.
     for foot in sim.foot_poses() {
-        assert!((foot.translation.z - nao::FOOT_HEIGHT).abs() < 1e-4, "{foot:?}");
+        assert!(
+            (foot.translation.z - nao::FOOT_HEIGHT).abs() < 1e-4,
+            "{foot:?}"
+        );
     }
     assert!((sim.torso_pose().translation.z - 0.317).abs() < 0.002);
     let angles = sim.joint_angles();

@@ -13,13 +13,20 @@ fn check_urdf_accepts_the_built_in_model() {
         Ok(o) => o,
         Err(e) => {
             let required = std::env::var("NAO_CPG_REQUIRE_TOOLS").is_ok_and(|v| v == "1");
-            assert!(!required, "check_urdf is required (NAO_CPG_REQUIRE_TOOLS=1) but cannot run: {e}");
+            assert!(
+                !required,
+                "check_urdf is required (NAO_CPG_REQUIRE_TOOLS=1) but cannot run: {e}"
+            );
             eprintln!("check_urdf not found ({e}); install liburdfdom-tools to run this test");
             return;
         }
     };
     let stdout = String::from_utf8_lossy(&output.stdout);
-    assert!(output.status.success(), "check_urdf failed:\n{stdout}\n{}", String::from_utf8_lossy(&output.stderr));
+    assert!(
+        output.status.success(),
+        "check_urdf failed:\n{stdout}\n{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
     assert!(stdout.contains("Successfully Parsed XML"), "{stdout}");
     assert!(stdout.contains("root Link: torso"), "{stdout}");
 }

@@ -6,14 +6,22 @@ use nao_sim::{ObstacleCourse, SimOptions};
 
 #[test]
 fn two_runs_with_the_same_inputs_are_bit_identical() {
-    let options = SimOptions { terrain: ObstacleCourse::random(7, 4, &Default::default()), ..SimOptions::default() };
+    let options = SimOptions {
+        terrain: ObstacleCourse::random(7, 4, &Default::default()),
+        ..SimOptions::default()
+    };
     let runs = [0, 1].map(|_| {
         let mut sim = common::nao_sim(options.clone());
         let m = common::run(&mut sim, Some(&OpenLoopGait::default()), 4.0);
         (m.torso_path, sim.sensors())
     });
     assert!(runs[0].0.len() > 200);
-    let bits = |path: &Vec<[f64; 4]>| path.iter().flatten().map(|v| v.to_bits()).collect::<Vec<_>>();
+    let bits = |path: &Vec<[f64; 4]>| {
+        path.iter()
+            .flatten()
+            .map(|v| v.to_bits())
+            .collect::<Vec<_>>()
+    };
     assert_eq!(bits(&runs[0].0), bits(&runs[1].0));
     assert_eq!(runs[0].1, runs[1].1);
 }

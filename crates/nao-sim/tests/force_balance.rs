@@ -20,16 +20,29 @@ fn the_fsrs_weigh_the_robot_and_the_centres_of_pressure_lie_in_the_soles() {
         n += 1;
     }
     let mean = fsr_sum / n as f32;
-    println!("weight {weight:.3} N, mean FSR total {mean:.3} N, last {:?}", last.fsr);
-    assert!((mean - weight).abs() < 0.05 * weight, "FSRs read {mean} N for a weight of {weight} N");
+    println!(
+        "weight {weight:.3} N, mean FSR total {mean:.3} N, last {:?}",
+        last.fsr
+    );
+    assert!(
+        (mean - weight).abs() < 0.05 * weight,
+        "FSRs read {mean} N for a weight of {weight} N"
+    );
     for side in 0..2 {
         let per_sensor: f32 = last.fsr[side].iter().sum();
         assert!((per_sensor - last.foot_total[side]).abs() < 1e-3 * weight);
         assert!(last.fsr[side].iter().all(|&f| f >= 0.0));
-        assert!(last.foot_total[side] > 0.25 * weight, "foot {side} carries {} N", last.foot_total[side]);
+        assert!(
+            last.foot_total[side] > 0.25 * weight,
+            "foot {side} carries {} N",
+            last.foot_total[side]
+        );
         let [x, y] = last.centre_of_pressure[side].expect("the foot is loaded");
         let [x0, x1, y0, y1] = nao::SOLE_OUTLINE[side];
         println!("foot {side}: CoP ({x:.4}, {y:.4}) in [{x0}, {x1}] x [{y0}, {y1}]");
-        assert!(x > x0 && x < x1 && y > y0 && y < y1, "CoP ({x}, {y}) outside the sole");
+        assert!(
+            x > x0 && x < x1 && y > y0 && y < y1,
+            "CoP ({x}, {y}) outside the sole"
+        );
     }
 }

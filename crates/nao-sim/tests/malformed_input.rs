@@ -20,10 +20,16 @@ fn text_that_is_not_xml_is_a_syntax_error() {
 
 #[test]
 fn a_joint_whose_parent_link_does_not_exist_names_the_joint_and_the_link() {
-    let urdf = nao_with(KNEE, r#"<joint name="LKneePitch" type="revolute"><parent link="LFemur"/>"#);
+    let urdf = nao_with(
+        KNEE,
+        r#"<joint name="LKneePitch" type="revolute"><parent link="LFemur"/>"#,
+    );
     match RobotModel::from_str(&urdf).unwrap_err() {
         Error::UnknownLink { joint, role, link } => {
-            assert_eq!((joint.as_str(), role, link.as_str()), ("LKneePitch", "parent", "LFemur"));
+            assert_eq!(
+                (joint.as_str(), role, link.as_str()),
+                ("LKneePitch", "parent", "LFemur")
+            );
         }
         other => panic!("{other:?}"),
     }
@@ -51,8 +57,15 @@ fn a_link_with_two_parents_names_both_joints() {
       <joint name="bc" type="fixed"><parent link="b"/><child link="c"/></joint>
     </robot>"#;
     match RobotModel::from_str(urdf).unwrap_err() {
-        Error::MultipleParents { link, first, second } => {
-            assert_eq!((link.as_str(), first.as_str(), second.as_str()), ("c", "ac", "bc"));
+        Error::MultipleParents {
+            link,
+            first,
+            second,
+        } => {
+            assert_eq!(
+                (link.as_str(), first.as_str(), second.as_str()),
+                ("c", "ac", "bc")
+            );
         }
         other => panic!("{other:?}"),
     }
@@ -62,7 +75,9 @@ fn a_link_with_two_parents_names_both_joints() {
 fn a_negative_mass_names_the_link() {
     let urdf = nao_with(r#"<mass value="0.38968"/>"#, r#"<mass value="-0.38968"/>"#);
     match RobotModel::from_str(&urdf).unwrap_err() {
-        Error::NegativeMass { link, mass } => assert_eq!((link.as_str(), mass), ("LThigh", -0.38968)),
+        Error::NegativeMass { link, mass } => {
+            assert_eq!((link.as_str(), mass), ("LThigh", -0.38968))
+        }
         other => panic!("{other:?}"),
     }
 }
@@ -130,8 +145,10 @@ fn a_mesh_collision_is_refused_with_the_link_name() {
 
 #[test]
 fn an_unknown_obstacle_shape_is_named() {
-    let err = ObstacleCourse::from_json(r#"{"obstacles": [{"shape": "hexagonal", "x": 0.3, "height": 0.01}]}"#)
-        .unwrap_err();
+    let err = ObstacleCourse::from_json(
+        r#"{"obstacles": [{"shape": "hexagonal", "x": 0.3, "height": 0.01}]}"#,
+    )
+    .unwrap_err();
     match err {
         Error::TerrainSyntax { message } => assert!(message.contains("hexagonal"), "{message}"),
         other => panic!("{other:?}"),
@@ -146,7 +163,11 @@ fn a_negative_obstacle_size_names_the_obstacle_and_the_field() {
     )
     .unwrap_err();
     match err {
-        Error::BadObstacle { index, field, value } => assert_eq!((index, field, value), (1, "width", -0.02)),
+        Error::BadObstacle {
+            index,
+            field,
+            value,
+        } => assert_eq!((index, field, value), (1, "width", -0.02)),
         other => panic!("{other:?}"),
     }
 }
@@ -154,9 +175,22 @@ fn a_negative_obstacle_size_names_the_obstacle_and_the_field() {
 #[test]
 fn bad_simulation_options_are_named() {
     let model = nao::model().unwrap();
-    let err = Simulation::new(&model, SimOptions { dt: -0.01, ..SimOptions::default() }).unwrap_err();
-    assert!(matches!(err, Error::BadOption { option: "dt", .. }), "{err:?}");
-    let nan_pose = SimOptions { initial_pose: vec![("LKneePitch".into(), f32::NAN)], ..SimOptions::default() };
+    let err = Simulation::new(
+        &model,
+        SimOptions {
+            dt: -0.01,
+            ..SimOptions::default()
+        },
+    )
+    .unwrap_err();
+    assert!(
+        matches!(err, Error::BadOption { option: "dt", .. }),
+        "{err:?}"
+    );
+    let nan_pose = SimOptions {
+        initial_pose: vec![("LKneePitch".into(), f32::NAN)],
+        ..SimOptions::default()
+    };
     let err = Simulation::new(&model, nan_pose).unwrap_err();
     assert!(matches!(err, Error::NotFinite { .. }), "{err:?}");
 }

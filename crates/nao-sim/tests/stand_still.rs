@@ -9,7 +9,11 @@ fn the_nao_stands_for_ten_seconds_without_sinking_or_drifting() {
     let metrics = common::run(&mut sim, None, 10.0);
     let end = sim.torso_pose().translation;
     assert!(!metrics.fell, "fell at {:?}", metrics.fall_time_s);
-    let max_dz = metrics.torso_path.iter().map(|p| (p[3] - f64::from(start.z)).abs()).fold(0.0, f64::max);
+    let max_dz = metrics
+        .torso_path
+        .iter()
+        .map(|p| (p[3] - f64::from(start.z)).abs())
+        .fold(0.0, f64::max);
     let max_dxy = metrics
         .torso_path
         .iter()

@@ -6,7 +6,10 @@ use nao_sim::SimOptions;
 use nao_sim::gait::OpenLoopGait;
 
 fn options(dt: f32) -> SimOptions {
-    SimOptions { dt, ..SimOptions::default() }
+    SimOptions {
+        dt,
+        ..SimOptions::default()
+    }
 }
 
 #[test]
@@ -32,6 +35,9 @@ fn halving_the_time_step_changes_the_distance_walked_by_less_than_five_percent()
         m.distance_m
     });
     println!("distance walked in 6 s at dt and dt/2: {distances:?}");
-    assert!(distances[1] > 0.1, "the gait must walk for the comparison to mean something");
+    assert!(
+        distances[1] > 0.1,
+        "the gait must walk for the comparison to mean something"
+    );
     assert!((distances[0] - distances[1]).abs() < 0.05 * distances[1]);
 }

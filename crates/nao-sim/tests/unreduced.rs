@@ -20,11 +20,21 @@ fn the_unreduced_nao_couples_hip_yaw_pitch_and_stands() {
     while sim.time() < 4.0 {
         sim.step();
         let q = sim.joint_angles();
-        assert!((q[l.0] - q[r.0]).abs() < 0.01, "t {}: L {} R {}", sim.time(), q[l.0], q[r.0]);
+        assert!(
+            (q[l.0] - q[r.0]).abs() < 0.01,
+            "t {}: L {} R {}",
+            sim.time(),
+            q[l.0],
+            q[r.0]
+        );
     }
     let q = sim.joint_angles();
     println!("LHipYawPitch {} RHipYawPitch {}", q[l.0], q[r.0]);
-    assert!((q[l.0] + 0.2).abs() < 0.05, "the coupled pair reached {}", q[l.0]);
+    assert!(
+        (q[l.0] + 0.2).abs() < 0.05,
+        "the coupled pair reached {}",
+        q[l.0]
+    );
     // The head, moved through its own servo, follows its target too.
     let head = sim.joint_index("HeadYaw").unwrap();
     sim.set_target(head, 0.5).unwrap();

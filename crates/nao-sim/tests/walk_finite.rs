@@ -21,7 +21,14 @@ fn a_sixteen_second_open_loop_walk_stays_finite_and_is_measured() {
     );
     assert!(metrics.torso_path.iter().flatten().all(|v| v.is_finite()));
     let s = sim.sensors();
-    assert!(s.fsr.iter().flatten().chain(&s.joint_angles).chain(&s.gyro).all(|v| v.is_finite()));
+    assert!(
+        s.fsr
+            .iter()
+            .flatten()
+            .chain(&s.joint_angles)
+            .chain(&s.gyro)
+            .all(|v| v.is_finite())
+    );
     assert!(metrics.distance_m.is_finite() && metrics.velocity_mps.is_finite());
     assert!(metrics.lateral_deviation_m.is_finite() && metrics.lateral_deviation_m >= 0.0);
     if !metrics.fell {

@@ -23,15 +23,24 @@ pub(super) const ANG_X: usize = 3;
 pub(super) fn apply(mb: &mut Multibody, joints: &[SimJoint], targets: &[f32], kp: f32, kd: f32) {
     for (joint, &target) in joints.iter().zip(targets) {
         let v = mb.generalized_velocity()[joint.dof];
-        let Some(link) = mb.link_mut(joint.link_id) else { continue };
+        let Some(link) = mb.link_mut(joint.link_id) else {
+            continue;
+        };
         let q = link.joint.coords()[ANG_X];
         if joint.actuated {
             let torque = (kp * (target - q) - kd * v).clamp(-joint.effort, joint.effort);
-            let rest = if kp > 0.0 { q + (torque + kd * v) / kp } else { q };
+            let rest = if kp > 0.0 {
+                q + (torque + kd * v) / kp
+            } else {
+                q
+            };
             link.joint.set_spring(ANG_X, kp, rest);
         }
         let outside = joint.limited && (q <= joint.lower || q >= joint.upper);
-        link.joint.data.limit_axes.set(JointAxesMask::ANG_X, outside);
+        link.joint
+            .data
+            .limit_axes
+            .set(JointAxesMask::ANG_X, outside);
         if joint.actuated {
             mb.damping_mut()[joint.dof] = kd;
         }

@@ -68,7 +68,7 @@ impl Simulation {
                     for manifold in pair.solver_manifolds() {
                         for point in &manifold.points {
                             let force = point.data.impulse / substep_dt;
-                            if !(force > 0.0) {
+                            if force.is_nan() || force <= 0.0 {
                                 continue;
                             }
                             let local = if foot_is_first {

@@ -183,10 +183,10 @@ fn check_joint(joint: &urdf_rs::Joint) -> Result<()> {
             field: "limit",
         });
     }
-    if !(l.effort > 0.0) {
+    if l.effort <= 0.0 {
         return bad(format!("effort {} must be positive", l.effort));
     }
-    if !(l.velocity > 0.0) {
+    if l.velocity <= 0.0 {
         return bad(format!("velocity {} must be positive", l.velocity));
     }
     if joint.joint_type == urdf_rs::JointType::Revolute {
