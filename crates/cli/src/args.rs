@@ -28,6 +28,30 @@ pub enum Command {
     ///
     /// Example: nao-cpg network --params best.json --seconds 10 --csv targets.csv
     Network(NetworkArgs),
+    /// Print the built-in NAO H25 V5 model as URDF.
+    ///
+    /// Example: nao-cpg urdf > nao.urdf && check_urdf nao.urdf
+    Urdf,
+    /// Walk the simulated NAO with the CPG and print the walk's metrics.
+    ///
+    /// Closed loop (phase resetting and pose control) unless --open-loop.
+    ///
+    /// Examples:
+    ///   nao-cpg walk --params evolve-out/best.json --seconds 16
+    ///   nao-cpg walk --params best.json --obstacles 8 --seed 3 --json
+    Walk(WalkArgs),
+    /// Search the CPG's 11 genes with the paper's genetic algorithm.
+    ///
+    /// Each individual walks 16 s open loop on flat ground and scores f = 80·vel − 100·dev (0 if
+    /// it falls or strongly oscillates). Writes to --out: best.json (loadable by --params),
+    /// history.csv, fitness.png and fitness.svg (Fig. 6), and checkpoint.json after every
+    /// generation.
+    ///
+    /// Examples:
+    ///   nao-cpg evolve                                  # the paper's run: 200 × 50, seed 0
+    ///   nao-cpg evolve --population 40 --generations 10 --seed 7 --out quick
+    ///   nao-cpg evolve --resume quick                   # continue a killed run
+    Evolve(EvolveArgs),
 }
 
 /// Where a CSV goes and how finely it is sampled.
@@ -62,4 +86,126 @@ pub struct NetworkArgs {
     pub params: Option<PathBuf>,
     #[command(flatten)]
     pub out: CsvOut,
+}
+
+/// Which body and ground.
+#[derive(Debug, Args)]
+pub struct BodyArgs {
+    /// A URDF of the robot (NAOqi joint names); default: the built-in NAO H25 V5.
+    #[arg(long, value_name = "FILE")]
+    pub urdf: Option<PathBuf>,
+}
+
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct WalkArgs {
+    /// CPG parameters as JSON (e.g. an `evolve` run's best.json); default: the paper's Table 4.
+    #[arg(long, value_name = "FILE")]
+    pub params: Option<PathBuf>,
+    #[command(flatten)]
+    pub body: BodyArgs,
+    /// Duration of the walk, s.
+    #[arg(long, default_value_t = 16.0, value_name = "T")]
+    pub seconds: f64,
+    /// No feedback: neither phase resetting nor pose control.
+    #[arg(long)]
+    pub open_loop: bool,
+    /// Obstacles from a JSON file (see nao_sim::terrain).
+    #[arg(long, value_name = "FILE", conflicts_with = "obstacles")]
+    pub terrain: Option<PathBuf>,
+    /// A random obstacle course of N obstacles, drawn from --seed.
+    #[arg(long, value_name = "N")]
+    pub obstacles: Option<usize>,
+    /// The seed of the random obstacle course.
+    #[arg(long, default_value_t = 0, value_name = "S", requires = "obstacles")]
+    pub seed: u64,
+    /// Keep simulating after a fall (by default the walk stops there).
+    #[arg(long)]
+    pub no_stop_on_fall: bool,
+    /// Print one JSON object on stdout instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct EvolveArgs {
+    /// Individuals per generation.
+    #[arg(long, default_value_t = 200, value_name = "N")]
+    pub population: usize,
+    /// Generations at most.
+    #[arg(long, default_value_t = 50, value_name = "G")]
+    pub generations: usize,
+    /// The seed that fixes the whole run.
+    #[arg(long, default_value_t = 0, value_name = "S")]
+    pub seed: u64,
+    /// Worker threads; default: one per core.
+    #[arg(long, value_name = "T")]
+    pub threads: Option<usize>,
+    #[command(flatten)]
+    pub body: BodyArgs,
+    /// Output folder.
+    #[arg(long, default_value = "evolve-out", value_name = "DIR")]
+    pub out: PathBuf,
+    /// Continue the run checkpointed in DIR (its settings are the checkpoint's); outputs go to DIR.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["population", "generations", "seed", "out", "seconds"])]
+    pub resume: Option<PathBuf>,
+    /// Seconds each individual walks (a resumed run keeps its own, from DIR/evolve.json).
+    #[arg(long, default_value_t = 16.0, value_name = "T")]
+    pub seconds: f64,
+    /// Probability that two parents are crossed.
+    #[arg(long, default_value_t = 0.8, value_name = "P")]
+    pub crossover_probability: f64,
+    /// Probability that each gene of a child mutates.
+    #[arg(long, default_value_t = 0.1, value_name = "P")]
+    pub mutation_probability: f64,
+    /// Crossover operator.
+    #[arg(long, value_enum, default_value_t = CrossoverArg::Blend)]
+    pub crossover: CrossoverArg,
+    /// Mutation operator.
+    #[arg(long, value_enum, default_value_t = MutationArg::Gaussian)]
+    pub mutation: MutationArg,
+    /// What roulette selection does with negative fitness.
+    #[arg(long, value_enum, default_value_t = NegativeArg::Clamp)]
+    pub negative_fitness: NegativeArg,
+    /// Stop when the best fitness of the last --window generations spans less than this (0: never).
+    #[arg(long, default_value_t = 0.01, value_name = "EPS")]
+    pub epsilon: f64,
+    /// Generations over which --epsilon is judged.
+    #[arg(long, default_value_t = 10, value_name = "W")]
+    pub window: usize,
+    /// No progress bar (for scripts); the summary is still printed.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Crossover operators (see ga::Crossover).
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum CrossoverArg {
+    /// BLX-0.5 blend crossover.
+    Blend,
+    /// Whole arithmetic crossover.
+    Arithmetic,
+    /// Uniform gene swap.
+    Uniform,
+    /// Single cut point.
+    SinglePoint,
+}
+
+/// Mutation operators (see ga::Mutation).
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum MutationArg {
+    /// Normal deviate, σ = 10% of the gene's range.
+    Gaussian,
+    /// Uniform redraw within the bounds.
+    Uniform,
+}
+
+/// Negative fitness under roulette selection (see ga::NegativeFitness).
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+pub enum NegativeArg {
+    /// Count it as 0.
+    Clamp,
+    /// Shift all by the lowest.
+    Shift,
 }

@@ -7,14 +7,22 @@ use anyhow::Result;
 use crate::args::{Cli, Command};
 
 mod csv;
+mod evolve;
 mod network;
 mod oscillator;
+mod walk;
 
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> Result<ExitCode> {
     match cli.command {
         Command::Oscillator(args) => oscillator::run(&args),
         Command::Network(args) => network::run(&args),
+        Command::Urdf => {
+            print!("{}", nao_sim::nao::urdf_string());
+            Ok(())
+        }
+        Command::Walk(args) => walk::run(&args),
+        Command::Evolve(args) => evolve::run(&args),
     }?;
     Ok(ExitCode::SUCCESS)
 }

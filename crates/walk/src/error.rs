@@ -1,0 +1,26 @@
+//! The crate's one error type.
+
+/// What can go wrong setting up or running a walk.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum WalkError {
+    /// The body or its options are invalid.
+    #[error(transparent)]
+    Sim(#[from] nao_sim::Error),
+    /// The CPG's parameters or configuration are invalid.
+    #[error(transparent)]
+    Cpg(#[from] cpg_core::CpgError),
+    /// A walk setting is out of range.
+    #[error("{name} = {value} is invalid: {requirement}")]
+    InvalidSetting {
+        /// The setting.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// What it must satisfy.
+        requirement: &'static str,
+    },
+    /// The CPG drives none of the simulated joints.
+    #[error("the model has none of the joints the CPG drives")]
+    NoDrivenJoints,
+}

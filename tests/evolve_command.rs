@@ -1,0 +1,201 @@
+//! `nao-cpg evolve` writes its outputs, is reproducible at any thread count,
+//! and a run killed with SIGKILL and resumed ends as the uninterrupted run.
+
+mod common;
+
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use common::{nao_cpg, ok};
+
+const SMALL: [&str; 10] = [
+    "--population",
+    "16",
+    "--generations",
+    "12",
+    "--seconds",
+    "5",
+    "--epsilon",
+    "0",
+    "--seed",
+    "11",
+];
+
+fn evolve(dir: &Path, out: &str, threads: &str) {
+    let mut args = vec!["evolve", "--quiet", "--out", out, "--threads", threads];
+    args.extend(SMALL);
+    ok(dir, &args);
+}
+
+/// The result of a run: best.json without timing, the history without seconds.
+fn result(dir: &Path) -> (serde_json::Value, Vec<String>) {
+    let best: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("best.json")).unwrap()).unwrap();
+    let history = std::fs::read_to_string(dir.join("history.csv"))
+        .unwrap()
+        .lines()
+        .map(|l| l.rsplit_once(',').unwrap().0.to_owned())
+        .collect();
+    (best, history)
+}
+
+#[test]
+fn writes_best_history_plot_and_checkpoint() {
+    let dir = tempfile::tempdir().unwrap();
+    evolve(dir.path(), "run", "2");
+    let run = dir.path().join("run");
+    for f in [
+        "best.json",
+        "history.csv",
+        "fitness.png",
+        "fitness.svg",
+        "checkpoint.json",
+    ] {
+        assert!(run.join(f).is_file(), "{f}");
+    }
+    let (best, history) = result(&run);
+    assert_eq!(history.len(), 13, "a header and 12 generations");
+    assert!(best["metrics"]["velocity_mps"].is_number());
+    // best.json replays with `walk --params`.
+    let walked = ok(
+        dir.path(),
+        &[
+            "walk",
+            "--params",
+            "run/best.json",
+            "--open-loop",
+            "--seconds",
+            "5",
+            "--json",
+        ],
+    );
+    let walked: serde_json::Value = serde_json::from_str(&walked).unwrap();
+    assert_eq!(
+        walked["fitness"], best["fitness"],
+        "the replay scores what the GA scored"
+    );
+    let png = std::fs::read(run.join("fitness.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+}
+
+#[test]
+fn one_and_two_threads_give_the_same_run() {
+    let dir = tempfile::tempdir().unwrap();
+    evolve(dir.path(), "one", "1");
+    evolve(dir.path(), "two", "2");
+    assert_eq!(
+        result(&dir.path().join("one")),
+        result(&dir.path().join("two"))
+    );
+}
+
+#[test]
+fn a_run_killed_with_sigkill_and_resumed_ends_as_an_uninterrupted_run() {
+    let dir = tempfile::tempdir().unwrap();
+    evolve(dir.path(), "whole", "2");
+
+    let mut args = vec!["evolve", "--quiet", "--out", "killed", "--threads", "2"];
+    args.extend(SMALL);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_nao-cpg"))
+        .args(&args)
+        .current_dir(dir.path())
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let checkpoint = dir.path().join("killed/checkpoint.json");
+    let started = Instant::now();
+    let killed_at = loop {
+        let generation = std::fs::read_to_string(&checkpoint)
+            .ok()
+            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+            .and_then(|v| v["generation"].as_u64());
+        if let Some(g) = generation.filter(|&g| g >= 2) {
+            child.kill().unwrap(); // SIGKILL
+            break g;
+        }
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the run ended before it could be killed"
+        );
+        assert!(started.elapsed() < Duration::from_secs(300));
+        std::thread::sleep(Duration::from_millis(2));
+    };
+    child.wait().unwrap();
+    assert!(
+        killed_at < 11,
+        "killed mid-run, after generation {killed_at}"
+    );
+    ok(
+        dir.path(),
+        &["evolve", "--quiet", "--resume", "killed", "--threads", "2"],
+    );
+    assert_eq!(
+        result(&dir.path().join("killed")),
+        result(&dir.path().join("whole"))
+    );
+}
+
+#[test]
+fn bad_evolve_input_is_named_and_keeps_finished_work() {
+    let dir = tempfile::tempdir().unwrap();
+    for (args, needle) in [
+        (
+            vec!["evolve", "--population", "1", "--out", "p1"],
+            "at least 2",
+        ),
+        (
+            vec!["evolve", "--mutation-probability", "1.5", "--out", "p2"],
+            "mutation probability",
+        ),
+        (
+            vec!["evolve", "--crossover-probability", "-0.2", "--out", "p3"],
+            "crossover probability",
+        ),
+        (
+            vec!["evolve", "--out", "/proc/nao-cpg-cannot-write"],
+            "/proc/nao-cpg-cannot-write",
+        ),
+        (vec!["evolve", "--resume", "nothing-here"], "nothing-here"),
+    ] {
+        let out = nao_cpg(dir.path(), &args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            !out.status.success() && out.status.code() != Some(101),
+            "{args:?}: {stderr}"
+        );
+        assert!(stderr.contains(needle), "{args:?}: {stderr}");
+    }
+    // A corrupt checkpoint is refused, and the files beside it are left alone.
+    evolve(dir.path(), "done", "2");
+    let done = dir.path().join("done");
+    let best = std::fs::read_to_string(done.join("best.json")).unwrap();
+    let cp = std::fs::read_to_string(done.join("checkpoint.json")).unwrap();
+    std::fs::write(done.join("checkpoint.json"), &cp[..cp.len() / 3]).unwrap();
+    let out = nao_cpg(dir.path(), &["evolve", "--resume", "done"]);
+    assert!(!out.status.success());
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("corrupt"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(
+        std::fs::read_to_string(done.join("best.json")).unwrap(),
+        best
+    );
+    // A checkpoint of another problem (another body) is refused.
+    std::fs::write(done.join("checkpoint.json"), &cp).unwrap();
+    let other = ok(dir.path(), &["urdf"]).replacen("effort=\"", "effort=\"1", 1);
+    std::fs::write(dir.path().join("other.urdf"), other).unwrap();
+    let out = nao_cpg(
+        dir.path(),
+        &["evolve", "--resume", "done", "--urdf", "other.urdf"],
+    );
+    assert!(!out.status.success());
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("another run"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}

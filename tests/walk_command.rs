@@ -1,0 +1,140 @@
+//! `nao-cpg walk` simulates a walk and reports its metrics, as text or as
+//! one JSON object with the documented fields; `nao-cpg urdf` prints the
+//! model it walks.
+
+mod common;
+
+use common::{nao_cpg, ok};
+
+fn json(dir: &std::path::Path, args: &[&str]) -> serde_json::Value {
+    serde_json::from_str(&ok(dir, args)).expect("one JSON object")
+}
+
+#[test]
+fn reports_the_documented_metrics_as_json() {
+    let dir = tempfile::tempdir().unwrap();
+    let v = json(dir.path(), &["walk", "--seconds", "4", "--json"]);
+    for key in [
+        "distance_m",
+        "velocity_mps",
+        "lateral_deviation_m",
+        "fell",
+        "fall_time_s",
+        "fitness",
+        "phase_resets",
+    ] {
+        assert!(v.get(key).is_some(), "no {key} in {v}");
+    }
+    let duration = v["duration_s"].as_f64().unwrap();
+    let fell = v["fell"].as_bool().unwrap();
+    assert!(fell || (duration - 4.0).abs() < 0.05, "{v}");
+    assert_eq!(v["fall_time_s"].is_null(), !fell);
+    let (d, vel) = (
+        v["distance_m"].as_f64().unwrap(),
+        v["velocity_mps"].as_f64().unwrap(),
+    );
+    assert!(
+        (vel - d / duration).abs() < 1e-9,
+        "velocity is distance over duration: {v}"
+    );
+    if fell {
+        assert_eq!(v["fitness"].as_f64().unwrap(), 0.0);
+    }
+}
+
+#[test]
+fn open_loop_and_obstacles_change_the_walk() {
+    let dir = tempfile::tempdir().unwrap();
+    let closed = json(
+        dir.path(),
+        &["walk", "--seconds", "3", "--json", "--no-stop-on-fall"],
+    );
+    let open = json(
+        dir.path(),
+        &[
+            "walk",
+            "--seconds",
+            "3",
+            "--json",
+            "--open-loop",
+            "--no-stop-on-fall",
+        ],
+    );
+    assert_eq!(closed["closed_loop"], true);
+    assert_eq!(open["closed_loop"], false);
+    assert_eq!(open["phase_resets"], 0);
+    let course = json(
+        dir.path(),
+        &[
+            "walk",
+            "--seconds",
+            "3",
+            "--json",
+            "--obstacles",
+            "4",
+            "--seed",
+            "2",
+        ],
+    );
+    assert_eq!(course["obstacles"], 4);
+    // The same inputs give the same walk.
+    let again = json(
+        dir.path(),
+        &[
+            "walk",
+            "--seconds",
+            "3",
+            "--json",
+            "--obstacles",
+            "4",
+            "--seed",
+            "2",
+        ],
+    );
+    assert_eq!(course, again);
+}
+
+#[test]
+fn prints_its_urdf_and_walks_a_urdf_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = ok(dir.path(), &["urdf"]);
+    assert!(
+        urdf.contains("<robot") && urdf.contains("LHipYawPitch") && urdf.contains("RAnkleRoll")
+    );
+    std::fs::write(dir.path().join("nao.urdf"), &urdf).unwrap();
+    let from_file = json(
+        dir.path(),
+        &["walk", "--seconds", "2", "--json", "--urdf", "nao.urdf"],
+    );
+    let built_in = json(dir.path(), &["walk", "--seconds", "2", "--json"]);
+    assert_eq!(from_file, built_in);
+}
+
+#[test]
+fn bad_walk_input_is_named() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("bad.urdf"),
+        "<robot name='x'><link name='a'/><joint",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.path().join("course.json"),
+        r#"{"obstacles": [{"shape": "hexagon", "x": 1.0, "height": 0.01}]}"#,
+    )
+    .unwrap();
+    for (args, needle) in [
+        (vec!["walk", "--urdf", "bad.urdf"], "bad.urdf"),
+        (vec!["walk", "--terrain", "course.json"], "course.json"),
+        (vec!["walk", "--terrain", "missing.json"], "missing.json"),
+        (vec!["walk", "--seconds", "-1"], "seconds"),
+    ] {
+        let out = nao_cpg(dir.path(), &args);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            !out.status.success() && out.status.code() != Some(101),
+            "{args:?}: {stderr}"
+        );
+        assert!(stderr.contains(needle), "{args:?}: {stderr}");
+    }
+}
