@@ -25,3 +25,21 @@ fn two_runs_with_the_same_inputs_are_bit_identical() {
     assert_eq!(bits(&runs[0].0), bits(&runs[1].0));
     assert_eq!(runs[0].1, runs[1].1);
 }
+
+#[test]
+fn a_simulation_can_move_to_another_thread_and_gives_the_same_result_there() {
+    fn assert_send<T: Send + 'static>(_: &T) {}
+    let sim = common::nao_sim(SimOptions::default());
+    assert_send(&sim);
+    let here = {
+        let mut sim = common::nao_sim(SimOptions::default());
+        common::run(&mut sim, Some(&OpenLoopGait::default()), 1.0).torso_path
+    };
+    let there = std::thread::spawn(move || {
+        let mut sim = sim;
+        common::run(&mut sim, Some(&OpenLoopGait::default()), 1.0).torso_path
+    })
+    .join()
+    .unwrap();
+    assert_eq!(here, there);
+}
