@@ -12,6 +12,7 @@
 //! - [`terrain`]: flat ground and obstacles of round, triangular and rectangular section, from
 //!   JSON or from a seed.
 //! - [`metrics`]: forward progress, velocity, lateral deviation, falls, strong oscillation.
+//! - [`walk::walk`]: a controller in the loop, the walk measured, stopped at a fall.
 //! - [`gait::OpenLoopGait`]: a fixed sinusoidal gait, a stand-in for the CPG.
 //!
 //! The same model, options and targets give a bit-identical trajectory (Rapier runs
@@ -51,6 +52,7 @@ mod reduce;
 mod sim;
 pub mod terrain;
 mod urdf;
+pub mod walk;
 
 pub use error::{Error, Result};
 pub use metrics::{FallDetector, WalkMetrics, WalkRecorder};

@@ -2,7 +2,7 @@
 #![allow(dead_code)]
 
 use nao_sim::gait::OpenLoopGait;
-use nao_sim::{SimOptions, Simulation, WalkMetrics, WalkRecorder, nao};
+use nao_sim::{SimOptions, Simulation, WalkMetrics, nao};
 
 /// The built-in NAO with `options`.
 pub fn nao_sim(options: SimOptions) -> Simulation {
@@ -14,19 +14,9 @@ pub fn nao_sim(options: SimOptions) -> Simulation {
 /// walk; stops at a fall.
 pub fn run(sim: &mut Simulation, gait: Option<&OpenLoopGait>, seconds: f64) -> WalkMetrics {
     let ids = sim.joint_ids(&nao::WALKING_JOINTS).expect("walking joints");
-    let mut recorder = WalkRecorder::new();
-    recorder.record(sim, &sim.sensors());
-    while sim.time() < seconds - 1e-9 {
+    nao_sim::walk::walk(sim, &ids, seconds, |t, _, targets| {
         if let Some(g) = gait {
-            let targets = g.targets(sim.time() as f32);
-            for (&id, &q) in ids.iter().zip(&targets) {
-                sim.set_target_clamped(id, q);
-            }
+            targets.copy_from_slice(&g.targets(t as f32));
         }
-        sim.step();
-        if recorder.record(sim, &sim.sensors()) {
-            break;
-        }
-    }
-    recorder.metrics()
+    })
 }
