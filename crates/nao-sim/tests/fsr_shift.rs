@@ -9,7 +9,8 @@ use nao_sim::SimOptions;
 /// targets offset by `delta` rad from the stand pose.
 fn lean(delta: f32) -> [(f32, f32); 2] {
     let mut sim = common::nao_sim(SimOptions::default());
-    sim.set_joint_targets(&[("LAnklePitch", -0.4 + delta), ("RAnklePitch", -0.4 + delta)]).unwrap();
+    sim.set_joint_targets(&[("LAnklePitch", -0.4 + delta), ("RAnklePitch", -0.4 + delta)])
+        .unwrap();
     let metrics = common::run(&mut sim, None, 2.0);
     assert!(!metrics.fell, "leaning by {delta} rad toppled the robot");
     let s = sim.sensors();
@@ -25,8 +26,15 @@ fn leaning_moves_the_centre_of_pressure_and_the_front_sensor_share() {
     let back = lean(-0.08);
     let front = lean(0.08);
     for side in 0..2 {
-        println!("foot {side}: CoP x {:.4} -> {:.4} m, front share {:.3} -> {:.3}", back[side].0, front[side].0, back[side].1, front[side].1);
-        let (lo, hi) = if back[side].0 < front[side].0 { (back[side], front[side]) } else { (front[side], back[side]) };
+        println!(
+            "foot {side}: CoP x {:.4} -> {:.4} m, front share {:.3} -> {:.3}",
+            back[side].0, front[side].0, back[side].1, front[side].1
+        );
+        let (lo, hi) = if back[side].0 < front[side].0 {
+            (back[side], front[side])
+        } else {
+            (front[side], back[side])
+        };
         assert!(hi.0 - lo.0 > 0.01, "the CoP moved only {} m", hi.0 - lo.0);
         assert!(hi.1 > lo.1, "front share did not follow the CoP");
     }
