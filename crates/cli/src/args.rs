@@ -52,6 +52,14 @@ pub enum Command {
     ///   nao-cpg evolve --population 40 --generations 10 --seed 7 --out quick
     ///   nao-cpg evolve --resume quick                   # continue a killed run
     Evolve(EvolveArgs),
+    /// Walk one gait open loop and closed loop over the same seeded obstacle courses.
+    ///
+    /// Prints falls (with Wilson 95% intervals), mean distance, lateral deviation and phase
+    /// resets (with 95% intervals) for each controller. Course i is the random course of
+    /// seed nao_walk::robustness::course_seed(S, i).
+    ///
+    /// Example: nao-cpg robustness --params evolve-out/best.json --courses 100 --seed 1 --json
+    Robustness(RobustnessArgs),
 }
 
 /// Where a CSV goes and how finely it is sampled.
@@ -208,4 +216,35 @@ pub enum NegativeArg {
     Clamp,
     /// Shift all by the lowest.
     Shift,
+}
+
+#[derive(Debug, Args)]
+#[command(allow_negative_numbers = true)]
+pub struct RobustnessArgs {
+    /// CPG parameters as JSON (e.g. an `evolve` run's best.json); default: the paper's Table 4.
+    #[arg(long, value_name = "FILE")]
+    pub params: Option<PathBuf>,
+    #[command(flatten)]
+    pub body: BodyArgs,
+    /// How many courses.
+    #[arg(long, default_value_t = 100, value_name = "N")]
+    pub courses: usize,
+    /// Obstacles per course.
+    #[arg(long, default_value_t = 8, value_name = "K")]
+    pub obstacles: usize,
+    /// The tallest obstacle, m (heights are drawn from 2 mm up to this).
+    #[arg(long, default_value_t = 0.012, value_name = "M")]
+    pub max_height: f64,
+    /// The seed all courses derive from.
+    #[arg(long, default_value_t = 0, value_name = "S")]
+    pub seed: u64,
+    /// Duration of each walk, s.
+    #[arg(long, default_value_t = 16.0, value_name = "T")]
+    pub seconds: f64,
+    /// Worker threads; default: one per core.
+    #[arg(long, value_name = "T")]
+    pub threads: Option<usize>,
+    /// Print one JSON object on stdout instead of a table.
+    #[arg(long)]
+    pub json: bool,
 }

@@ -20,6 +20,7 @@
 mod config;
 mod error;
 mod fitness;
+pub mod robustness;
 mod run;
 
 pub use config::WalkConfig;

@@ -1,0 +1,236 @@
+//! Open loop against closed loop on seeded obstacle courses (paper §4).
+//!
+//! Each course is drawn from the run's seed and its index, so a course can
+//! be replayed alone (`nao-cpg walk --obstacles N --seed S` with the seed
+//! [`course_seed`] gives), and both controllers walk exactly the same
+//! course with the same gait.
+
+use cpg_core::{ControllerConfig, CpgParams};
+use nao_sim::{CourseSpec, ObstacleCourse, RobotModel};
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::{WalkConfig, WalkError, walk};
+
+/// What to run.
+#[derive(Debug, Clone)]
+pub struct RobustnessConfig {
+    /// How many courses. Default 100.
+    pub courses: usize,
+    /// Obstacles per course. Default 8.
+    pub obstacles: usize,
+    /// The ranges courses are drawn from.
+    pub spec: CourseSpec,
+    /// The seed all courses derive from.
+    pub seed: u64,
+    /// The feedback of the closed-loop runs. Default: phase resetting and
+    /// pose control, [`ControllerConfig::default`].
+    pub closed_loop: ControllerConfig,
+    /// The walk (its `control` and terrain are set per run).
+    pub walk: WalkConfig,
+}
+
+impl Default for RobustnessConfig {
+    fn default() -> Self {
+        Self {
+            courses: 100,
+            obstacles: 8,
+            spec: CourseSpec::default(),
+            seed: 0,
+            closed_loop: ControllerConfig::default(),
+            walk: WalkConfig::default(),
+        }
+    }
+}
+
+/// The seed of course `index` of a run seeded `seed`.
+pub fn course_seed(seed: u64, index: usize) -> u64 {
+    seed.wrapping_mul(0x9E37_79B9_7F4A_7C15)
+        .wrapping_add(index as u64)
+}
+
+/// One walk on one course.
+#[derive(Debug, Clone, Serialize)]
+pub struct CourseRun {
+    /// The course's seed.
+    pub course_seed: u64,
+    /// Whether the robot fell.
+    pub fell: bool,
+    /// Forward distance, m.
+    pub distance_m: f64,
+    /// Lateral deviation at the end, m.
+    pub lateral_deviation_m: f64,
+    /// Phase resets started.
+    pub phase_resets: u32,
+}
+
+/// A mean with its 95% confidence interval.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Estimate {
+    /// The point estimate.
+    pub value: f64,
+    /// The interval's lower end.
+    pub low: f64,
+    /// The interval's upper end.
+    pub high: f64,
+}
+
+/// The summary of one controller over all courses.
+#[derive(Debug, Clone, Serialize)]
+pub struct Summary {
+    /// Courses walked.
+    pub courses: usize,
+    /// Courses on which the robot fell.
+    pub falls: usize,
+    /// The fraction that fell, with Wilson's 95% score interval.
+    pub fall_rate: Estimate,
+    /// Mean forward distance, m, with a normal-approximation 95% interval.
+    pub distance_m: Estimate,
+    /// Mean lateral deviation, m, likewise.
+    pub lateral_deviation_m: Estimate,
+    /// Mean phase resets per course, likewise.
+    pub phase_resets: Estimate,
+}
+
+/// Open and closed loop on the same courses.
+#[derive(Debug, Clone, Serialize)]
+pub struct Robustness {
+    /// Without feedback.
+    pub open_loop: Summary,
+    /// With phase resetting and pose control.
+    pub closed_loop: Summary,
+    /// Every course's two runs, open then closed.
+    pub runs: Vec<(CourseRun, CourseRun)>,
+}
+
+/// z for a two-sided 95% interval.
+const Z95: f64 = 1.959_963_984_540_054;
+
+/// Wilson's score interval for `k` successes in `n` trials.
+pub fn wilson(k: usize, n: usize) -> Estimate {
+    if n == 0 {
+        return Estimate {
+            value: f64::NAN,
+            low: 0.0,
+            high: 1.0,
+        };
+    }
+    let (k, n) = (k as f64, n as f64);
+    let p = k / n;
+    let z2 = Z95 * Z95;
+    let centre = (p + z2 / (2.0 * n)) / (1.0 + z2 / n);
+    let half = Z95 * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt() / (1.0 + z2 / n);
+    // The interval always contains p; clamping to it only mends rounding
+    // (at k = 0 the lower end computes as about 1e-17).
+    Estimate {
+        value: p,
+        low: (centre - half).clamp(0.0, p),
+        high: (centre + half).clamp(p, 1.0),
+    }
+}
+
+/// The mean of `x` with a normal-approximation 95% interval.
+pub fn mean_interval(x: &[f64]) -> Estimate {
+    let n = x.len() as f64;
+    if x.is_empty() {
+        return Estimate {
+            value: f64::NAN,
+            low: f64::NAN,
+            high: f64::NAN,
+        };
+    }
+    let mean = x.iter().sum::<f64>() / n;
+    let var = if x.len() > 1 {
+        x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1.0)
+    } else {
+        0.0
+    };
+    let half = Z95 * (var / n).sqrt();
+    Estimate {
+        value: mean,
+        low: mean - half,
+        high: mean + half,
+    }
+}
+
+fn summarise(runs: &[CourseRun]) -> Summary {
+    let falls = runs.iter().filter(|r| r.fell).count();
+    let pick = |f: fn(&CourseRun) -> f64| runs.iter().map(f).collect::<Vec<_>>();
+    Summary {
+        courses: runs.len(),
+        falls,
+        fall_rate: wilson(falls, runs.len()),
+        distance_m: mean_interval(&pick(|r| r.distance_m)),
+        lateral_deviation_m: mean_interval(&pick(|r| r.lateral_deviation_m)),
+        phase_resets: mean_interval(&pick(|r| f64::from(r.phase_resets))),
+    }
+}
+
+/// Walks every course open and closed loop with `params`, in parallel
+/// over courses on rayon's pool.
+pub fn robustness(
+    model: &RobotModel,
+    params: CpgParams,
+    config: &RobustnessConfig,
+) -> Result<Robustness, WalkError> {
+    config.walk.validate()?;
+    let run = |course: &ObstacleCourse,
+               seed: u64,
+               control: ControllerConfig|
+     -> Result<CourseRun, WalkError> {
+        let mut walk_config = config.walk.clone();
+        walk_config.control = control;
+        walk_config.sim.terrain = course.clone();
+        let out = walk(model, params, &walk_config, &mut |_| {})?;
+        Ok(CourseRun {
+            course_seed: seed,
+            fell: out.metrics.fell,
+            distance_m: out.metrics.distance_m,
+            lateral_deviation_m: out.metrics.lateral_deviation_m,
+            phase_resets: out.phase_resets,
+        })
+    };
+    let runs = (0..config.courses)
+        .into_par_iter()
+        .map(|i| {
+            let seed = course_seed(config.seed, i);
+            let course = ObstacleCourse::random(seed, config.obstacles, &config.spec);
+            Ok((
+                run(&course, seed, ControllerConfig::open_loop())?,
+                run(&course, seed, config.closed_loop)?,
+            ))
+        })
+        .collect::<Result<Vec<_>, WalkError>>()?;
+    let (open, closed): (Vec<_>, Vec<_>) = runs.iter().cloned().unzip();
+    Ok(Robustness {
+        open_loop: summarise(&open),
+        closed_loop: summarise(&closed),
+        runs,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wilson_matches_a_worked_example() {
+        // 10 of 100: the 95% Wilson interval is [0.0552, 0.1744].
+        let e = wilson(10, 100);
+        assert!(
+            (e.low - 0.0552).abs() < 1e-3 && (e.high - 0.1744).abs() < 1e-3,
+            "{e:?}"
+        );
+        let none = wilson(0, 50);
+        assert_eq!(none.low, 0.0);
+        assert!(none.high > 0.05 && none.high < 0.08, "{none:?}");
+    }
+
+    #[test]
+    fn mean_interval_of_a_known_sample() {
+        let e = mean_interval(&[1.0, 2.0, 3.0, 4.0]);
+        assert_eq!(e.value, 2.5);
+        // s = 1.29099, s/√n = 0.645497, × 1.96 = 1.26517.
+        assert!((e.high - 2.5 - 1.265_17).abs() < 1e-4);
+    }
+}

@@ -1,0 +1,64 @@
+//! `nao-cpg robustness` walks one gait open and closed loop over the same
+//! seeded courses and reports falls with Wilson intervals and means with
+//! 95% intervals, consistent with the individual runs.
+
+mod common;
+
+use common::ok;
+
+#[test]
+fn reports_consistent_summaries_for_both_controllers() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = ok(
+        dir.path(),
+        &[
+            "robustness",
+            "--courses",
+            "6",
+            "--seconds",
+            "3",
+            "--seed",
+            "4",
+            "--json",
+        ],
+    );
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let runs = v["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 6);
+    for (k, side) in [(0, "open_loop"), (1, "closed_loop")] {
+        let s = &v[side];
+        let falls = runs
+            .iter()
+            .filter(|r| r[k]["fell"].as_bool().unwrap())
+            .count();
+        assert_eq!(s["falls"].as_u64().unwrap() as usize, falls, "{side}");
+        let rate = &s["fall_rate"];
+        let (p, lo, hi) = (
+            rate["value"].as_f64().unwrap(),
+            rate["low"].as_f64().unwrap(),
+            rate["high"].as_f64().unwrap(),
+        );
+        assert!(
+            (p - falls as f64 / 6.0).abs() < 1e-12 && lo <= p && p <= hi,
+            "{rate}"
+        );
+        let mean = runs
+            .iter()
+            .map(|r| r[k]["distance_m"].as_f64().unwrap())
+            .sum::<f64>()
+            / 6.0;
+        assert!((s["distance_m"]["value"].as_f64().unwrap() - mean).abs() < 1e-9);
+    }
+    // Open loop never resets; both controllers walked the same courses.
+    assert!(
+        runs.iter()
+            .all(|r| r[0]["phase_resets"] == 0 && r[0]["course_seed"] == r[1]["course_seed"])
+    );
+    let table = ok(
+        dir.path(),
+        &["robustness", "--courses", "2", "--seconds", "2"],
+    );
+    assert!(
+        table.contains("open loop") && table.contains("closed loop") && table.contains("falls")
+    );
+}
