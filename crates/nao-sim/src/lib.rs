@@ -57,6 +57,8 @@ pub mod walk;
 pub use error::{Error, Result};
 pub use metrics::{FallDetector, WalkMetrics, WalkRecorder};
 pub use model::{Collision, Joint, JointKind, Limits, Link, Mimic, RobotModel, Shape};
+/// The physics engine, for its math types ([`rapier3d::math::Vector`], [`rapier3d::math::Pose`]) in this API.
+pub use rapier3d;
 pub use sim::{JointId, Sensors, SimOptions, Simulation};
 pub use terrain::{CourseSpec, Obstacle, ObstacleCourse, ObstacleShape};
 pub use urdf_rs;

@@ -257,6 +257,7 @@ pub(super) fn build(model: &RobotModel, options: SimOptions) -> Result<Simulatio
         options,
         steps: 0,
         body_count,
+        pending_push: Vector::ZERO,
     })
 }
 

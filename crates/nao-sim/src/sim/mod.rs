@@ -166,6 +166,8 @@ pub struct Simulation {
     options: SimOptions,
     steps: u64,
     body_count: usize,
+    /// Impulse on the torso's centre of mass for the next step, N s ([`Simulation::push`]).
+    pending_push: Vector,
 }
 
 impl std::fmt::Debug for Simulation {
@@ -276,6 +278,15 @@ impl Simulation {
         if let Some(mb) = self.multibody_joints.get_multibody_mut(self.multibody) {
             motors::apply(mb, &self.joints, &self.targets, kp, kd);
         }
+        // A push is the force that delivers its impulse within one step. Rapier keeps user
+        // forces until they are reset, and feeds a multibody link's force into the
+        // generalised forces, so it acts on the whole articulated body as a real push does.
+        let pushed = self.pending_push != Vector::ZERO;
+        if pushed {
+            let force = self.pending_push / self.options.dt;
+            self.bodies[self.torso].add_force(force, true);
+            self.pending_push = Vector::ZERO;
+        }
         self.pipeline.step(
             Vector::new(0.0, 0.0, -9.81),
             &self.params,
@@ -291,7 +302,24 @@ impl Simulation {
             &(),
             &(),
         );
+        if pushed {
+            self.bodies[self.torso].reset_forces(true);
+        }
         self.steps += 1;
+    }
+
+    /// Pushes the torso at its centre of mass with `impulse` (world frame, N s) during the
+    /// next step: a horizontal impulse is the robustness benchmark's push. Impulses given
+    /// before the same step add up. Fails if a component is not finite.
+    pub fn push(&mut self, impulse: Vector) -> Result<()> {
+        if !impulse.is_finite() {
+            return Err(Error::NotFinite {
+                element: "push".to_owned(),
+                field: "impulse",
+            });
+        }
+        self.pending_push += impulse;
+        Ok(())
     }
 
     /// World pose of the torso (root link) frame.
