@@ -3,8 +3,11 @@
 //! huge-page hint), filled through mutable slices without the GIL.
 
 use numpy::ndarray::Dimension;
-use numpy::{Element, IntoPyArray, PyArray, PyArray1, PyArray2, PyArrayMethods};
-use pyo3::exceptions::PyMemoryError;
+use numpy::{
+    AllowTypeChange, Element, IntoPyArray, PyArray, PyArray1, PyArray2, PyArrayLike2,
+    PyArrayMethods,
+};
+use pyo3::exceptions::{PyMemoryError, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
@@ -14,6 +17,28 @@ use crate::errors;
 /// `InvalidParameterError`.
 pub fn steps(steps: i64) -> PyResult<usize> {
     usize::try_from(steps).map_err(|_| errors::invalid(format!("steps = {steps} must be >= 0")))
+}
+
+/// `value` as a 2-D float64 array: anything `numpy.asarray(value, float)`
+/// makes a 2-D array of; a `TypeError` naming `what` for anything else (a
+/// `MemoryError` stays one).
+pub fn float_matrix<'py>(
+    value: &Bound<'py, PyAny>,
+    what: &str,
+) -> PyResult<PyArrayLike2<'py, f64, AllowTypeChange>> {
+    value.extract().map_err(|e: PyErr| {
+        if e.is_instance_of::<PyMemoryError>(value.py()) {
+            return e;
+        }
+        let ty = value
+            .get_type()
+            .name()
+            .map_or_else(|_| "?".to_owned(), |n| n.to_string());
+        PyTypeError::new_err(format!(
+            "{what} must be a 2-D array-like of floats, got {ty} ({})",
+            e.value(value.py())
+        ))
+    })
 }
 
 /// An empty vector with room for `len` values; `MemoryError` if there is none.

@@ -199,7 +199,7 @@ impl PyGaResult {
     }
 }
 
-fn result(py: Python<'_>, o: ga::Outcome) -> PyResult<PyGaResult> {
+pub(crate) fn result(py: Python<'_>, o: ga::Outcome) -> PyResult<PyGaResult> {
     let genes = o.population.first().map_or(0, |i| i.genes.len());
     let flat: Vec<f64> = o
         .population
@@ -223,7 +223,7 @@ fn result(py: Python<'_>, o: ga::Outcome) -> PyResult<PyGaResult> {
     })
 }
 
-fn bounds(b: &PyArrayLike2<'_, f64, AllowTypeChange>) -> PyResult<Bounds> {
+pub(crate) fn bounds(b: &PyArrayLike2<'_, f64, AllowTypeChange>) -> PyResult<Bounds> {
     let shape = b.shape();
     if shape.len() != 2 || shape[1] != 2 {
         return Err(errors::invalid(format!(
@@ -319,6 +319,64 @@ fn drive(
 /// generation up front, and an allocation failure would abort the process.
 const MAX_POPULATION: usize = 10_000_000;
 
+/// The GA's settings as Python passes them.
+pub(crate) struct Settings<'a> {
+    pub population: usize,
+    pub generations: usize,
+    pub crossover_probability: f64,
+    pub mutation_probability: f64,
+    pub elites: usize,
+    pub crossover: &'a str,
+    pub blend_alpha: f64,
+    pub mutation: &'a str,
+    pub mutation_sigma: f64,
+    pub negative_fitness: &'a str,
+    pub convergence_epsilon: f64,
+    pub convergence_window: usize,
+    pub seed: u64,
+}
+
+impl Settings<'_> {
+    /// The `GaConfig` (checked further by `Ga::new`).
+    pub(crate) fn config(&self) -> PyResult<GaConfig> {
+        let population = self.population;
+        if population > MAX_POPULATION {
+            return Err(errors::invalid(format!(
+                "population = {population} is more than the bindings allow ({MAX_POPULATION})"
+            )));
+        }
+        Ok(GaConfig {
+            population,
+            generations: self.generations,
+            crossover_probability: self.crossover_probability,
+            mutation_probability: self.mutation_probability,
+            elites: self.elites,
+            crossover: crossover(self.crossover, self.blend_alpha)?,
+            mutation: mutation(self.mutation, self.mutation_sigma)?,
+            negative_fitness: negative(self.negative_fitness)?,
+            convergence: Convergence {
+                epsilon: self.convergence_epsilon,
+                window: self.convergence_window,
+            },
+            seed: self.seed,
+        })
+    }
+}
+
+/// Creates the checkpoint folder, if any; a `CheckpointError` if it cannot.
+pub(crate) fn create_checkpoint_dir(dir: Option<&std::path::Path>) -> PyResult<()> {
+    if let Some(dir) = dir {
+        std::fs::create_dir_all(dir).map_err(|e| {
+            errors::ga(GaError::Io {
+                action: "create",
+                path: dir.to_path_buf(),
+                source: e,
+            })
+        })?;
+    }
+    Ok(())
+}
+
 /// Runs the paper's GA (§2.3) maximising `fitness(genes, seed)` over
 /// `bounds`, an array-like of `[lower, upper]` rows.
 #[pyfunction]
@@ -327,7 +385,7 @@ const MAX_POPULATION: usize = 10_000_000;
 pub fn ga_run(
     py: Python<'_>,
     fitness: &Bound<'_, PyAny>,
-    bounds: PyArrayLike2<'_, f64, AllowTypeChange>,
+    bounds: &Bound<'_, PyAny>,
     population: usize,
     generations: usize,
     crossover_probability: f64,
@@ -346,36 +404,25 @@ pub fn ga_run(
     callback: Option<Bound<'_, PyAny>>,
 ) -> PyResult<PyGaResult> {
     let fitness = PyFitness::new(fitness)?;
-    if population > MAX_POPULATION {
-        return Err(errors::invalid(format!(
-            "population = {population} is more than the bindings allow ({MAX_POPULATION})"
-        )));
-    }
-    let config = GaConfig {
+    let config = Settings {
         population,
         generations,
         crossover_probability,
         mutation_probability,
         elites,
-        crossover: self::crossover(crossover, blend_alpha)?,
-        mutation: self::mutation(mutation, mutation_sigma)?,
-        negative_fitness: negative(negative_fitness)?,
-        convergence: Convergence {
-            epsilon: convergence_epsilon,
-            window: convergence_window,
-        },
+        crossover,
+        blend_alpha,
+        mutation,
+        mutation_sigma,
+        negative_fitness,
+        convergence_epsilon,
+        convergence_window,
         seed,
-    };
-    let ga = Ga::new(config, self::bounds(&bounds)?, problem).map_err(errors::ga)?;
-    if let Some(dir) = &checkpoint_dir {
-        std::fs::create_dir_all(dir).map_err(|e| {
-            errors::ga(GaError::Io {
-                action: "create",
-                path: dir.clone(),
-                source: e,
-            })
-        })?;
     }
+    .config()?;
+    let bounds = arrays::float_matrix(bounds, "bounds")?;
+    let ga = Ga::new(config, self::bounds(&bounds)?, problem).map_err(errors::ga)?;
+    create_checkpoint_dir(checkpoint_dir.as_deref())?;
     let dir = checkpoint_dir.as_deref();
     drive(py, fitness, callback, |f, observer| {
         ga.run(f, dir, observer)
@@ -409,12 +456,12 @@ pub fn ga_resume(
 pub fn ga_evaluate_population<'py>(
     py: Python<'py>,
     fitness: &Bound<'py, PyAny>,
-    genes: PyArrayLike2<'py, f64, AllowTypeChange>,
+    genes: &Bound<'py, PyAny>,
     seed: u64,
     generation: usize,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let fitness = PyFitness::new(fitness)?;
-    let rows: Vec<Vec<f64>> = genes
+    let rows: Vec<Vec<f64>> = arrays::float_matrix(genes, "genes")?
         .as_array()
         .rows()
         .into_iter()

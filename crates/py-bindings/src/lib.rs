@@ -1,6 +1,8 @@
 //! `nao_cpg._nao_cpg`: the native module of the `nao_cpg` Python package,
 //! binding `cpg-core` (oscillators, the CPG network, feedback and the closed
-//! loop) and `ga` (the genetic algorithm with a Python fitness).
+//! loop), `ga` (the genetic algorithm with a Python fitness) and `nao-walk`
+//! on `nao-sim` (the CPG walking the simulated NAO, and the GA's walk
+//! fitness, evaluated in parallel without the GIL).
 //!
 //! Built by maturin (`pip install ./crates/py-bindings`); the Python side
 //! (`python/nao_cpg`) re-exports these classes under clean names and ships
@@ -19,7 +21,8 @@
 //! # Limitations
 //! - Only the paper's 13-oscillator topology is exposed.
 //! - A Python fitness is evaluated serially on the calling thread (see
-//!   [`ga`](mod@ga)).
+//!   [`ga`](mod@ga)); the built-in walk fitness in parallel (see [`walk`]).
+//! - A single `walk` cannot be interrupted (at most 3600 simulated seconds).
 
 mod arrays;
 mod errors;
@@ -27,6 +30,8 @@ mod feedback;
 mod ga;
 mod network;
 mod oscillator;
+mod parallel;
+mod walk;
 
 use pyo3::prelude::*;
 
@@ -57,6 +62,12 @@ fn _nao_cpg(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(ga::ga_evaluate_population, m)?)?;
     m.add_function(wrap_pyfunction!(ga::ga_evaluation_seed, m)?)?;
     m.add_function(wrap_pyfunction!(ga::ga_evaluation_seeds, m)?)?;
+    m.add_class::<walk::PyWalkResult>()?;
+    m.add_function(wrap_pyfunction!(walk::walk, m)?)?;
+    m.add_function(wrap_pyfunction!(walk::walk_fitness, m)?)?;
+    m.add_function(wrap_pyfunction!(walk::nao_urdf, m)?)?;
+    m.add_function(wrap_pyfunction!(walk::ga_run_walk, m)?)?;
+    m.add_function(wrap_pyfunction!(walk::ga_resume_walk, m)?)?;
     m.add_function(wrap_pyfunction!(network::_bench_rust_loop, m)?)?;
     Ok(())
 }

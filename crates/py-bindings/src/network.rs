@@ -28,13 +28,27 @@ pub fn gene_names() -> Vec<&'static str> {
 
 /// An `f64` narrowed to `f32`, keeping finite values finite (a huge value
 /// is then reported out of bounds, not "not finite").
-fn narrow(v: f64) -> f32 {
+pub(crate) fn narrow(v: f64) -> f32 {
     let x = v as f32;
     if v.is_finite() && !x.is_finite() {
         f32::MAX.copysign(x)
     } else {
         x
     }
+}
+
+/// 11 genes in chromosome order as CPG parameters, checked: an
+/// `InvalidParameterError` for a wrong count, a `GeneError` naming the gene
+/// for a NaN, infinite or out-of-bounds one.
+pub fn params_from_genes(genes: &[f64]) -> PyResult<CpgParams> {
+    let genes: [f64; GENE_COUNT] = genes.try_into().map_err(|_| {
+        errors::invalid(format!(
+            "a chromosome has {GENE_COUNT} genes ({}), got {}",
+            gene_names().join(", "),
+            genes.len()
+        ))
+    })?;
+    CpgParams::new(genes.map(narrow)).map_err(errors::cpg)
 }
 
 /// The 11 genes of the CPG network (`kf`, GAIN1..GAIN6, BIAS1..BIAS4), each
@@ -85,15 +99,9 @@ impl PyCpgParams {
         let Some(genes) = genes else {
             return Ok(Self::table_4());
         };
-        let genes: [f64; GENE_COUNT] = genes.as_slice().try_into().map_err(|_| {
-            errors::invalid(format!(
-                "a chromosome has {GENE_COUNT} genes ({}), got {}",
-                gene_names().join(", "),
-                genes.len()
-            ))
-        })?;
-        let inner = CpgParams::new(genes.map(narrow)).map_err(errors::cpg)?;
-        Ok(Self { inner })
+        Ok(Self {
+            inner: params_from_genes(&genes)?,
+        })
     }
 
     /// The values the paper's GA found (Table 4).

@@ -1,7 +1,13 @@
 """Shared helpers for the nao_cpg tests."""
 
+import importlib.util
+import pathlib
+from collections.abc import Iterator
+from types import ModuleType
+
 import numpy as np
 import numpy.typing as npt
+import pytest
 
 
 def upward_crossings(t: npt.NDArray[np.float64], x: npt.NDArray[np.floating]) -> npt.NDArray[np.float64]:
@@ -10,3 +16,25 @@ def upward_crossings(t: npt.NDArray[np.float64], x: npt.NDArray[np.floating]) ->
     i = np.nonzero((x[:-1] < 0) & (x[1:] >= 0))[0]
     frac = -x[i] / (x[i + 1] - x[i])
     return t[i] + frac * (t[i + 1] - t[i])
+
+
+@pytest.fixture(scope="session")
+def ray_cluster() -> Iterator[ModuleType]:
+    """Ray, with a local two-CPU cluster started once for the session (the
+    test is skipped where ray is not installed)."""
+    ray = pytest.importorskip("ray")
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False, configure_logging=False)
+    try:
+        yield ray
+    finally:
+        ray.shutdown()
+
+
+def load_example(name: str) -> ModuleType:
+    """The module `examples/<name>.py`."""
+    path = pathlib.Path(__file__).parent.parent / "examples" / f"{name}.py"
+    spec = importlib.util.spec_from_file_location(name, path)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module

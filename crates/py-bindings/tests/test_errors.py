@@ -1,7 +1,11 @@
 """Bad input raises the documented exception, for each kind: wrong types
 (TypeError), NaN and out-of-range genes (GeneError naming the gene), bad
-settings (InvalidParameterError), corrupt checkpoints (CheckpointError)."""
+settings (InvalidParameterError), corrupt checkpoints (CheckpointError),
+URDF and terrain files that are missing or unreadable (InputFileError, an
+OSError; InputFileNotFoundError, a FileNotFoundError) or malformed
+(RobotModelError, TerrainError, both ValueError)."""
 
+import errno
 import pathlib
 
 import numpy as np
@@ -135,3 +139,150 @@ def test_fitness_exceptions_propagate_unchanged() -> None:
 
     with pytest.raises(Boom, match="from the callback"):
         ga.run(fitness, [(0.0, 1.0)], population=4, generations=3, callback=bad_callback)
+
+
+TABLE_4 = nao_cpg.CpgParams.table_4().genes.astype(float)
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda: nao_cpg.walk("eleven genes"),
+        lambda: nao_cpg.walk({"kf": 0.3}),  # type: ignore[arg-type]
+        lambda: nao_cpg.walk(np.zeros((2, 11))),
+        lambda: nao_cpg.walk(seconds="long"),  # type: ignore[arg-type]
+        lambda: nao_cpg.walk(obstacles="many"),  # type: ignore[arg-type]
+        lambda: nao_cpg.walk(urdf=3),  # type: ignore[arg-type]
+        lambda: nao_cpg.walk(terrain=["course.json"]),  # type: ignore[arg-type]
+        lambda: nao_cpg.walk_fitness("abc"),
+        lambda: nao_cpg.walk_fitness(TABLE_4),
+        lambda: ga.run_walk(population=4, generations=1, callback=5),  # type: ignore[arg-type]
+        lambda: ga.run(fitness, "bounds"),
+        lambda: ga.evaluate_population(fitness, [1.0, 2.0], 0, 0),
+    ],
+)
+def test_walk_wrong_types_raise_type_error(call: object) -> None:
+    with pytest.raises(TypeError):
+        call()  # type: ignore[operator]
+
+
+@pytest.mark.parametrize("gene", nao_cpg.GENE_NAMES)
+def test_walk_nan_and_out_of_range_genes_are_named(gene: str) -> None:
+    i = nao_cpg.GENE_NAMES.index(gene)
+    genes = TABLE_4.copy()
+    genes[i] = np.nan
+    with pytest.raises(nao_cpg.GeneError, match=f"gene {gene} is not a finite") as e:
+        nao_cpg.walk(genes)
+    assert e.value.gene == gene
+    population = np.tile(TABLE_4, (3, 1))
+    population[2, i] = nao_cpg.CpgParams.bounds()[i, 0] - 1.0
+    with pytest.raises(nao_cpg.GeneError, match=f"individual 2: gene {gene} = .* outside") as e:
+        nao_cpg.walk_fitness(population)
+    assert e.value.gene == gene and isinstance(e.value, ValueError)
+
+
+@pytest.mark.parametrize(
+    ("call", "match"),
+    [
+        (lambda: nao_cpg.walk([0.3] * 3), "11 genes"),
+        (lambda: nao_cpg.walk(seconds=float("nan")), "seconds"),
+        (lambda: nao_cpg.walk(seconds=0.0), "seconds"),
+        (lambda: nao_cpg.walk(seconds=1e6), "seconds"),
+        (lambda: nao_cpg.walk(dt=0.1), "dt"),
+        (lambda: nao_cpg.walk(dt=float("inf")), "dt"),
+        (lambda: nao_cpg.walk(dt=1e-6), "steps a walk may record"),
+        (lambda: nao_cpg.walk(obstacles=-1), "obstacles"),
+        (lambda: nao_cpg.walk(obstacles=2, terrain="course.json"), "not both"),
+        (lambda: nao_cpg.walk_fitness(np.zeros((2, 3))), "shape"),
+        (lambda: nao_cpg.walk_fitness([TABLE_4], threads=0), "threads"),
+        (lambda: nao_cpg.walk_fitness([TABLE_4], seconds=-1.0), "seconds"),
+        (lambda: ga.run_walk(population=1), "at least 2 individuals"),
+        (lambda: ga.run_walk(population=10**9), "population"),
+        (lambda: ga.run_walk(seconds=float("inf")), "seconds"),
+        (lambda: ga.run_walk(crossover="two_point"), "crossover"),  # type: ignore[arg-type]
+        (lambda: ga.run_walk(mutation_sigma=float("nan")), "sigma"),
+    ],
+)
+def test_walk_bad_values_raise_invalid_parameter_error(call: object, match: str) -> None:
+    with pytest.raises(nao_cpg.InvalidParameterError, match=match) as e:
+        call()  # type: ignore[operator]
+    assert isinstance(e.value, ValueError) and isinstance(e.value, nao_cpg.NaoCpgError)
+
+
+def test_missing_and_unreadable_files(tmp_path: pathlib.Path) -> None:
+    missing = tmp_path / "missing.urdf"
+    for call in (
+        lambda: nao_cpg.walk(urdf=missing),
+        lambda: nao_cpg.walk(terrain=missing),
+        lambda: nao_cpg.walk_fitness([TABLE_4], urdf=missing),
+        lambda: ga.run_walk(population=4, generations=1, urdf=missing),
+    ):
+        with pytest.raises(nao_cpg.InputFileNotFoundError, match="No such file") as e:
+            call()
+        assert isinstance(e.value, FileNotFoundError) and isinstance(e.value, nao_cpg.NaoCpgError)
+        assert e.value.errno == errno.ENOENT and e.value.filename == str(missing)
+    # A folder is not a file: an InputFileError, an OSError but not "not found".
+    with pytest.raises(nao_cpg.InputFileError) as d:
+        nao_cpg.walk(urdf=tmp_path)
+    assert isinstance(d.value, OSError) and not isinstance(d.value, FileNotFoundError)
+    assert d.value.errno == errno.EISDIR
+
+
+@pytest.mark.parametrize(
+    ("text", "match"),
+    [
+        ("<robot name='x'><link name='a'/><joint", "cannot parse the URDF"),
+        ("not xml at all", "cannot parse the URDF"),
+        (
+            "<robot name='x'><link name='a'><inertial><mass value='1'/><inertia ixx='1' iyy='1'"
+            " izz='1' ixy='0' ixz='0' iyz='0'/></inertial></link></robot>",
+            "LShoulderPitch",
+        ),
+        (b"\xff\xfe not text", "not UTF-8"),
+    ],
+)
+def test_bad_urdf_raises_robot_model_error(tmp_path: pathlib.Path, text: str | bytes, match: str) -> None:
+    path = tmp_path / "robot.urdf"
+    if isinstance(text, bytes):
+        path.write_bytes(text)
+    else:
+        path.write_text(text)
+    with pytest.raises(nao_cpg.RobotModelError, match=match) as e:
+        nao_cpg.walk(urdf=path, seconds=0.1)
+    assert e.value.path == str(path)
+    assert isinstance(e.value, ValueError) and isinstance(e.value, nao_cpg.InvalidParameterError)
+    with pytest.raises(nao_cpg.RobotModelError, match=match):
+        ga.run_walk(population=4, generations=1, urdf=path)
+    # A built-in NAO whose URDF lost a joint it walks with.
+    broken = nao_cpg.nao_urdf().replace('name="LKneePitch"', 'name="LKnee"')
+    path.write_text(broken)
+    with pytest.raises(nao_cpg.RobotModelError, match="LKneePitch"):
+        nao_cpg.walk(urdf=path, seconds=0.1)
+
+
+@pytest.mark.parametrize(
+    ("text", "match"),
+    [
+        ("{ obstacles", "cannot parse the terrain"),
+        ('{"obstacles": [{"shape": "square", "x": 0.3, "height": 0.01}]}', "cannot parse"),
+        ('{"obstacles": [{"shape": "round", "x": 0.3, "height": -1}]}', "obstacle 0: `height`"),
+    ],
+)
+def test_bad_terrain_raises_terrain_error(tmp_path: pathlib.Path, text: str, match: str) -> None:
+    path = tmp_path / "course.json"
+    path.write_text(text)
+    with pytest.raises(nao_cpg.TerrainError, match=match) as e:
+        nao_cpg.walk(terrain=path, seconds=0.1)
+    assert e.value.path == str(path) and isinstance(e.value, ValueError)
+
+
+def test_walk_checkpoints(tmp_path: pathlib.Path) -> None:
+    with pytest.raises(nao_cpg.CheckpointError, match="cannot read"):
+        ga.resume_walk(tmp_path / "missing")
+    (tmp_path / "checkpoint.json").write_text("{ not json")
+    with pytest.raises(nao_cpg.CheckpointError, match="corrupt"):
+        ga.resume_walk(tmp_path)
+    # A Python fitness's checkpoint is another run.
+    ga.run(fitness, nao_cpg.CpgParams.bounds(), population=4, generations=1, checkpoint_dir=tmp_path / "py")
+    with pytest.raises(nao_cpg.CheckpointError, match="another run"):
+        ga.resume_walk(tmp_path / "py")

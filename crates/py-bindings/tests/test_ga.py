@@ -4,6 +4,7 @@ a population as a pure function that Ray reproduces bit for bit."""
 
 import pathlib
 import threading
+from types import ModuleType
 
 import numpy as np
 import numpy.typing as npt
@@ -113,8 +114,8 @@ def test_cpg_params_bounds_drive_the_ga() -> None:
     assert result.best_genes.shape == (11,)
 
 
-def test_ray_reproduces_the_in_process_evaluation() -> None:
-    ray = pytest.importorskip("ray")
+def test_ray_reproduces_the_in_process_evaluation(ray_cluster: ModuleType) -> None:
+    ray = ray_cluster
     genes = np.random.default_rng(1).uniform(-1, 1, (16, 3))
     seed, generation = 21, 4
     local = ga.evaluate_population(noisy, genes, seed, generation)
@@ -125,13 +126,9 @@ def test_ray_reproduces_the_in_process_evaluation() -> None:
             rng.standard_normal()
         )
 
-    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False, configure_logging=False)
-    try:
-        evaluate = ray.remote(lambda f, g, s: f(g, s))
-        seeds = ga.evaluation_seeds(seed, generation, len(genes))
-        remote = ray.get([evaluate.remote(fitness, g, int(s)) for g, s in zip(genes, seeds)])
-    finally:
-        ray.shutdown()
+    evaluate = ray.remote(lambda f, g, s: f(g, s))
+    seeds = ga.evaluation_seeds(seed, generation, len(genes))
+    remote = ray.get([evaluate.remote(fitness, g, int(s)) for g, s in zip(genes, seeds)])
     assert np.array_equal(np.array(remote), local)
     # The same individuals, evaluated here with the pickled-by-value fitness.
     assert ga.evaluate_population(fitness, genes, seed, generation).tolist() == local.tolist()

@@ -31,6 +31,13 @@ def test_exception_hierarchy() -> None:
     assert issubclass(nao_cpg.CheckpointError, nao_cpg.NaoCpgError)
     assert issubclass(nao_cpg.FitnessError, nao_cpg.NaoCpgError)
     assert not issubclass(nao_cpg.CheckpointError, ValueError)
+    for bad_file in (nao_cpg.RobotModelError, nao_cpg.TerrainError):
+        assert issubclass(bad_file, nao_cpg.InvalidParameterError)
+    assert issubclass(nao_cpg.InputFileError, nao_cpg.NaoCpgError)
+    assert issubclass(nao_cpg.InputFileError, OSError)
+    assert not issubclass(nao_cpg.InputFileError, ValueError)
+    assert issubclass(nao_cpg.InputFileNotFoundError, nao_cpg.InputFileError)
+    assert issubclass(nao_cpg.InputFileNotFoundError, FileNotFoundError)
 
 
 def test_names_lists() -> None:

@@ -29,7 +29,7 @@ def test_misuse_is_rejected() -> None:
     r = mypy(HERE / "misuse.py")
     assert r.returncode == 1, r.stdout + r.stderr
     # One error per line of misuse.
-    for line in (6, 7, 8, 9):
+    for line in (6, 7, 8, 9, 10, 11):
         assert f"misuse.py:{line}:" in r.stdout, r.stdout
 
 

@@ -8,12 +8,22 @@
   :class:`Network`: the 13-oscillator network of Fig. 3 and its joint targets.
 - :class:`PoseController` (eq. 7), :class:`PhaseResetter` (section 3.1),
   :class:`CpgController`: the closed loop, stepped from sensor arrays.
-- :mod:`nao_cpg.ga`: the paper's genetic algorithm with a Python fitness.
+- :func:`walk`: the CPG walking the simulated NAO (Rapier physics, built from
+  URDF), closed or open loop, on flat ground or an obstacle course; a
+  :class:`WalkResult` with the walk's metrics and numpy trajectories.
+- :func:`walk_fitness`: the paper's fitness (eq. 6) of a population of genes,
+  evaluated in parallel in Rust, the GIL released (one call per Ray task);
+  :func:`nao_urdf`: the built-in NAO's URDF, to edit and walk with.
+- :mod:`nao_cpg.ga`: the paper's genetic algorithm with a Python fitness, or
+  with the built-in walk fitness (:func:`nao_cpg.ga.run_walk`).
 
 Signals are ``float32`` arrays (the values the Rust core computes), times
 ``float64``; batch runs release the GIL. Every error of the package's own is
 a :class:`NaoCpgError`; bad values are also ``ValueError``
-(:class:`InvalidParameterError`), wrong types ``TypeError``.
+(:class:`InvalidParameterError`, :class:`RobotModelError`,
+:class:`TerrainError`), unreadable files ``OSError``
+(:class:`InputFileError`, :class:`InputFileNotFoundError`, also a
+``FileNotFoundError``), wrong types ``TypeError``.
 """
 
 from . import ga
@@ -26,6 +36,8 @@ from ._nao_cpg import (
     CpgParams,
     FitnessError,
     GeneError,
+    InputFileError,
+    InputFileNotFoundError,
     InvalidParameterError,
     NaoCpgError,
     Network,
@@ -40,7 +52,13 @@ from ._nao_cpg import (
     PoseCorrection,
     ResetStep,
     ResetTriggerConfig,
+    RobotModelError,
     SupportDetector,
+    TerrainError,
+    WalkResult,
+    nao_urdf,
+    walk,
+    walk_fitness,
 )
 
 __all__ = [
@@ -52,6 +70,8 @@ __all__ = [
     "CpgParams",
     "FitnessError",
     "GeneError",
+    "InputFileError",
+    "InputFileNotFoundError",
     "InvalidParameterError",
     "NaoCpgError",
     "Network",
@@ -66,8 +86,14 @@ __all__ = [
     "PoseCorrection",
     "ResetStep",
     "ResetTriggerConfig",
+    "RobotModelError",
     "SupportDetector",
+    "TerrainError",
+    "WalkResult",
     "ga",
+    "nao_urdf",
+    "walk",
+    "walk_fitness",
 ]
 
 __version__ = "0.1.0"

@@ -21,6 +21,8 @@ __all__ = [
     "GaResult",
     "GeneError",
     "GenerationStats",
+    "InputFileError",
+    "InputFileNotFoundError",
     "InvalidParameterError",
     "JOINT_NAMES",
     "NaoCpgError",
@@ -36,13 +38,21 @@ __all__ = [
     "PoseCorrection",
     "ResetStep",
     "ResetTriggerConfig",
+    "RobotModelError",
     "SupportDetector",
+    "TerrainError",
+    "WalkResult",
     "_bench_rust_loop",
     "ga_evaluate_population",
     "ga_evaluation_seed",
     "ga_evaluation_seeds",
     "ga_resume",
+    "ga_resume_walk",
     "ga_run",
+    "ga_run_walk",
+    "nao_urdf",
+    "walk",
+    "walk_fitness",
 ]
 
 JOINT_NAMES: list[str]
@@ -55,8 +65,16 @@ class GeneError(InvalidParameterError):
     gene: str
 
 class NoOscillationError(InvalidParameterError): ...
+class RobotModelError(InvalidParameterError):
+    path: str | None
+
+class TerrainError(InvalidParameterError):
+    path: str | None
+
 class CheckpointError(NaoCpgError): ...
 class FitnessError(NaoCpgError): ...
+class InputFileError(NaoCpgError, OSError): ...
+class InputFileNotFoundError(InputFileError, FileNotFoundError): ...
 
 @final
 class OscillatorParams:
@@ -429,4 +447,114 @@ def ga_evaluate_population(
 ) -> _F64: ...
 def ga_evaluation_seed(seed: int, generation: int, index: int) -> int: ...
 def ga_evaluation_seeds(seed: int, generation: int, count: int) -> npt.NDArray[np.uint64]: ...
+
+_Path = str | PathLike[str]
+
+@final
+class WalkResult:
+    @property
+    def distance_m(self) -> float: ...
+    @property
+    def velocity_mps(self) -> float: ...
+    @property
+    def lateral_deviation_m(self) -> float: ...
+    @property
+    def max_lateral_deviation_m(self) -> float: ...
+    @property
+    def fell(self) -> bool: ...
+    @property
+    def fall_time_s(self) -> float | None: ...
+    @property
+    def strongly_oscillates(self) -> bool: ...
+    @property
+    def rms_trunk_rate(self) -> float: ...
+    @property
+    def rms_trunk_tilt(self) -> float: ...
+    @property
+    def fitness(self) -> float: ...
+    @property
+    def phase_resets(self) -> int: ...
+    @property
+    def duration_s(self) -> float: ...
+    @property
+    def open_loop(self) -> bool: ...
+    @property
+    def obstacles(self) -> int: ...
+    @property
+    def course(self) -> str: ...
+    @property
+    def dt(self) -> float: ...
+    @property
+    def torso_start(self) -> _F64: ...
+    @property
+    def t(self) -> _F64: ...
+    @property
+    def torso(self) -> _F64: ...
+    @property
+    def joint_names(self) -> list[str]: ...
+    @property
+    def joint_angles(self) -> _F32: ...
+    @property
+    def joint_targets(self) -> _F32: ...
+    @property
+    def fsr(self) -> _F32: ...
+    @property
+    def trunk_pitch(self) -> _F32: ...
+    @property
+    def trunk_roll(self) -> _F32: ...
+    @property
+    def pacemaker(self) -> _F32: ...
+    @property
+    def resets(self) -> npt.NDArray[np.bool_]: ...
+    def __len__(self) -> int: ...
+
+def walk(
+    params: CpgParams | Sequence[float] | npt.NDArray[np.floating[Any]] | None = None,
+    *,
+    seconds: float = 16.0,
+    open_loop: bool = False,
+    obstacles: int | None = None,
+    seed: int = 0,
+    terrain: _Path | None = None,
+    urdf: _Path | None = None,
+    stop_on_fall: bool = True,
+    dt: float | None = None,
+) -> WalkResult: ...
+def nao_urdf() -> str: ...
+def walk_fitness(
+    genes: npt.ArrayLike,
+    *,
+    seconds: float = 16.0,
+    threads: int | None = None,
+    urdf: _Path | None = None,
+) -> _F64: ...
+def ga_run_walk(
+    *,
+    population: int = 200,
+    generations: int = 50,
+    seed: int = 0,
+    seconds: float = 16.0,
+    threads: int | None = None,
+    checkpoint_dir: _Path | None = None,
+    callback: Callable[[GenerationStats], Any] | None = None,
+    urdf: _Path | None = None,
+    crossover_probability: float = 0.8,
+    mutation_probability: float = 0.1,
+    elites: int = 1,
+    crossover: Literal["blend", "arithmetic", "uniform", "single_point"] = "blend",
+    blend_alpha: float = 0.5,
+    mutation: Literal["gaussian", "uniform"] = "gaussian",
+    mutation_sigma: float = 0.1,
+    negative_fitness: Literal["clamp", "shift"] = "clamp",
+    convergence_epsilon: float = 0.01,
+    convergence_window: int = 10,
+) -> GaResult: ...
+def ga_resume_walk(
+    checkpoint_dir: _Path,
+    *,
+    seconds: float = 16.0,
+    threads: int | None = None,
+    callback: Callable[[GenerationStats], Any] | None = None,
+    urdf: _Path | None = None,
+) -> GaResult: ...
 def _bench_rust_loop(steps: int, dt: float = 0.01, record: bool = False) -> float: ...

@@ -16,6 +16,14 @@ the fitness, the genes, the seed and the generation::
     values = [v if math.isfinite(v) else 0.0 for v in values]
     assert values == list(evaluate_population(fitness, genes, seed, generation))
 
+:func:`run_walk` runs the GA with the built-in walk fitness instead (the
+paper's eq. 6 on an open-loop walk of the simulated NAO, as the CLI's
+``nao-cpg evolve`` does), in parallel on ``threads`` Rust threads with the
+GIL released; :func:`resume_walk` continues such a run from its checkpoint.
+:func:`nao_cpg.walk_fitness` evaluates a population with that fitness, a
+pure function of the genes: ``examples/ray_evaluate.py`` spreads it over a
+Ray cluster and gets exactly the in-process values.
+
 Exceptions raised by the fitness or the callback stop the run and propagate
 unchanged; bad settings raise :class:`nao_cpg.InvalidParameterError`, bad
 checkpoints :class:`nao_cpg.CheckpointError`.
@@ -26,7 +34,9 @@ from ._nao_cpg import ga_evaluate_population as evaluate_population
 from ._nao_cpg import ga_evaluation_seed as evaluation_seed
 from ._nao_cpg import ga_evaluation_seeds as evaluation_seeds
 from ._nao_cpg import ga_resume as resume
+from ._nao_cpg import ga_resume_walk as resume_walk
 from ._nao_cpg import ga_run as run
+from ._nao_cpg import ga_run_walk as run_walk
 
 __all__ = [
     "GaResult",
@@ -35,5 +45,7 @@ __all__ = [
     "evaluation_seed",
     "evaluation_seeds",
     "resume",
+    "resume_walk",
     "run",
+    "run_walk",
 ]

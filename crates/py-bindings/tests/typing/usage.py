@@ -47,6 +47,27 @@ def main() -> None:
     values: npt.NDArray[np.float64] = ga.evaluate_population(fitness, result.population, 0, 0)
     seed: int = ga.evaluation_seed(0, 0, 1)
 
+    walked: nao_cpg.WalkResult = nao_cpg.walk(
+        params, seconds=2.0, open_loop=True, obstacles=3, seed=1, dt=0.01, stop_on_fall=False
+    )
+    torso: npt.NDArray[np.float64] = walked.torso
+    fsr: npt.NDArray[np.float32] = walked.fsr
+    fell: bool = walked.fell
+    fall_time: float | None = walked.fall_time_s
+    population = np.tile(params.genes.astype(np.float64), (2, 1))
+    walk_values: npt.NDArray[np.float64] = nao_cpg.walk_fitness(population, seconds=1.0, threads=1)
+    evolved: ga.GaResult = ga.run_walk(population=4, generations=1, seconds=0.5, threads=1)
+    urdf: str = nao_cpg.nao_urdf()
+
+    try:
+        nao_cpg.walk(urdf="missing.urdf")
+    except nao_cpg.InputFileNotFoundError as e:
+        missing: str | None = e.filename
+        print(missing)
+    except nao_cpg.RobotModelError as e:
+        where: str | None = e.path
+        print(where)
+
     try:
         nao_cpg.CpgParams([float("nan")] * 11)
     except nao_cpg.GeneError as e:
@@ -56,6 +77,7 @@ def main() -> None:
         raise
 
     print(output, t, state, targets, names, correction, resets, phase, best, history, values, seed)
+    print(torso, fsr, fell, fall_time, walk_values, evolved, len(urdf))
 
 
 if __name__ == "__main__":

@@ -1,0 +1,152 @@
+"""A simulated walk from Python: its metrics agree with its numpy
+trajectories, open loop its pacemaker is exactly the free network's, it is
+the walk fitness the GA uses, it is reproducible, it takes the course, the
+time step and the URDF it is given, and it releases the GIL."""
+
+import json
+import re
+import pathlib
+import threading
+
+import numpy as np
+import pytest
+
+import nao_cpg
+
+TABLE_4 = nao_cpg.CpgParams.table_4()
+
+
+@pytest.fixture(scope="module")
+def open_walk() -> nao_cpg.WalkResult:
+    return nao_cpg.walk(TABLE_4, seconds=16.0, open_loop=True)
+
+
+def test_metrics_agree_with_the_trajectories(open_walk: nao_cpg.WalkResult) -> None:
+    r = open_walk
+    n = len(r)
+    assert n == round(16.0 / r.dt) and r.dt == pytest.approx(0.015)
+    # One row after each control step.
+    np.testing.assert_allclose(r.t, r.dt * np.arange(1, n + 1), rtol=1e-9)
+    assert r.torso.shape == (n, 3) and r.torso.dtype == np.float64
+    joints = len(r.joint_names)
+    assert joints >= 12 and "LHipPitch" in r.joint_names and "RAnkleRoll" in r.joint_names
+    for name in ("joint_angles", "joint_targets"):
+        a = getattr(r, name)
+        assert a.shape == (n, joints) and a.dtype == np.float32, name
+    assert r.fsr.shape == (n, 2, 4) and r.fsr.dtype == np.float32
+    for name in ("trunk_pitch", "trunk_roll", "pacemaker"):
+        assert getattr(r, name).shape == (n,), name
+    assert r.resets.dtype == np.bool_
+    # The metrics are those of the torso's path from its start.
+    assert r.torso_start.shape == (3,) and r.torso_start[2] > 0.2
+    assert r.distance_m == r.torso[-1, 0] - r.torso_start[0]
+    assert r.lateral_deviation_m == abs(r.torso[-1, 1] - r.torso_start[1])
+    assert r.max_lateral_deviation_m == np.max(np.abs(r.torso[:, 1] - r.torso_start[1]))
+    assert r.duration_s == pytest.approx(r.t[-1])
+    assert r.velocity_mps == pytest.approx(r.distance_m / r.duration_s)
+    assert r.fell is False and r.fall_time_s is None
+    expected = 0.0 if r.strongly_oscillates else 80 * r.velocity_mps - 100 * r.lateral_deviation_m
+    assert r.fitness == pytest.approx(expected, abs=1e-12)
+    # Open loop: no reset, and the standing robot's weight is on its feet.
+    assert r.open_loop and r.phase_resets == 0 and not r.resets.any()
+    weight = r.fsr[0].sum()
+    assert weight == pytest.approx(5.305 * 9.81, rel=0.25)
+    # The servos follow their targets.
+    assert np.median(np.abs(r.joint_angles - r.joint_targets)) < 0.05
+    assert "WalkResult(distance_m=" in repr(r)
+
+
+def test_open_loop_the_pacemaker_is_the_free_network(open_walk: nao_cpg.WalkResult) -> None:
+    r = open_walk
+    # The walk runs the network 3 s on its own first (200 steps of 15 ms).
+    warmup = round(3.0 / r.dt)
+    free = nao_cpg.Network(TABLE_4).run(warmup + len(r), dt=r.dt)
+    np.testing.assert_array_equal(r.pacemaker, free.pacemaker[warmup:])
+    # And the joints are driven at the CPG's frequency.
+    hip = r.joint_targets[:, r.joint_names.index("LHipPitch")]
+    spectrum = np.abs(np.fft.rfft(hip - hip.mean()))
+    peak = np.fft.rfftfreq(len(r), r.dt)[np.argmax(spectrum)]
+    expected = 1.0 / nao_cpg.OscillatorParams().period(TABLE_4.kf)
+    assert peak == pytest.approx(expected, abs=1.5 / (len(r) * r.dt))
+
+
+def test_the_walk_is_the_ga_fitness_and_reproducible(open_walk: nao_cpg.WalkResult) -> None:
+    [fitness] = nao_cpg.walk_fitness([TABLE_4.genes], seconds=16.0)
+    assert fitness == open_walk.fitness
+    again = nao_cpg.walk(list(TABLE_4.genes.astype(float)), open_loop=True)
+    np.testing.assert_array_equal(again.torso, open_walk.torso)
+    np.testing.assert_array_equal(again.joint_angles, open_walk.joint_angles)
+    # The closed loop (phase resetting, pose control) is another walk.
+    closed = nao_cpg.walk(TABLE_4, seconds=4.0)
+    assert not closed.open_loop
+    assert closed.phase_resets == int(closed.resets.sum())
+    assert not np.array_equal(closed.joint_targets[:50], open_walk.joint_targets[:50])
+
+
+def test_a_fall_stops_the_walk_unless_told_otherwise() -> None:
+    # Table 3's upper bounds throw the robot over at once.
+    upper = nao_cpg.CpgParams.bounds()[:, 1]
+    r = nao_cpg.walk(upper, seconds=4.0, open_loop=True)
+    assert r.fell and r.fitness == 0.0
+    assert r.fall_time_s == pytest.approx(r.t[-1])
+    assert len(r) < round(4.0 / r.dt)
+    on = nao_cpg.walk(upper, seconds=4.0, open_loop=True, stop_on_fall=False)
+    assert len(on) == round(4.0 / on.dt)
+    assert on.fall_time_s == r.fall_time_s and on.distance_m == r.distance_m
+    np.testing.assert_array_equal(on.torso[: len(r)], r.torso)
+
+
+def test_obstacles_and_course_files(tmp_path: pathlib.Path, open_walk: nao_cpg.WalkResult) -> None:
+    rough = nao_cpg.walk(TABLE_4, open_loop=True, obstacles=10, seed=1)
+    assert rough.obstacles == 10
+    course = json.loads(rough.course)
+    assert len(course["obstacles"]) == 10
+    assert not np.array_equal(rough.torso, open_walk.torso)
+    other = nao_cpg.walk(TABLE_4, open_loop=True, obstacles=10, seed=2, seconds=0.1)
+    assert other.course != rough.course
+    # The same course from a file is the same walk.
+    path = tmp_path / "course.json"
+    path.write_text(rough.course)
+    from_file = nao_cpg.walk(TABLE_4, open_loop=True, terrain=path)
+    np.testing.assert_array_equal(from_file.torso, rough.torso)
+    assert json.loads(open_walk.course) == {"obstacles": []}
+
+
+def test_time_step_and_urdf(tmp_path: pathlib.Path) -> None:
+    r = nao_cpg.walk(seconds=1.0, dt=0.01)
+    assert len(r) == 100 and r.dt == pytest.approx(0.01)
+    np.testing.assert_allclose(r.t, 0.01 * np.arange(1, 101), rtol=1e-6)
+    # The built-in URDF written to a file is the built-in NAO...
+    urdf = nao_cpg.nao_urdf()
+    assert "<robot" in urdf and "LHipPitch" in urdf
+    path = tmp_path / "nao.urdf"
+    path.write_text(urdf)
+    builtin = nao_cpg.walk(seconds=1.0)
+    np.testing.assert_array_equal(nao_cpg.walk(seconds=1.0, urdf=path).torso, builtin.torso)
+    # ...and a heavier torso is another robot.
+    heavy = tmp_path / "heavy.urdf"
+    heavy.write_text(re.sub(r'<mass value="[^"]+"', '<mass value="2.0"', urdf, count=1))
+    assert heavy.read_text() != urdf
+    assert not np.array_equal(nao_cpg.walk(seconds=1.0, urdf=heavy).torso, builtin.torso)
+
+
+def test_a_walk_releases_the_gil() -> None:
+    ticks = 0
+    stop = threading.Event()
+
+    def count() -> None:
+        nonlocal ticks
+        while not stop.is_set():
+            ticks += 1
+
+    thread = threading.Thread(target=count)
+    thread.start()
+    try:
+        before = ticks
+        nao_cpg.walk(seconds=60.0, stop_on_fall=False, open_loop=True)
+        during = ticks - before
+    finally:
+        stop.set()
+        thread.join()
+    # Holding the GIL would let the counter run only at switch intervals.
+    assert during > 1000
