@@ -76,3 +76,58 @@ pub fn correlation(a: &[f64], b: &[f64]) -> f64 {
     let vb: f64 = b.iter().map(|y| (y - mb).powi(2)).sum();
     cov / (va * vb).sqrt()
 }
+
+/// The repository's root folder.
+pub fn repo_root() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .canonicalize()
+        .expect("the repository root exists")
+}
+
+/// Whether missing tools fail the tests instead of skipping them (`NAO_CPG_REQUIRE_TOOLS=1`,
+/// as `scripts/test` sets it).
+pub fn tools_required() -> bool {
+    std::env::var("NAO_CPG_REQUIRE_TOOLS").is_ok_and(|v| v == "1")
+}
+
+/// A Python interpreter that can import all of `modules`: `$NAO_CPG_PYTHON` if set, else the
+/// project's `.venv/bin/python` (which `scripts/setup` creates). `Err` says why there is none.
+pub fn python_with(modules: &[&str]) -> Result<std::path::PathBuf, String> {
+    let python = match std::env::var_os("NAO_CPG_PYTHON") {
+        Some(p) => std::path::PathBuf::from(p),
+        None => repo_root().join(".venv/bin/python"),
+    };
+    let code = format!("import {}", modules.join(", "));
+    match Command::new(&python).args(["-c", &code]).output() {
+        Ok(out) if out.status.success() => Ok(python),
+        Ok(out) => Err(format!(
+            "{} cannot `{code}`: {} (run scripts/setup, or set NAO_CPG_PYTHON)",
+            python.display(),
+            String::from_utf8_lossy(&out.stderr)
+                .lines()
+                .rfind(|l| !l.trim().is_empty())
+                .unwrap_or("no error message")
+                .trim()
+        )),
+        Err(e) => Err(format!(
+            "cannot run {}: {e} (run scripts/setup, or set NAO_CPG_PYTHON)",
+            python.display()
+        )),
+    }
+}
+
+/// [`python_with`], or `None` after printing why the calling test is skipped; panics instead
+/// when [`tools_required`].
+pub fn python_or_skip(test: &str, modules: &[&str]) -> Option<std::path::PathBuf> {
+    match python_with(modules) {
+        Ok(p) => Some(p),
+        Err(reason) if tools_required() => {
+            panic!("{test}: NAO_CPG_REQUIRE_TOOLS=1 but {reason}")
+        }
+        Err(reason) => {
+            eprintln!("skipping {test}: {reason}");
+            None
+        }
+    }
+}

@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
+use nao_cpg_plots::Size;
 
 /// CPG locomotion for a simulated NAO humanoid: Matsuoka oscillators, a
 /// feedback CPG network, and a genetic algorithm that tunes it
@@ -16,29 +17,52 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Integrate one Table 1 oscillator and write its state and output as CSV (the paper's Fig. 2).
+    /// Integrate one Table 1 oscillator and write its state and output as CSV, or plot them (the paper's Fig. 2).
     ///
-    /// Columns: t, u1, v1, u2, v2, output.
+    /// CSV columns: t, u1, v1, u2, v2, output. The plot draws the same five series against time.
+    /// At least one of --csv and --plot.
     ///
-    /// Example: nao-cpg oscillator --kf 0.2 --seconds 5 --csv fig2.csv
+    /// Examples:
+    ///   nao-cpg oscillator --kf 0.2 --seconds 5 --csv fig2.csv
+    ///   nao-cpg oscillator --kf 0.2 --seconds 5 --plot fig2.svg --plot-size 1200x600
+    #[command(verbatim_doc_comment)]
     Oscillator(OscillatorArgs),
-    /// Run the CPG network open loop and write the pacemaker and the 12 joint targets as CSV.
+    /// Run the CPG network open loop and write the pacemaker and the 12 joint targets as CSV, or plot the targets.
     ///
-    /// Columns: t, pacemaker, then one per driven joint by NAOqi name (radians).
+    /// CSV columns: t, pacemaker, then one per driven joint by NAOqi name (radians). The plot
+    /// stacks three panels: leg pitch joints, leg roll joints, arms. At least one of --csv and
+    /// --plot.
     ///
-    /// Example: nao-cpg network --params best.json --seconds 10 --csv targets.csv
+    /// Examples:
+    ///   nao-cpg network --params best.json --seconds 10 --csv targets.csv
+    ///   nao-cpg network --seconds 4 --csv - --plot targets.png
+    #[command(verbatim_doc_comment)]
     Network(NetworkArgs),
     /// Print the built-in NAO H25 V5 model as URDF.
     ///
     /// Example: nao-cpg urdf > nao.urdf && check_urdf nao.urdf
+    #[command(verbatim_doc_comment)]
     Urdf,
-    /// Walk the simulated NAO with the CPG and print the walk's metrics.
+    /// Walk the simulated NAO with the CPG and print the walk's metrics; optionally record it for Foxglove and plot it.
     ///
     /// Closed loop (phase resetting and pose control) unless --open-loop.
+    ///
+    /// --record writes an MCAP file (zstd chunks) that Foxglove opens as is: in a 3D panel with
+    /// the fixed frame `world`, /tf moves the robot's links and /scene draws them, the ground and
+    /// the obstacles; /joints/angles, /joints/targets, /cpg/outputs, /fsr, /imu and
+    /// /cpg/phase_reset are JSON for the Plot and Raw Messages panels. The recording's size is
+    /// printed on stderr (with --json: in the "recording" object).
+    ///
+    /// --plot DIR writes phase_reset.png and .svg (the paper's Fig. 7: the pacemaker's output,
+    /// the foot forces, the instants a reset held and released the pacemaker) and
+    /// torso_path.png and .svg (the torso's path seen from above, over the obstacles).
     ///
     /// Examples:
     ///   nao-cpg walk --params evolve-out/best.json --seconds 16
     ///   nao-cpg walk --params best.json --obstacles 8 --seed 3 --json
+    ///   nao-cpg walk --obstacles 4 --seed 7 --record walk.mcap --plot walk-plots
+    ///   nao-cpg walk --seconds 60 --record long.mcap --record-every 4
+    #[command(verbatim_doc_comment)]
     Walk(WalkArgs),
     /// Search the CPG's 11 genes with the paper's genetic algorithm.
     ///
@@ -51,6 +75,7 @@ pub enum Command {
     ///   nao-cpg evolve                                  # the paper's run: 200 × 50, seed 0
     ///   nao-cpg evolve --population 40 --generations 10 --seed 7 --out quick
     ///   nao-cpg evolve --resume quick                   # continue a killed run
+    #[command(verbatim_doc_comment)]
     Evolve(EvolveArgs),
     /// Walk one gait open loop and closed loop over the same seeded obstacle courses.
     ///
@@ -59,15 +84,21 @@ pub enum Command {
     /// seed nao_walk::robustness::course_seed(S, i).
     ///
     /// Example: nao-cpg robustness --params evolve-out/best.json --courses 100 --seed 1 --json
+    #[command(verbatim_doc_comment)]
     Robustness(RobustnessArgs),
 }
 
-/// Where a CSV goes and how finely it is sampled.
+/// Where a time series goes (a CSV, a plot, or both) and how finely it is sampled.
 #[derive(Debug, Args)]
 pub struct CsvOut {
     /// Output CSV file; `-` writes to standard output.
-    #[arg(long, value_name = "FILE")]
-    pub csv: PathBuf,
+    #[arg(long, value_name = "FILE", required_unless_present = "plot")]
+    pub csv: Option<PathBuf>,
+    /// Plot the series to FILE, PNG or SVG by its extension (.png, .svg).
+    #[arg(long, value_name = "FILE", value_parser = parse_plot_path)]
+    pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub size: PlotSizeArg,
     /// Simulated duration in seconds.
     #[arg(long, default_value_t = 10.0, value_name = "T")]
     pub seconds: f64,
@@ -133,6 +164,64 @@ pub struct WalkArgs {
     /// Print one JSON object on stdout instead of text.
     #[arg(long)]
     pub json: bool,
+    /// Record the walk to FILE, an MCAP file for Foxglove (see above); an existing file is replaced.
+    #[arg(long, value_name = "FILE")]
+    pub record: Option<PathBuf>,
+    /// Record every N-th simulation step only (phase-reset events are kept whatever step they fall on).
+    #[arg(long, value_name = "N", default_value_t = 1, requires = "record",
+          value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
+    pub record_every: u32,
+    /// Write the walk's plots into DIR (created if missing): phase_reset.png/.svg, torso_path.png/.svg.
+    #[arg(long, value_name = "DIR")]
+    pub plot: Option<PathBuf>,
+    #[command(flatten)]
+    pub size: PlotSizeArg,
+}
+
+/// The size of the plotted images.
+#[derive(Debug, Clone, Copy, Args)]
+pub struct PlotSizeArg {
+    /// Size of the plots, WIDTHxHEIGHT in pixels (each 64 to 8192; an SVG's width and height).
+    #[arg(long, value_name = "WxH", default_value = "900x600", value_parser = parse_size)]
+    pub plot_size: Size,
+}
+
+/// Parses `WIDTHxHEIGHT`, e.g. `900x600`.
+fn parse_size(text: &str) -> Result<Size, String> {
+    let (w, h) = text
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("`{text}` is not WIDTHxHEIGHT, e.g. 900x600"))?;
+    let side = |s: &str, what: &str| -> Result<u32, String> {
+        let v: u32 = s
+            .trim()
+            .parse()
+            .map_err(|_| format!("the {what} `{s}` is not a whole number of pixels"))?;
+        if (64..=8192).contains(&v) {
+            Ok(v)
+        } else {
+            Err(format!("the {what} {v} px is outside 64..=8192"))
+        }
+    };
+    Ok(Size {
+        width: side(w, "width")?,
+        height: side(h, "height")?,
+    })
+}
+
+/// Accepts a path ending in `.png` or `.svg` (any case).
+fn parse_plot_path(text: &str) -> Result<PathBuf, String> {
+    let path = PathBuf::from(text);
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
+        Some("png" | "svg") => Ok(path),
+        _ => Err(format!(
+            "cannot tell the image format of `{text}`: the extension must be .png or .svg"
+        )),
+    }
 }
 
 #[derive(Debug, Args)]

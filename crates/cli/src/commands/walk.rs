@@ -1,13 +1,55 @@
-//! `nao-cpg walk`: one simulated walk and its metrics.
+//! `nao-cpg walk`: one simulated walk and its metrics, optionally recorded to MCAP and plotted.
 
-use anyhow::{Context, Result};
-use cpg_core::ControllerConfig;
-use nao_sim::{CourseSpec, ObstacleCourse};
-use nao_walk::{WalkConfig, walk};
-use serde_json::json;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, anyhow};
+use cpg_core::{ControllerConfig, Topology};
+use nao_cpg_plots::{Obstacle, PhaseReset, Size, TorsoPath, phase_reset, torso_path};
+use nao_record::{RecordError, Recorder, RecordingStats};
+use nao_sim::{CourseSpec, ObstacleCourse, ObstacleShape};
+use nao_walk::{StepView, WalkConfig, walk};
+use serde_json::{Value, json};
 
 use crate::args::WalkArgs;
 use crate::{body, params_file};
+
+/// What the plots need from each step of the walk.
+#[derive(Debug, Default)]
+struct PhaseTrace {
+    pacemaker: usize,
+    data: PhaseReset,
+}
+
+impl PhaseTrace {
+    fn new() -> Self {
+        PhaseTrace {
+            pacemaker: Topology::paper().pacemaker(),
+            data: PhaseReset::default(),
+        }
+    }
+
+    fn push(&mut self, step: &StepView<'_>) {
+        let d = &mut self.data;
+        d.time.push(step.time_s);
+        d.pacemaker
+            .push(f64::from(step.control.network.output(self.pacemaker)));
+        d.left_force.push(f64::from(step.sensors.foot_total[0]));
+        d.right_force.push(f64::from(step.sensors.foot_total[1]));
+        if step.control.reset_started {
+            d.hold_starts.push(step.time_s);
+        }
+        if step.control.reset.released {
+            d.releases.push(step.time_s);
+        }
+    }
+}
+
+/// A recording in progress; the first error stops it and is reported after the walk.
+struct Recording<'a> {
+    path: &'a Path,
+    recorder: Recorder,
+    error: Option<RecordError>,
+}
 
 pub fn run(args: &WalkArgs) -> Result<()> {
     let params = params_file::load(args.params.as_deref())?;
@@ -26,10 +68,55 @@ pub fn run(args: &WalkArgs) -> Result<()> {
         (None, Some(n)) => ObstacleCourse::random(args.seed, n, &CourseSpec::default()),
         (None, None) => ObstacleCourse::flat(),
     };
-    let out = walk(&model, params, &config, &mut |_| {}).context("the walk failed")?;
+    config.validate().context("invalid walk settings")?;
+
+    // The outputs are opened before the walk, so that a bad path fails at once.
+    if let Some(dir) = &args.plot {
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("cannot create the plot folder {}", dir.display()))?;
+    }
+    let mut recording = match &args.record {
+        Some(path) => Some(Recording {
+            path,
+            recorder: Recorder::create(path, &model, &config.sim)
+                .with_context(|| format!("cannot record to {}", path.display()))?
+                .record_every(args.record_every as usize),
+            error: None,
+        }),
+        None => None,
+    };
+    let mut trace = args.plot.as_ref().map(|_| PhaseTrace::new());
+    let mut simulated_s = 0.0;
+
+    let out = walk(&model, params, &config, &mut |step| {
+        simulated_s = step.time_s;
+        if let Some(r) = recording.as_mut().filter(|r| r.error.is_none()) {
+            r.error = r.recorder.record(step).err();
+        }
+        if let Some(t) = trace.as_mut() {
+            t.push(step);
+        }
+    })
+    .context("the walk failed")?;
+
+    let recorded = match recording {
+        Some(r) => Some(finish_recording(r, simulated_s, args.record_every)?),
+        None => None,
+    };
+    let plots = match (&args.plot, trace) {
+        (Some(dir), Some(trace)) => write_plots(
+            dir,
+            trace.data,
+            &out.metrics.torso_path,
+            &config,
+            args.size.plot_size,
+        )?,
+        _ => Vec::new(),
+    };
+
     let m = &out.metrics;
     if args.json {
-        let value = json!({
+        let mut value = json!({
             "distance_m": m.distance_m,
             "velocity_mps": m.velocity_mps,
             "lateral_deviation_m": m.lateral_deviation_m,
@@ -43,6 +130,12 @@ pub fn run(args: &WalkArgs) -> Result<()> {
             "closed_loop": !args.open_loop,
             "obstacles": config.sim.terrain.obstacles.len(),
         });
+        if let Some(r) = &recorded {
+            value["recording"] = r.json();
+        }
+        if !plots.is_empty() {
+            value["plots"] = json!(plots);
+        }
         println!("{value}");
     } else {
         println!(
@@ -64,6 +157,117 @@ pub fn run(args: &WalkArgs) -> Result<()> {
                 "closed loop"
             }
         );
+        if let Some(r) = &recorded {
+            eprintln!("{}", r.text());
+        }
+        if !plots.is_empty() {
+            let names: Vec<_> = plots.iter().map(|p| p.display().to_string()).collect();
+            eprintln!("plotted {}", names.join(", "));
+        }
     }
     Ok(())
+}
+
+/// A finished recording, for the report.
+struct Recorded {
+    path: PathBuf,
+    stats: RecordingStats,
+    simulated_s: f64,
+    every: u32,
+}
+
+impl Recorded {
+    fn bytes_per_second(&self) -> Option<f64> {
+        (self.simulated_s > 0.0).then(|| self.stats.bytes as f64 / self.simulated_s)
+    }
+
+    fn json(&self) -> Value {
+        json!({
+            "path": self.path,
+            "steps": self.stats.steps,
+            "messages": self.stats.messages,
+            "bytes": self.stats.bytes,
+            "simulated_s": self.simulated_s,
+            "bytes_per_simulated_s": self.bytes_per_second(),
+            "record_every": self.every,
+        })
+    }
+
+    fn text(&self) -> String {
+        let rate = match self.bytes_per_second() {
+            Some(b) => format!("{:.1} KiB per simulated second", b / 1024.0),
+            None => "no simulated time".to_owned(),
+        };
+        format!(
+            "recorded {}: {} steps, {} messages, {} bytes over {:.3} simulated s ({rate})",
+            self.path.display(),
+            self.stats.steps,
+            self.stats.messages,
+            self.stats.bytes,
+            self.simulated_s,
+        )
+    }
+}
+
+fn finish_recording(r: Recording<'_>, simulated_s: f64, every: u32) -> Result<Recorded> {
+    let context = || format!("cannot record to {}", r.path.display());
+    if let Some(e) = r.error {
+        // Close what was written; the first error is the one to report.
+        let _ = r.recorder.finish();
+        return Err(anyhow!(e)).with_context(context);
+    }
+    let stats = r.recorder.finish().with_context(context)?;
+    Ok(Recorded {
+        path: r.path.to_path_buf(),
+        stats,
+        simulated_s,
+        every,
+    })
+}
+
+fn shape_name(shape: ObstacleShape) -> &'static str {
+    match shape {
+        ObstacleShape::Round => "round",
+        ObstacleShape::Triangular => "triangular",
+        ObstacleShape::Rectangular => "rectangular",
+    }
+}
+
+/// Writes Fig. 7 and the torso's path into `dir`, PNG and SVG; returns the files written.
+fn write_plots(
+    dir: &Path,
+    reset: PhaseReset,
+    torso: &[[f64; 4]],
+    config: &WalkConfig,
+    size: Size,
+) -> Result<Vec<PathBuf>> {
+    let path = TorsoPath {
+        x: torso.iter().map(|s| s[1]).collect(),
+        y: torso.iter().map(|s| s[2]).collect(),
+        obstacles: config
+            .sim
+            .terrain
+            .obstacles
+            .iter()
+            .map(|o| Obstacle {
+                x: o.x,
+                y: o.y,
+                width: o.effective_width(),
+                length: o.length,
+                label: shape_name(o.shape).to_owned(),
+            })
+            .collect(),
+    };
+    let mut written = Vec::new();
+    for ext in ["png", "svg"] {
+        let file = dir.join(format!("phase_reset.{ext}"));
+        phase_reset(&reset, &file, size)
+            .with_context(|| format!("cannot plot {}", file.display()))?;
+        written.push(file);
+        let file = dir.join(format!("torso_path.{ext}"));
+        torso_path(&path, &file, size)
+            .with_context(|| format!("cannot plot {}", file.display()))?;
+        written.push(file);
+    }
+    Ok(written)
 }
