@@ -54,6 +54,35 @@ fn reports_consistent_summaries_for_both_controllers() {
         runs.iter()
             .all(|r| r[0]["phase_resets"] == 0 && r[0]["course_seed"] == r[1]["course_seed"])
     );
+    // With pushes: each run records its push, the same for both controllers,
+    // horizontal, of the asked size, in the middle half of the walk.
+    let pushed = ok(
+        dir.path(),
+        &[
+            "robustness",
+            "--courses",
+            "3",
+            "--seconds",
+            "3",
+            "--push",
+            "0.4",
+            "--json",
+        ],
+    );
+    let v: serde_json::Value = serde_json::from_str(&pushed).unwrap();
+    for r in v["runs"].as_array().unwrap() {
+        assert_eq!(r[0]["push"], r[1]["push"]);
+        let p = &r[0]["push"];
+        let at = p["at_s"].as_f64().unwrap();
+        let j: Vec<f64> = (0..3)
+            .map(|i| p["impulse_n_s"][i].as_f64().unwrap())
+            .collect();
+        assert!((0.75..=2.25).contains(&at), "{p}");
+        assert!(
+            ((j[0].hypot(j[1])) - 0.4).abs() < 1e-5 && j[2] == 0.0,
+            "{p}"
+        );
+    }
     let table = ok(
         dir.path(),
         &["robustness", "--courses", "2", "--seconds", "2"],

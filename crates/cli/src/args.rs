@@ -330,6 +330,10 @@ pub struct RobustnessArgs {
     /// Duration of each walk, s.
     #[arg(long, default_value_t = 16.0, value_name = "T")]
     pub seconds: f64,
+    /// Also push the torso once per course: a horizontal impulse of J N s in a seeded
+    /// direction at a seeded time in the middle half of the walk (0: no push).
+    #[arg(long, value_name = "J", default_value_t = 0.0)]
+    pub push: f32,
     /// Worker threads; default: one per core.
     #[arg(long, value_name = "T")]
     pub threads: Option<usize>,

@@ -29,8 +29,32 @@ pub struct WalkConfig {
     /// BIAS1, so it acts on the pitch averaged over about a step. 0
     /// disables the filter.
     pub pitch_filter_s: f64,
+    /// Seconds, after the start-up ramp, over which the gait's own mean
+    /// trunk pitch is measured to become eq. 7's reference θ_ref; pose
+    /// control acts only after that window. Default 0: θ_ref is the stand
+    /// pose's pitch, as in the paper, and pose control acts from the first
+    /// step. Why the option: a gait evolved open loop walks with its own
+    /// lean (0.15–0.2 rad forward measured), and against the stand pose's
+    /// pitch K1 = 10 shifts BIAS1 by 1–2 rad before any disturbance; against
+    /// the gait's own mean it corrects only the disturbance. Measured on
+    /// such a gait it still fell within 2–5 s of pose control starting, at
+    /// K1 = ±3 and ±10, while a gait evolved closed loop needs pose control
+    /// during the ramp and falls at 1.7 s with a 2 s window.
+    pub pose_reference_s: f64,
     /// Stop as soon as the robot has fallen (the GA's early stop). Default true.
     pub stop_on_fall: bool,
+    /// Pushes on the torso during the walk. Default none.
+    pub pushes: Vec<Push>,
+}
+
+/// A push: an impulse on the torso's centre of mass, delivered within the step that begins at
+/// or after `at_s` (robustness perturbation, issue 5).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Push {
+    /// Time of the push from the start of the walk, s.
+    pub at_s: f64,
+    /// The impulse, world frame (x forward, y left, z up), N s.
+    pub impulse_n_s: [f32; 3],
 }
 
 impl Default for WalkConfig {
@@ -42,7 +66,9 @@ impl Default for WalkConfig {
             cpg_warmup_s: 3.0,
             ramp_s: 1.0,
             pitch_filter_s: 0.5,
+            pose_reference_s: 0.0,
             stop_on_fall: true,
+            pushes: Vec::new(),
         }
     }
 }
@@ -64,9 +90,18 @@ impl WalkConfig {
             ("cpg_warmup_s", self.cpg_warmup_s),
             ("ramp_s", self.ramp_s),
             ("pitch_filter_s", self.pitch_filter_s),
+            ("pose_reference_s", self.pose_reference_s),
         ] {
             if !(value.is_finite() && (0.0..=60.0).contains(&value)) {
                 return bad(name, value, "must be in [0, 60] s");
+            }
+        }
+        for push in &self.pushes {
+            if !(push.at_s.is_finite() && push.at_s >= 0.0) {
+                return bad("push at_s", push.at_s, "must be a finite time >= 0 s");
+            }
+            if let Some(&v) = push.impulse_n_s.iter().find(|v| !v.is_finite()) {
+                return bad("push impulse_n_s", f64::from(v), "must be finite");
             }
         }
         Ok(())

@@ -23,7 +23,7 @@ mod fitness;
 pub mod robustness;
 mod run;
 
-pub use config::WalkConfig;
+pub use config::{Push, WalkConfig};
 pub use error::WalkError;
 pub use fitness::{ALPHA, GAMMA, WalkFitness, fitness, gene_bounds, params_from_genes};
 pub use run::{StepView, WalkOutcome, walk};

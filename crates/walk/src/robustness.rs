@@ -7,10 +7,11 @@
 
 use cpg_core::{ControllerConfig, CpgParams};
 use nao_sim::{CourseSpec, ObstacleCourse, RobotModel};
+use rand::{RngExt, SeedableRng};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::{WalkConfig, WalkError, walk};
+use crate::{Push, WalkConfig, WalkError, walk};
 
 /// What to run.
 #[derive(Debug, Clone)]
@@ -28,6 +29,10 @@ pub struct RobustnessConfig {
     pub closed_loop: ControllerConfig,
     /// The walk (its `control` and terrain are set per run).
     pub walk: WalkConfig,
+    /// Pushes, the second kind of perturbation: `Some(J)` gives every
+    /// course one horizontal push of `J` N s on the torso (see [`course_push`]),
+    /// the same for both controllers. Default none.
+    pub push_n_s: Option<f32>,
 }
 
 impl Default for RobustnessConfig {
@@ -39,7 +44,22 @@ impl Default for RobustnessConfig {
             seed: 0,
             closed_loop: ControllerConfig::default(),
             walk: WalkConfig::default(),
+            push_n_s: None,
         }
+    }
+}
+
+/// The push of a course: `impulse` N s in a horizontal direction drawn
+/// uniformly, at a time drawn uniformly from the middle half of the walk
+/// (after the start-up, before the end), from a ChaCha8 generator seeded
+/// with the course's seed.
+pub fn course_push(course_seed: u64, impulse: f32, seconds: f64) -> Push {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(course_seed ^ 0x5055_5348);
+    let at_s = rng.random_range(0.25 * seconds..0.75 * seconds);
+    let angle: f32 = rng.random_range(0.0..std::f32::consts::TAU);
+    Push {
+        at_s,
+        impulse_n_s: [impulse * angle.cos(), impulse * angle.sin(), 0.0],
     }
 }
 
@@ -62,6 +82,8 @@ pub struct CourseRun {
     pub lateral_deviation_m: f64,
     /// Phase resets started.
     pub phase_resets: u32,
+    /// The push, if the run had one.
+    pub push: Option<Push>,
 }
 
 /// A mean with its 95% confidence interval.
@@ -174,6 +196,15 @@ pub fn robustness(
     config: &RobustnessConfig,
 ) -> Result<Robustness, WalkError> {
     config.walk.validate()?;
+    if let Some(j) = config.push_n_s {
+        if !(j.is_finite() && j >= 0.0) {
+            return Err(WalkError::InvalidSetting {
+                name: "push_n_s",
+                value: f64::from(j),
+                requirement: "must be a finite impulse >= 0 N s",
+            });
+        }
+    }
     let run = |course: &ObstacleCourse,
                seed: u64,
                control: ControllerConfig|
@@ -181,6 +212,10 @@ pub fn robustness(
         let mut walk_config = config.walk.clone();
         walk_config.control = control;
         walk_config.sim.terrain = course.clone();
+        let push = config
+            .push_n_s
+            .map(|j| course_push(seed, j, walk_config.seconds));
+        walk_config.pushes.extend(push);
         let out = walk(model, params, &walk_config, &mut |_| {})?;
         Ok(CourseRun {
             course_seed: seed,
@@ -188,6 +223,7 @@ pub fn robustness(
             distance_m: out.metrics.distance_m,
             lateral_deviation_m: out.metrics.lateral_deviation_m,
             phase_resets: out.phase_resets,
+            push,
         })
     };
     let runs = (0..config.courses)

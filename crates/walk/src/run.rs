@@ -114,17 +114,46 @@ pub fn walk(
     recorder.record(&sim, &sensors);
     let steps = (config.seconds / dt_s).round() as usize;
     let ramp_steps = (config.ramp_s / dt_s).round().max(1.0);
+    // Eq. 7's reference is the gait's own mean pitch over the window after
+    // the ramp (see WalkConfig::pose_reference_s): until the window closes
+    // the controller sees zero pitch error, afterwards the filtered pitch
+    // relative to that mean.
+    let reference_from = ramp_steps as usize;
+    let reference_to = reference_from + (config.pose_reference_s / dt_s).round() as usize;
+    let (mut pitch_sum, mut gait_pitch) = (0.0_f64, None);
     for step in 0..steps {
+        let filtered = pitch.update(sensors.trunk_pitch);
+        let trunk_pitch_rad = if reference_to == reference_from {
+            filtered
+        } else if step < reference_to {
+            if step >= reference_from {
+                pitch_sum += f64::from(sensors.trunk_pitch);
+            }
+            control.pose.theta_ref
+        } else {
+            let mean = *gait_pitch
+                .get_or_insert((pitch_sum / (reference_to - reference_from) as f64) as f32);
+            control.pose.theta_ref + (filtered - mean)
+        };
         let input = CpgSensors {
             left_foot_n: sensors.foot_total[0],
             right_foot_n: sensors.foot_total[1],
-            trunk_pitch_rad: pitch.update(sensors.trunk_pitch),
+            trunk_pitch_rad,
         };
         let out = cpg.step(dt, &input);
         let blend = ((step + 1) as f32 / ramp_steps as f32).min(1.0);
         for &(id, joint, stand) in &driven {
             let target = stand + blend * (out.network.targets[joint] - stand);
             sim.set_target_clamped(id, target);
+        }
+        let (start, end) = (step as f64 * dt_s, (step + 1) as f64 * dt_s);
+        for push in config
+            .pushes
+            .iter()
+            .filter(|p| (start..end).contains(&p.at_s))
+        {
+            let [x, y, z] = push.impulse_n_s;
+            sim.push(nao_sim::rapier3d::math::Vector::new(x, y, z))?;
         }
         sim.step();
         sensors = sim.sensors();

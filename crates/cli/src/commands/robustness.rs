@@ -22,6 +22,9 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
     if args.courses == 0 {
         bail!("--courses must be at least 1");
     }
+    if !(args.push.is_finite() && args.push >= 0.0) {
+        bail!("--push must be an impulse >= 0 N s, got {}", args.push);
+    }
     let config = RobustnessConfig {
         courses: args.courses,
         obstacles: args.obstacles,
@@ -34,6 +37,7 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
             seconds: args.seconds,
             ..WalkConfig::default()
         },
+        push_n_s: (args.push > 0.0).then_some(args.push),
         ..RobustnessConfig::default()
     };
     let mut pool = rayon::ThreadPoolBuilder::new();
@@ -52,8 +56,13 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
         return Ok(());
     }
     let (o, c) = (&result.open_loop, &result.closed_loop);
+    let push = if args.push > 0.0 {
+        format!(", one {} N s push each", args.push)
+    } else {
+        String::new()
+    };
     println!(
-        "{} courses of {} obstacles up to {:.0} mm, {} s each, seed {}",
+        "{} courses of {} obstacles up to {:.0} mm, {} s each, seed {}{push}",
         args.courses,
         args.obstacles,
         args.max_height * 1000.0,
