@@ -76,11 +76,15 @@ pub(crate) fn render(figure: &impl Figure, path: &Path, size: Size) -> Result<()
     };
     match format {
         Format::Png => {
-            // The bitmap backend reports a failed write as a string; creating the file first
-            // gives the caller the typed io error.
-            std::fs::File::create(path).map_err(io_error)?;
-            let root = BitMapBackend::new(path, dims).into_drawing_area();
-            draw_on(figure, &root, &fonts)?;
+            // Drawn into memory and encoded here rather than by the bitmap backend: its encoder
+            // compresses little (a figure comes out about five times larger) and reports a
+            // failed write as a string, where this gives the caller the typed io error.
+            let mut pixels = vec![0u8; size.width as usize * size.height as usize * 3];
+            {
+                let root = BitMapBackend::with_buffer(&mut pixels, dims).into_drawing_area();
+                draw_on(figure, &root, &fonts)?;
+            }
+            write_png(path, size, &pixels)?;
         }
         Format::Svg => {
             let mut svg = String::new();
@@ -92,6 +96,33 @@ pub(crate) fn render(figure: &impl Figure, path: &Path, size: Size) -> Result<()
         }
     }
     Ok(())
+}
+
+/// Writes 8-bit RGB `pixels` as a PNG, compressed hard (figures are mostly flat colour).
+fn write_png(path: &Path, size: Size, pixels: &[u8]) -> Result<()> {
+    let io_error = |source| PlotError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let encoding_error = |e: png::EncodingError| match e {
+        png::EncodingError::IoError(source) => io_error(source),
+        other => PlotError::Render {
+            message: format!("PNG encoding: {other}"),
+        },
+    };
+    let file = std::fs::File::create(path).map_err(io_error)?;
+    let mut out = std::io::BufWriter::new(file);
+    {
+        let mut encoder = png::Encoder::new(&mut out, size.width, size.height);
+        encoder.set_color(png::ColorType::Rgb);
+        encoder.set_depth(png::BitDepth::Eight);
+        encoder.set_compression(png::Compression::Best);
+        encoder.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
+        let mut writer = encoder.write_header().map_err(encoding_error)?;
+        writer.write_image_data(pixels).map_err(encoding_error)?;
+        writer.finish().map_err(encoding_error)?;
+    }
+    std::io::Write::flush(&mut out).map_err(io_error)
 }
 
 fn draw_on<DB: DrawingBackend>(
