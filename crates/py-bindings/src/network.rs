@@ -523,43 +523,84 @@ fn open_loop(bias1: Option<f32>) -> PyResult<NetworkInputs<PAPER_OSCILLATORS>> {
 }
 
 /// Steps the paper's network (Table 4, RK4) `steps` times in a plain Rust
-/// loop without the GIL and returns the seconds it took. With `record`, the
-/// loop also keeps every step's outputs, targets and pacemaker output in
-/// vectors allocated for the run, as a Rust caller wanting the trajectory
-/// would; without, it keeps nothing. For the benchmark in `bench/`.
+/// loop without the GIL and returns the seconds it took, for the benchmark
+/// in `bench/`. `mode` says what the loop keeps:
+/// - `"rows"`: what `Network.run` keeps, written the way it writes it (each
+///   step's outputs, targets and pacemaker output into zeroed buffers
+///   allocated for the run, then the times): the same loop as `run`, in
+///   Rust, with no Python object;
+/// - `"rows-touched"`: the same, into buffers allocated and written once
+///   before the clock starts, so that their page faults do not count (the
+///   strictest reference: `run` pays for its fresh arrays' pages);
+/// - `"bare"`: nothing (each step's result is only `black_box`ed).
 #[pyfunction]
-#[pyo3(signature = (steps, dt=0.01, record=false))]
-pub fn _bench_rust_loop(py: Python<'_>, steps: i64, dt: f32, record: bool) -> PyResult<f64> {
+#[pyo3(signature = (steps, dt=0.01, mode="rows"))]
+pub fn _bench_rust_loop(py: Python<'_>, steps: i64, dt: f32, mode: &str) -> PyResult<f64> {
+    if !matches!(mode, "rows" | "rows-touched" | "bare") {
+        return Err(errors::invalid(format!(
+            "mode {mode:?} is unknown: use \"rows\", \"rows-touched\" or \"bare\""
+        )));
+    }
     let n = arrays::steps(steps)?;
     let h = oscillator::time_step(dt)?;
-    let net = PaperNetwork::paper(CpgParams::TABLE_4);
-    let sizes = [
-        n.checked_mul(PAPER_OSCILLATORS),
-        n.checked_mul(JOINT_COUNT),
-        Some(n),
-    ];
-    let [Some(outputs), Some(targets), Some(pacemaker)] = sizes else {
+    let mut net = PaperNetwork::paper(CpgParams::TABLE_4);
+    let (Some(outputs), Some(targets)) =
+        (n.checked_mul(PAPER_OSCILLATORS), n.checked_mul(JOINT_COUNT))
+    else {
         return Err(pyo3::exceptions::PyMemoryError::new_err("too many steps"));
     };
+    let inputs = NetworkInputs::OPEN_LOOP;
+    let pm = net.topology().pacemaker();
+    let dt = f64::from(dt);
+    let mode = mode.to_owned();
     Ok(py.detach(move || {
-        let mut net = net;
+        // Row buffers: outputs, targets, pacemaker, times.
+        let fresh = || {
+            (
+                vec![0.0f32; outputs],
+                vec![0.0f32; targets],
+                vec![0.0f32; n],
+                vec![0.0f64; n],
+            )
+        };
+        let touched = (mode == "rows-touched").then(|| {
+            let mut b = fresh();
+            b.0.fill(black_box(1.0));
+            b.1.fill(black_box(1.0));
+            b.2.fill(black_box(1.0));
+            b.3.fill(black_box(1.0));
+            b
+        });
         let started = Instant::now();
-        if record {
-            let mut o: Vec<f32> = Vec::with_capacity(outputs);
-            let mut t: Vec<f32> = Vec::with_capacity(targets);
-            let mut p: Vec<f32> = Vec::with_capacity(pacemaker);
-            for _ in 0..n {
-                let out = net.step(h, black_box(&NetworkInputs::OPEN_LOOP));
-                o.extend_from_slice(&out.outputs);
-                t.extend_from_slice(&out.targets.0);
-                p.push(out.outputs[0]);
+        // What the loop kept, freed after the clock stops.
+        let kept: (Vec<f32>, Vec<f32>, Vec<f32>, Vec<f64>) = match mode.as_str() {
+            "rows" | "rows-touched" => {
+                let (mut o, mut t, mut p, mut times) = touched.unwrap_or_else(fresh);
+                let rows = o
+                    .chunks_exact_mut(PAPER_OSCILLATORS)
+                    .zip(t.chunks_exact_mut(JOINT_COUNT))
+                    .zip(p.iter_mut());
+                for ((o, t), p) in rows {
+                    let out = net.step(h, black_box(&inputs));
+                    o.copy_from_slice(&out.outputs);
+                    t.copy_from_slice(&out.targets.0);
+                    *p = out.outputs[pm];
+                }
+                for (i, v) in times.iter_mut().enumerate() {
+                    *v = (i + 1) as f64 * dt;
+                }
+                (o, t, p, times)
             }
-            black_box((&o, &t, &p));
-        } else {
-            for _ in 0..n {
-                black_box(net.step(h, black_box(&NetworkInputs::OPEN_LOOP)));
+            _ => {
+                for _ in 0..n {
+                    black_box(net.step(h, black_box(&inputs)));
+                }
+                Default::default()
             }
-        }
-        started.elapsed().as_secs_f64()
+        };
+        black_box(&kept);
+        let elapsed = started.elapsed().as_secs_f64();
+        drop(kept);
+        elapsed
     }))
 }

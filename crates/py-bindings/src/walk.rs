@@ -334,7 +334,19 @@ impl PyWalkResult {
 }
 
 /// Walks the simulated NAO (or the robot of `urdf`) with the CPG's genes
-/// `params` (a `CpgParams` or 11 numbers; Table 4 by default).
+/// `params` (a `CpgParams` or 11 numbers; Table 4 by default), the GIL
+/// released, and returns a `WalkResult`: the metrics and one row of
+/// trajectories after each control step.
+///
+/// - `seconds`: the walk's length, in (0, 3600] (default 16, the paper's).
+/// - `open_loop`: no feedback (phase resetting and pose control off), as
+///   the GA's fitness walks; default closed loop.
+/// - `obstacles`, `seed`: a random course of that many obstacles drawn
+///   from `seed`; or `terrain`: a course file (JSON); flat by default.
+/// - `urdf`: a robot description file instead of the built-in NAO.
+/// - `stop_on_fall`: end the walk at a fall (default); if false it runs
+///   on, but the metrics stay those up to the fall.
+/// - `dt`: the physics and control step, s, in (0, 0.05] (default 0.015).
 #[pyfunction]
 #[pyo3(signature = (params=None, *, seconds=16.0, open_loop=false, obstacles=None, seed=0, terrain=None, urdf=None, stop_on_fall=true, dt=None))]
 #[allow(clippy::too_many_arguments)]
@@ -465,9 +477,11 @@ fn population_rows(
         .collect()
 }
 
-/// The walk fitness of every row of `genes` (an (n, 11) array-like), in
-/// parallel on `threads` threads, the GIL released. A pure function of the
-/// genes (and `seconds`, `urdf`): the same values wherever it runs.
+/// The walk fitness of every row of `genes` (an (n, 11) array-like), as
+/// the GA computes it (eq. 6 on an open-loop walk of `seconds` on flat
+/// ground, stopped at a fall), in parallel on `threads` threads (default:
+/// one per CPU), the GIL released. A pure function of the genes (and
+/// `seconds`, `urdf`): the same values wherever it runs.
 #[pyfunction]
 #[pyo3(signature = (genes, *, seconds=16.0, threads=None, urdf=None))]
 pub fn walk_fitness<'py>(
@@ -538,7 +552,11 @@ fn drive_walk(
     result(py, outcome.map_err(errors::ga)?)
 }
 
-/// The paper's GA over Table 3's bounds with the built-in walk fitness.
+/// The paper's GA over Table 3's bounds with the built-in walk fitness
+/// (`walk_fitness`), evaluated on `threads` Rust threads with the GIL
+/// released; `callback(GenerationStats)` is called on the calling thread
+/// after each generation. The settings are `ga.run`'s; the result is the
+/// same at any thread count.
 #[pyfunction]
 #[pyo3(signature = (*, population=200, generations=50, seed=0, seconds=16.0, threads=None, checkpoint_dir=None, callback=None, urdf=None, crossover_probability=0.8, mutation_probability=0.1, elites=1, crossover="blend", blend_alpha=0.5, mutation="gaussian", mutation_sigma=0.1, negative_fitness="clamp", convergence_epsilon=0.01, convergence_window=10))]
 #[allow(clippy::too_many_arguments)]
