@@ -12,8 +12,9 @@ pub struct WalkConfig {
     pub seconds: f64,
     /// The feedback: closed loop (phase resetting and pose control) by
     /// default, [`ControllerConfig::open_loop`] for none. The CPG runs at
-    /// the simulation's rate (100 Hz at the default 10 ms step, the NAO's
-    /// own motion-control rate), one controller step per physics step.
+    /// the simulation's rate, one controller step per physics step: 66.7 Hz
+    /// at the default 15 ms step (the NAO's own motion control runs at
+    /// 100 Hz).
     pub control: ControllerConfig,
     /// The body's simulation settings, terrain included.
     pub sim: SimOptions,
