@@ -80,6 +80,50 @@ fn writes_best_history_plot_and_checkpoint() {
 }
 
 #[test]
+fn a_closed_loop_run_says_so_and_its_best_replays_closed_loop() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut args = vec!["evolve", "--quiet", "--out", "closed", "--closed-loop"];
+    args.extend([
+        "--population",
+        "10",
+        "--generations",
+        "3",
+        "--seconds",
+        "4",
+        "--seed",
+        "5",
+    ]);
+    ok(dir.path(), &args);
+    let best: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("closed/best.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(best["evaluation"]["control"], "closed loop");
+    let walked = ok(
+        dir.path(),
+        &[
+            "walk",
+            "--params",
+            "closed/best.json",
+            "--seconds",
+            "4",
+            "--json",
+        ],
+    );
+    let walked: serde_json::Value = serde_json::from_str(&walked).unwrap();
+    assert_eq!(walked["fitness"], best["fitness"]);
+    // A resumed run keeps evaluating closed loop.
+    let resumed = nao_cpg(
+        dir.path(),
+        &["evolve", "--resume", "closed", "--closed-loop"],
+    );
+    assert!(
+        !resumed.status.success(),
+        "--resume with --closed-loop must be refused"
+    );
+}
+
+#[test]
 fn one_and_two_threads_give_the_same_run() {
     let dir = tempfile::tempdir().unwrap();
     evolve(dir.path(), "one", "1");

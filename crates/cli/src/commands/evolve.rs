@@ -24,14 +24,19 @@ pub fn run(args: &EvolveArgs) -> Result<()> {
     let out = args.resume.clone().unwrap_or_else(|| args.out.clone());
     // The evaluation's own settings live beside the checkpoint, so that a
     // resumed run evaluates as the run it continues.
-    let seconds = match &args.resume {
+    let (seconds, closed_loop) = match &args.resume {
         Some(dir) => read_settings(dir)?,
-        None => args.seconds,
+        None => (args.seconds, args.closed_loop),
     };
-    // The paper evaluates open loop, on flat ground (§2.3, §4).
+    // The paper evaluates open loop, on flat ground (§2.3, §4); --closed-loop
+    // evolves the gait with its feedback.
     let walk_config = WalkConfig {
         seconds,
-        control: ControllerConfig::open_loop(),
+        control: if closed_loop {
+            ControllerConfig::default()
+        } else {
+            ControllerConfig::open_loop()
+        },
         ..WalkConfig::default()
     };
     walk_config.validate().context("invalid --seconds")?;
@@ -45,7 +50,10 @@ pub fn run(args: &EvolveArgs) -> Result<()> {
         write_atomic(
             &out,
             SETTINGS,
-            serde_json::to_string_pretty(&json!({ "seconds": seconds }))?.as_bytes(),
+            serde_json::to_string_pretty(
+                &json!({ "seconds": seconds, "closed_loop": closed_loop }),
+            )?
+            .as_bytes(),
         )?;
     }
 
@@ -145,7 +153,9 @@ fn ga_config(args: &EvolveArgs) -> Result<GaConfig> {
 /// The file holding the evaluation settings of a run, in its folder.
 const SETTINGS: &str = "evolve.json";
 
-fn read_settings(dir: &Path) -> Result<f64> {
+/// The evaluation settings of the run in `dir`: seconds, closed loop (absent in runs from
+/// before the option: open loop).
+fn read_settings(dir: &Path) -> Result<(f64, bool)> {
     let path = dir.join(SETTINGS);
     let text = fs::read_to_string(&path).with_context(|| {
         format!(
@@ -156,9 +166,19 @@ fn read_settings(dir: &Path) -> Result<f64> {
     })?;
     let value: serde_json::Value =
         serde_json::from_str(&text).with_context(|| format!("{} is corrupt", path.display()))?;
-    value["seconds"]
+    let seconds = value["seconds"]
         .as_f64()
-        .with_context(|| format!("{} is corrupt: no \"seconds\"", path.display()))
+        .with_context(|| format!("{} is corrupt: no \"seconds\"", path.display()))?;
+    let closed_loop = match &value["closed_loop"] {
+        serde_json::Value::Null => false,
+        v => v.as_bool().with_context(|| {
+            format!(
+                "{} is corrupt: \"closed_loop\" is not a boolean",
+                path.display()
+            )
+        })?,
+    };
+    Ok((seconds, closed_loop))
 }
 
 /// Creates the output folder and proves it writable before any work.
@@ -233,7 +253,11 @@ fn finish(
     let replay = walk(&fitness.model, params, &fitness.config, &mut |_| {})?;
     let m = &replay.metrics;
     let metrics = json!({
-        "evaluation": { "seconds": fitness.config.seconds, "control": "open loop", "terrain": "flat" },
+        "evaluation": {
+            "seconds": fitness.config.seconds,
+            "control": if fitness.config.control.phase_reset { "closed loop" } else { "open loop" },
+            "terrain": "flat",
+        },
         "metrics": {
             "distance_m": m.distance_m,
             "velocity_mps": m.velocity_mps,
