@@ -196,14 +196,14 @@ pub fn robustness(
     config: &RobustnessConfig,
 ) -> Result<Robustness, WalkError> {
     config.walk.validate()?;
-    if let Some(j) = config.push_n_s {
-        if !(j.is_finite() && j >= 0.0) {
-            return Err(WalkError::InvalidSetting {
-                name: "push_n_s",
-                value: f64::from(j),
-                requirement: "must be a finite impulse >= 0 N s",
-            });
-        }
+    if let Some(j) = config.push_n_s
+        && !(j.is_finite() && j >= 0.0)
+    {
+        return Err(WalkError::InvalidSetting {
+            name: "push_n_s",
+            value: f64::from(j),
+            requirement: "must be a finite impulse >= 0 N s",
+        });
     }
     let run = |course: &ObstacleCourse,
                seed: u64,
