@@ -111,6 +111,33 @@ fn prints_its_urdf_and_walks_a_urdf_file() {
 }
 
 #[test]
+fn each_feedback_can_be_switched_off() {
+    let dir = tempfile::tempdir().unwrap();
+    let walk = |extra: &[&str]| {
+        let mut args = vec!["walk", "--seconds", "3", "--no-stop-on-fall", "--json"];
+        args.extend(extra);
+        let mut v = json(dir.path(), &args);
+        v.as_object_mut().unwrap().remove("closed_loop");
+        v
+    };
+    let open = walk(&["--open-loop"]);
+    let neither = walk(&["--no-phase-reset", "--no-pose-control"]);
+    assert_eq!(
+        neither, open,
+        "closed loop without both feedbacks is open loop"
+    );
+    let reset_only = walk(&["--no-pose-control"]);
+    let pose_only = walk(&["--no-phase-reset"]);
+    let both = walk(&[]);
+    // Pose control acts on Table 4's walk from the start: with it the walk differs.
+    assert_ne!(pose_only, open);
+    assert_eq!(pose_only["phase_resets"], 0);
+    assert_ne!(both, reset_only);
+    // Against the gait's own mean pitch, pose control waits for its window.
+    assert_ne!(walk(&["--pose-reference", "1"]), both);
+}
+
+#[test]
 fn bad_walk_input_is_named() {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(
@@ -128,6 +155,7 @@ fn bad_walk_input_is_named() {
         (vec!["walk", "--terrain", "course.json"], "course.json"),
         (vec!["walk", "--terrain", "missing.json"], "missing.json"),
         (vec!["walk", "--seconds", "-1"], "seconds"),
+        (vec!["walk", "--pose-reference", "-1"], "pose_reference_s"),
     ] {
         let out = nao_cpg(dir.path(), &args);
         let stderr = String::from_utf8_lossy(&out.stderr);

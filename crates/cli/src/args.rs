@@ -127,6 +127,32 @@ pub struct NetworkArgs {
     pub out: CsvOut,
 }
 
+/// Which feedback a closed-loop walk uses.
+#[derive(Debug, Args)]
+pub struct FeedbackArgs {
+    /// Closed loop without phase resetting (§3.1).
+    #[arg(long)]
+    pub no_phase_reset: bool,
+    /// Closed loop without pose control (eq. 7).
+    #[arg(long)]
+    pub no_pose_control: bool,
+    /// Eq. 7's reference: the gait's own mean trunk pitch over S seconds after the start-up
+    /// ramp (pose control starts after them); 0: the stand pose's pitch, from the first step.
+    #[arg(long, value_name = "S", default_value_t = 0.0)]
+    pub pose_reference: f64,
+}
+
+impl FeedbackArgs {
+    /// The closed-loop controller these flags ask for.
+    pub fn control(&self) -> cpg_core::ControllerConfig {
+        cpg_core::ControllerConfig {
+            phase_reset: !self.no_phase_reset,
+            pose_control: !self.no_pose_control,
+            ..cpg_core::ControllerConfig::default()
+        }
+    }
+}
+
 /// Which body and ground.
 #[derive(Debug, Args)]
 pub struct BodyArgs {
@@ -149,6 +175,8 @@ pub struct WalkArgs {
     /// No feedback: neither phase resetting nor pose control.
     #[arg(long)]
     pub open_loop: bool,
+    #[command(flatten)]
+    pub feedback: FeedbackArgs,
     /// Obstacles from a JSON file (see nao_sim::terrain).
     #[arg(long, value_name = "FILE", conflicts_with = "obstacles")]
     pub terrain: Option<PathBuf>,
@@ -274,7 +302,7 @@ pub struct EvolveArgs {
     #[arg(long, default_value_t = 0.01, value_name = "EPS")]
     pub epsilon: f64,
     /// Generations over which --epsilon is judged.
-    #[arg(long, default_value_t = 10, value_name = "W")]
+    #[arg(long, default_value_t = 25, value_name = "W")]
     pub window: usize,
     /// No progress bar (for scripts); the summary is still printed.
     #[arg(long)]
@@ -339,6 +367,8 @@ pub struct RobustnessArgs {
     /// direction at a seeded time in the middle half of the walk (0: no push).
     #[arg(long, value_name = "J", default_value_t = 0.0)]
     pub push: f32,
+    #[command(flatten)]
+    pub feedback: FeedbackArgs,
     /// Worker threads; default: one per core.
     #[arg(long, value_name = "T")]
     pub threads: Option<usize>,

@@ -68,7 +68,10 @@ pub enum NegativeFitness {
 pub struct Convergence {
     /// ε; the paper's 0.01. 0 disables early stopping.
     pub epsilon: f64,
-    /// How many generations the best fitness is watched over. Default 10.
+    /// How many generations the best fitness is watched over. Default 25:
+    /// with 10, seed 1 of the paper-scale walk search stopped at generation
+    /// 12 with 0.067 m/s, stuck since generation 2, while seed 2 still found
+    /// its big improvements after 10 flat generations.
     pub window: usize,
 }
 
@@ -76,7 +79,7 @@ impl Default for Convergence {
     fn default() -> Self {
         Self {
             epsilon: 0.01,
-            window: 10,
+            window: 25,
         }
     }
 }

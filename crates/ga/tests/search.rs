@@ -57,7 +57,11 @@ fn a_flat_landscape_converges_early() {
         .run(&fitness, None, &mut |_| {})
         .unwrap();
     assert!(out.converged);
-    assert_eq!(out.history.len(), 10, "stops after one window");
+    assert_eq!(
+        out.history.len(),
+        GaConfig::default().convergence.window,
+        "stops after one window"
+    );
     // All zero (every individual falls) is not convergence.
     let zero = |_: &[f64], _s: u64| Ok(0.0);
     let config = GaConfig {

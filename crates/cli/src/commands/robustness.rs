@@ -35,8 +35,10 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
         seed: args.seed,
         walk: WalkConfig {
             seconds: args.seconds,
+            pose_reference_s: args.feedback.pose_reference,
             ..WalkConfig::default()
         },
+        closed_loop: args.feedback.control(),
         push_n_s: (args.push > 0.0).then_some(args.push),
         ..RobustnessConfig::default()
     };
