@@ -70,8 +70,8 @@ pub struct Convergence {
     pub epsilon: f64,
     /// How many generations the best fitness is watched over. Default 25:
     /// with 10, seed 1 of the paper-scale walk search stopped at generation
-    /// 12 with 0.067 m/s, stuck since generation 2, while seed 2 still found
-    /// its big improvements after 10 flat generations.
+    /// 12 with 0.067 m/s, stuck since generation 2; seed 2's best was flat
+    /// for generations 6–10 and then rose from 15.6 to 20.0 (0.268 m/s).
     pub window: usize,
 }
 
