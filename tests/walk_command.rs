@@ -111,6 +111,29 @@ fn prints_its_urdf_and_walks_a_urdf_file() {
 }
 
 #[test]
+fn the_shipped_evolved_gait_walks_fast_and_straight() {
+    // docs/evolved-seed-2.json is `nao-cpg evolve --seed 2`'s best gait: it
+    // must keep meeting issue 4's target on this body.
+    let dir = tempfile::tempdir().unwrap();
+    let gait = common::repo_root().join("docs/evolved-seed-2.json");
+    let m = json(
+        dir.path(),
+        &[
+            "walk",
+            "--params",
+            gait.to_str().unwrap(),
+            "--open-loop",
+            "--json",
+        ],
+    );
+    println!("{m}");
+    assert_eq!(m["fell"], false);
+    assert!(m["duration_s"].as_f64().unwrap() > 15.99);
+    assert!(m["velocity_mps"].as_f64().unwrap() >= 0.15, "{m}");
+    assert!(m["lateral_deviation_m"].as_f64().unwrap() <= 0.05, "{m}");
+}
+
+#[test]
 fn each_feedback_can_be_switched_off() {
     let dir = tempfile::tempdir().unwrap();
     let walk = |extra: &[&str]| {
