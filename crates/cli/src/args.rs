@@ -293,7 +293,7 @@ pub struct EvolveArgs {
     #[arg(long, value_enum, default_value_t = CrossoverArg::Blend)]
     pub crossover: CrossoverArg,
     /// Mutation operator.
-    #[arg(long, value_enum, default_value_t = MutationArg::Gaussian)]
+    #[arg(long, value_enum, default_value_t = MutationArg::Uniform)]
     pub mutation: MutationArg,
     /// What roulette selection does with negative fitness.
     #[arg(long, value_enum, default_value_t = NegativeArg::Clamp)]

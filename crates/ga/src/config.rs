@@ -35,12 +35,17 @@ pub enum Crossover {
 #[serde(rename_all = "snake_case", tag = "kind")]
 pub enum Mutation {
     /// Add a normal deviate of standard deviation `sigma` times the gene's
-    /// range, then clip to the bounds. The default, with σ = 0.1.
+    /// range, then clip to the bounds.
     Gaussian {
         /// Standard deviation as a fraction of the gene's range.
         sigma: f64,
     },
-    /// Replace the gene with a uniform draw within its bounds.
+    /// Replace the gene with a uniform draw within its bounds. The default:
+    /// the walk's fitness is chaotic in the genes, so an elite is often a
+    /// lucky point its Gaussian neighbours cannot match, and the search stalls.
+    /// Measured on the paper-scale walk search (200 × 50): seed 0 reached
+    /// 0.193 m/s with this and stalled at 0.049 m/s with Gaussian σ = 0.1;
+    /// seed 1 reached 0.072 and about 0.07 m/s.
     Uniform,
 }
 
@@ -118,7 +123,7 @@ impl Default for GaConfig {
             mutation_probability: 0.1,
             elites: 1,
             crossover: Crossover::Blend { alpha: 0.5 },
-            mutation: Mutation::Gaussian { sigma: 0.1 },
+            mutation: Mutation::Uniform,
             negative_fitness: NegativeFitness::Clamp,
             convergence: Convergence::default(),
             seed: 0,

@@ -1,11 +1,24 @@
 //! With the paper's settings the GA climbs: on an 11-gene landscape with
 //! many local optima it ends near the global optimum, its best fitness
 //! never decreases (elitism), and a flat landscape stops it early.
+//!
+//! The default mutation (a uniform redraw) explores; Gaussian mutation
+//! refines. On this smooth landscape the Gaussian run lands within 0.1 of
+//! the optimum in every gene, the uniform run close in fitness only.
 
-use ga::{Bounds, Ga, GaConfig};
+use ga::{Bounds, Ga, GaConfig, Mutation};
 
 #[test]
 fn finds_the_optimum_of_a_rastrigin_like_landscape() {
+    for (mutation, fine) in [
+        (Mutation::Gaussian { sigma: 0.1 }, true),
+        (Mutation::Uniform, false),
+    ] {
+        climb(mutation, fine);
+    }
+}
+
+fn climb(mutation: Mutation, fine: bool) {
     let target: Vec<f64> = (0..11).map(|i| -0.5 + 0.1 * i as f64).collect();
     let t = target.clone();
     let fitness = move |g: &[f64], _s: u64| {
@@ -20,6 +33,7 @@ fn finds_the_optimum_of_a_rastrigin_like_landscape() {
     let config = GaConfig {
         generations: 60,
         seed: 3,
+        mutation,
         ..GaConfig::default()
     };
     let out = Ga::new(config, Bounds::new(vec![(-1.0, 1.0); 11]).unwrap(), "r")
@@ -33,8 +47,14 @@ fn finds_the_optimum_of_a_rastrigin_like_landscape() {
         .zip(&target)
         .map(|(x, c)| (x - c).abs())
         .fold(0.0, f64::max);
+    let first = out.history[0].best;
+    println!(
+        "{mutation:?}: best fitness {first:.3} -> {:.3} of 2, worst gene off by {worst:.3}",
+        out.best.fitness
+    );
+    assert!(out.best.fitness > 1.8, "{mutation:?}: {}", out.best.fitness);
     assert!(
-        worst < 0.1,
+        !fine || worst < 0.1,
         "best genes {:?} after {} generations",
         out.best.genes,
         out.history.len()

@@ -380,7 +380,7 @@ pub(crate) fn create_checkpoint_dir(dir: Option<&std::path::Path>) -> PyResult<(
 /// Runs the paper's GA (§2.3) maximising `fitness(genes, seed)` over
 /// `bounds`, an array-like of `[lower, upper]` rows.
 #[pyfunction]
-#[pyo3(signature = (fitness, bounds, *, population=200, generations=50, crossover_probability=0.8, mutation_probability=0.1, elites=1, crossover="blend", blend_alpha=0.5, mutation="gaussian", mutation_sigma=0.1, negative_fitness="clamp", convergence_epsilon=0.01, convergence_window=10, seed=0, checkpoint_dir=None, problem="python", callback=None))]
+#[pyo3(signature = (fitness, bounds, *, population=200, generations=50, crossover_probability=0.8, mutation_probability=0.1, elites=1, crossover="blend", blend_alpha=0.5, mutation="uniform", mutation_sigma=0.1, negative_fitness="clamp", convergence_epsilon=0.01, convergence_window=25, seed=0, checkpoint_dir=None, problem="python", callback=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn ga_run(
     py: Python<'_>,

@@ -558,7 +558,7 @@ fn drive_walk(
 /// after each generation. The settings are `ga.run`'s; the result is the
 /// same at any thread count.
 #[pyfunction]
-#[pyo3(signature = (*, population=200, generations=50, seed=0, seconds=16.0, threads=None, checkpoint_dir=None, callback=None, urdf=None, crossover_probability=0.8, mutation_probability=0.1, elites=1, crossover="blend", blend_alpha=0.5, mutation="gaussian", mutation_sigma=0.1, negative_fitness="clamp", convergence_epsilon=0.01, convergence_window=10))]
+#[pyo3(signature = (*, population=200, generations=50, seed=0, seconds=16.0, threads=None, checkpoint_dir=None, callback=None, urdf=None, crossover_probability=0.8, mutation_probability=0.1, elites=1, crossover="blend", blend_alpha=0.5, mutation="uniform", mutation_sigma=0.1, negative_fitness="clamp", convergence_epsilon=0.01, convergence_window=25))]
 #[allow(clippy::too_many_arguments)]
 pub fn ga_run_walk(
     py: Python<'_>,
