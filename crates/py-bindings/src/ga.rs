@@ -250,6 +250,12 @@ fn crossover(name: &str, alpha: f64) -> PyResult<Crossover> {
 }
 
 fn mutation(name: &str, sigma: f64) -> PyResult<Mutation> {
+    // Checked whichever operator is chosen: a bad value is never silently ignored.
+    if !(sigma.is_finite() && sigma > 0.0) {
+        return Err(errors::invalid(format!(
+            "mutation_sigma = {sigma} is invalid: must be finite and > 0"
+        )));
+    }
     Ok(match name {
         "gaussian" => Mutation::Gaussian { sigma },
         "uniform" => Mutation::Uniform,
