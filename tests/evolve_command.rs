@@ -124,6 +124,60 @@ fn a_closed_loop_run_says_so_and_its_best_replays_closed_loop() {
 }
 
 #[test]
+fn an_obstacle_course_run_evaluates_on_its_course_and_records_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = [
+        "evolve",
+        "--quiet",
+        "--out",
+        "course",
+        "--obstacles",
+        "3",
+        "--course-seed",
+        "9",
+        "--population",
+        "8",
+        "--generations",
+        "2",
+        "--seconds",
+        "3",
+        "--epsilon",
+        "0",
+    ];
+    ok(dir.path(), &args);
+    let read = |f: &str| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("course").join(f)).unwrap())
+            .unwrap()
+    };
+    let best = read("best.json");
+    let terrain = &best["evaluation"]["terrain"];
+    assert_eq!(
+        terrain["obstacles"].as_array().unwrap().len(),
+        3,
+        "{terrain}"
+    );
+    assert_eq!(read("evolve.json")["obstacles"], 3);
+    // The best replays on the same course (walk --terrain) to the same fitness.
+    std::fs::write(dir.path().join("course.json"), terrain.to_string()).unwrap();
+    let walked: serde_json::Value = serde_json::from_str(&ok(
+        dir.path(),
+        &[
+            "walk",
+            "--params",
+            "course/best.json",
+            "--terrain",
+            "course.json",
+            "--open-loop",
+            "--seconds",
+            "3",
+            "--json",
+        ],
+    ))
+    .unwrap();
+    assert_eq!(walked["fitness"], best["fitness"]);
+}
+
+#[test]
 fn one_and_two_threads_give_the_same_run() {
     let dir = tempfile::tempdir().unwrap();
     evolve(dir.path(), "one", "1");

@@ -273,7 +273,7 @@ pub struct EvolveArgs {
     #[arg(long, default_value = "evolve-out", value_name = "DIR")]
     pub out: PathBuf,
     /// Continue the run checkpointed in DIR (its settings are the checkpoint's); outputs go to DIR.
-    #[arg(long, value_name = "DIR", conflicts_with_all = ["population", "generations", "seed", "out", "seconds", "closed_loop"])]
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["population", "generations", "seed", "out", "seconds", "closed_loop", "obstacles", "course_seed"])]
     pub resume: Option<PathBuf>,
     /// Seconds each individual walks (a resumed run keeps its own, from DIR/evolve.json).
     #[arg(long, default_value_t = 16.0, value_name = "T")]
@@ -283,6 +283,14 @@ pub struct EvolveArgs {
     /// resumed run keeps its own, from DIR/evolve.json).
     #[arg(long)]
     pub closed_loop: bool,
+    /// Evaluate on a course of N random obstacles (nao-sim's default ranges: 2–12 mm high,
+    /// x from 0.2 to 2 m) instead of flat ground, the same course for every individual, so that
+    /// the search rewards gaits that step over obstacles.
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub obstacles: usize,
+    /// The seed of that course.
+    #[arg(long, value_name = "S", default_value_t = 0)]
+    pub course_seed: u64,
     /// Probability that two parents are crossed.
     #[arg(long, default_value_t = 0.8, value_name = "P")]
     pub crossover_probability: f64,

@@ -13,7 +13,9 @@ use ga::{
 };
 use indicatif::{ProgressBar, ProgressStyle};
 use nao_cpg_plots::{FitnessHistory, Size, fitness_history};
+use nao_sim::{CourseSpec, ObstacleCourse};
 use nao_walk::{WalkConfig, WalkFitness, gene_bounds, params_from_genes, walk};
+use serde::{Deserialize, Serialize};
 use serde_json::json;
 
 use crate::args::{CrossoverArg, EvolveArgs, MutationArg, NegativeArg};
@@ -24,21 +26,31 @@ pub fn run(args: &EvolveArgs) -> Result<()> {
     let out = args.resume.clone().unwrap_or_else(|| args.out.clone());
     // The evaluation's own settings live beside the checkpoint, so that a
     // resumed run evaluates as the run it continues.
-    let (seconds, closed_loop) = match &args.resume {
+    let settings = match &args.resume {
         Some(dir) => read_settings(dir)?,
-        None => (args.seconds, args.closed_loop),
+        None => Settings {
+            seconds: args.seconds,
+            closed_loop: args.closed_loop,
+            obstacles: args.obstacles,
+            course_seed: args.course_seed,
+        },
     };
     // The paper evaluates open loop, on flat ground (§2.3, §4); --closed-loop
-    // evolves the gait with its feedback.
-    let walk_config = WalkConfig {
-        seconds,
-        control: if closed_loop {
+    // evolves the gait with its feedback, --obstacles on one seeded course.
+    let mut walk_config = WalkConfig {
+        seconds: settings.seconds,
+        control: if settings.closed_loop {
             ControllerConfig::default()
         } else {
             ControllerConfig::open_loop()
         },
         ..WalkConfig::default()
     };
+    walk_config.sim.terrain = ObstacleCourse::random(
+        settings.course_seed,
+        settings.obstacles,
+        &CourseSpec::default(),
+    );
     walk_config.validate().context("invalid --seconds")?;
     let fitness = WalkFitness {
         model,
@@ -50,10 +62,7 @@ pub fn run(args: &EvolveArgs) -> Result<()> {
         write_atomic(
             &out,
             SETTINGS,
-            serde_json::to_string_pretty(
-                &json!({ "seconds": seconds, "closed_loop": closed_loop }),
-            )?
-            .as_bytes(),
+            serde_json::to_string_pretty(&settings)?.as_bytes(),
         )?;
     }
 
@@ -153,9 +162,24 @@ fn ga_config(args: &EvolveArgs) -> Result<GaConfig> {
 /// The file holding the evaluation settings of a run, in its folder.
 const SETTINGS: &str = "evolve.json";
 
-/// The evaluation settings of the run in `dir`: seconds, closed loop (absent in runs from
-/// before the option: open loop).
-fn read_settings(dir: &Path) -> Result<(f64, bool)> {
+/// How each individual is evaluated, kept beside the checkpoint.
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+struct Settings {
+    /// Seconds of each walk.
+    seconds: f64,
+    /// With phase resetting and pose control (absent in runs from before the option: open loop).
+    #[serde(default)]
+    closed_loop: bool,
+    /// Obstacles on the evaluation course (0: flat ground, the paper's).
+    #[serde(default)]
+    obstacles: usize,
+    /// The seed of that course.
+    #[serde(default)]
+    course_seed: u64,
+}
+
+/// The evaluation settings of the run in `dir`.
+fn read_settings(dir: &Path) -> Result<Settings> {
     let path = dir.join(SETTINGS);
     let text = fs::read_to_string(&path).with_context(|| {
         format!(
@@ -164,21 +188,7 @@ fn read_settings(dir: &Path) -> Result<(f64, bool)> {
             path.display()
         )
     })?;
-    let value: serde_json::Value =
-        serde_json::from_str(&text).with_context(|| format!("{} is corrupt", path.display()))?;
-    let seconds = value["seconds"]
-        .as_f64()
-        .with_context(|| format!("{} is corrupt: no \"seconds\"", path.display()))?;
-    let closed_loop = match &value["closed_loop"] {
-        serde_json::Value::Null => false,
-        v => v.as_bool().with_context(|| {
-            format!(
-                "{} is corrupt: \"closed_loop\" is not a boolean",
-                path.display()
-            )
-        })?,
-    };
-    Ok((seconds, closed_loop))
+    serde_json::from_str(&text).with_context(|| format!("{} is corrupt", path.display()))
 }
 
 /// Creates the output folder and proves it writable before any work.
@@ -256,7 +266,11 @@ fn finish(
         "evaluation": {
             "seconds": fitness.config.seconds,
             "control": if fitness.config.control.phase_reset { "closed loop" } else { "open loop" },
-            "terrain": "flat",
+            "terrain": if fitness.config.sim.terrain.obstacles.is_empty() {
+                json!("flat")
+            } else {
+                json!(fitness.config.sim.terrain)
+            },
         },
         "metrics": {
             "distance_m": m.distance_m,
