@@ -40,7 +40,6 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
         },
         closed_loop: args.feedback.control(),
         push_n_s: (args.push > 0.0).then_some(args.push),
-        ..RobustnessConfig::default()
     };
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(t) = args.threads {
