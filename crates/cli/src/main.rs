@@ -8,6 +8,7 @@ mod args;
 mod body;
 mod commands;
 mod params_file;
+mod workers;
 
 fn main() -> ExitCode {
     let args = args::Cli::parse();

@@ -5,7 +5,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use cpg_core::ControllerConfig;
 use ga::{
     Bounds, Convergence, Crossover, Ga, GaConfig, GenerationStats, Mutation, NegativeFitness,
@@ -19,7 +19,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::json;
 
 use crate::args::{CrossoverArg, EvolveArgs, MutationArg, NegativeArg};
-use crate::body;
+use crate::{body, workers};
 
 pub fn run(args: &EvolveArgs) -> Result<()> {
     let model = body::model(&args.body)?;
@@ -66,14 +66,7 @@ pub fn run(args: &EvolveArgs) -> Result<()> {
         )?;
     }
 
-    let mut pool = rayon::ThreadPoolBuilder::new();
-    if let Some(t) = args.threads {
-        if t == 0 {
-            bail!("--threads must be at least 1");
-        }
-        pool = pool.num_threads(t);
-    }
-    let pool = pool.build().context("cannot start the worker threads")?;
+    let pool = workers::pool(args.threads)?;
 
     let fresh = match args.resume {
         Some(_) => None,

@@ -6,7 +6,7 @@ use nao_walk::WalkConfig;
 use nao_walk::robustness::{Estimate, RobustnessConfig, Summary, robustness};
 
 use crate::args::RobustnessArgs;
-use crate::{body, params_file};
+use crate::{body, params_file, workers};
 
 pub fn run(args: &RobustnessArgs) -> Result<()> {
     let params = params_file::load(args.params.as_deref())?;
@@ -41,14 +41,7 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
         closed_loop: args.feedback.control(),
         push_n_s: (args.push > 0.0).then_some(args.push),
     };
-    let mut pool = rayon::ThreadPoolBuilder::new();
-    if let Some(t) = args.threads {
-        if t == 0 {
-            bail!("--threads must be at least 1");
-        }
-        pool = pool.num_threads(t);
-    }
-    let pool = pool.build().context("cannot start the worker threads")?;
+    let pool = workers::pool(args.threads)?;
     let result = pool
         .install(|| robustness(&model, params, &config))
         .context("a walk failed")?;
