@@ -38,7 +38,7 @@ pub struct WalkConfig {
     /// lean (0.15–0.2 rad forward measured), and against the stand pose's
     /// pitch K1 = 10 shifts BIAS1 by 1–2 rad before any disturbance; against
     /// the gait's own mean it corrects only the disturbance. Measured on
-    /// such a gait it still fell within 2–5 s of pose control starting, at
+    /// such a gait it still fell within 1–6 s of pose control starting, at
     /// K1 = ±3 and ±10, while a gait evolved closed loop needs pose control
     /// during the ramp and falls at 1.7 s with a 2 s window.
     pub pose_reference_s: f64,
