@@ -3,21 +3,12 @@
 
 mod common;
 
-use common::nao_cpg;
-
 fn fails_with(args: &[&str], files: &[(&str, &str)], needle: &str) {
     let dir = tempfile::tempdir().unwrap();
     for (name, text) in files {
         std::fs::write(dir.path().join(name), text).unwrap();
     }
-    let out = nao_cpg(dir.path(), args);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success(), "{args:?} succeeded");
-    assert_ne!(out.status.code(), Some(101), "{args:?} panicked: {stderr}");
-    assert!(
-        stderr.contains(needle),
-        "{args:?}: stderr lacks {needle:?}:\n{stderr}"
-    );
+    common::fails(dir.path(), args, needle);
 }
 
 #[test]

@@ -257,13 +257,7 @@ fn bad_evolve_input_is_named_and_keeps_finished_work() {
         ),
         (vec!["evolve", "--resume", "nothing-here"], "nothing-here"),
     ] {
-        let out = nao_cpg(dir.path(), &args);
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert!(
-            !out.status.success() && out.status.code() != Some(101),
-            "{args:?}: {stderr}"
-        );
-        assert!(stderr.contains(needle), "{args:?}: {stderr}");
+        common::fails(dir.path(), &args, needle);
     }
     // A corrupt checkpoint is refused, and the files beside it are left alone.
     evolve(dir.path(), "done", "2");

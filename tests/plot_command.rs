@@ -6,7 +6,7 @@ mod common;
 
 use std::path::Path;
 
-use common::{nao_cpg, ok};
+use common::ok;
 
 /// Decodes a PNG fully (every chunk's CRC and the zlib stream checked by the `png` crate) after
 /// checking its signature and IHDR by hand; returns its size and the share of non-white pixels.
@@ -259,14 +259,7 @@ fn bad_plot_arguments_are_clear_errors() {
         ),
     ];
     for (args, needle) in cases {
-        let out = nao_cpg(dir.path(), args);
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert!(!out.status.success(), "{args:?} succeeded");
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
-        assert!(
-            stderr.contains(needle),
-            "{args:?}: no {needle:?} in {stderr}"
-        );
+        assert_eq!(common::fails(dir.path(), args, needle), Some(2), "{args:?}");
     }
     for leftover in ["fig2.jpg", "x.png", "d"] {
         assert!(!dir.path().join(leftover).exists(), "{leftover} written");

@@ -322,14 +322,7 @@ fn bad_recording_arguments_are_clear_errors() {
         (&["walk", "--record-every", "2"], "--record"),
     ];
     for (args, needle) in cases {
-        let out = nao_cpg(dir.path(), args);
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert!(!out.status.success(), "{args:?} succeeded");
-        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
-        assert!(
-            stderr.contains(needle),
-            "{args:?}: no {needle:?} in {stderr}"
-        );
+        assert_eq!(common::fails(dir.path(), args, needle), Some(2), "{args:?}");
     }
     assert!(!dir.path().join("x.mcap").exists());
 }

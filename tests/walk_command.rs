@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{nao_cpg, ok};
+use common::ok;
 
 fn json(dir: &std::path::Path, args: &[&str]) -> serde_json::Value {
     serde_json::from_str(&ok(dir, args)).expect("one JSON object")
@@ -180,12 +180,6 @@ fn bad_walk_input_is_named() {
         (vec!["walk", "--seconds", "-1"], "seconds"),
         (vec!["walk", "--pose-reference", "-1"], "pose_reference_s"),
     ] {
-        let out = nao_cpg(dir.path(), &args);
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert!(
-            !out.status.success() && out.status.code() != Some(101),
-            "{args:?}: {stderr}"
-        );
-        assert!(stderr.contains(needle), "{args:?}: {stderr}");
+        common::fails(dir.path(), &args, needle);
     }
 }

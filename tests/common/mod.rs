@@ -24,6 +24,20 @@ pub fn ok(dir: &Path, args: &[&str]) -> String {
     String::from_utf8(out.stdout).expect("UTF-8 output")
 }
 
+/// Runs `nao-cpg` and insists that it fails without panicking and names `needle` on stderr;
+/// returns its exit code.
+pub fn fails(dir: &Path, args: &[&str], needle: &str) -> Option<i32> {
+    let out = nao_cpg(dir, args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success(), "{args:?} succeeded");
+    assert_ne!(out.status.code(), Some(101), "{args:?} panicked: {stderr}");
+    assert!(
+        stderr.contains(needle),
+        "{args:?}: stderr lacks {needle:?}:\n{stderr}"
+    );
+    out.status.code()
+}
+
 /// A CSV file as its header and its rows of numbers.
 pub struct Csv {
     pub header: Vec<String>,
