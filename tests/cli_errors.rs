@@ -21,6 +21,17 @@ fn invalid_numbers_are_named() {
         &[],
         "--seconds",
     );
+    fails_with(&["walk", "--k1", "NaN", "--seconds", "1"], &[], "--k1");
+    fails_with(
+        &["robustness", "--k1", "inf", "--courses", "1", "--seconds", "1"],
+        &[],
+        "--k1",
+    );
+    fails_with(
+        &["robustness", "--max-height", "0.5", "--courses", "1"],
+        &[],
+        "--max-height",
+    );
 }
 
 #[test]

@@ -124,7 +124,7 @@ fn a_closed_loop_run_says_so_and_its_best_replays_closed_loop() {
 }
 
 #[test]
-fn an_obstacle_course_run_evaluates_on_its_course_and_records_it() {
+fn an_obstacle_course_run_evaluates_on_its_courses_and_records_them() {
     let dir = tempfile::tempdir().unwrap();
     let args = [
         "evolve",
@@ -135,6 +135,10 @@ fn an_obstacle_course_run_evaluates_on_its_course_and_records_it() {
         "3",
         "--course-seed",
         "9",
+        "--courses",
+        "2",
+        "--max-height",
+        "0.006",
         "--population",
         "8",
         "--generations",
@@ -150,31 +154,51 @@ fn an_obstacle_course_run_evaluates_on_its_course_and_records_it() {
             .unwrap()
     };
     let best = read("best.json");
-    let terrain = &best["evaluation"]["terrain"];
+    let settings = read("evolve.json");
     assert_eq!(
-        terrain["obstacles"].as_array().unwrap().len(),
-        3,
-        "{terrain}"
+        (&settings["obstacles"], &settings["courses"]),
+        (&3.into(), &2.into())
     );
-    assert_eq!(read("evolve.json")["obstacles"], 3);
-    // The best replays on the same course (walk --terrain) to the same fitness.
-    std::fs::write(dir.path().join("course.json"), terrain.to_string()).unwrap();
-    let walked: serde_json::Value = serde_json::from_str(&ok(
-        dir.path(),
-        &[
-            "walk",
-            "--params",
-            "course/best.json",
-            "--terrain",
-            "course.json",
-            "--open-loop",
-            "--seconds",
-            "3",
-            "--json",
-        ],
-    ))
-    .unwrap();
-    assert_eq!(walked["fitness"], best["fitness"]);
+    let courses = best["evaluation"]["courses"].as_array().unwrap();
+    assert_eq!(courses.len(), 2);
+    assert_eq!(best["evaluation"]["terrain"], courses[0]);
+    assert_eq!(best["courses"].as_array().unwrap().len(), 2);
+    // Seeds 9 and 10, three obstacles each, none taller than --max-height.
+    for course in courses {
+        let obstacles = course["obstacles"].as_array().unwrap();
+        assert_eq!(obstacles.len(), 3, "{course}");
+        assert!(
+            obstacles
+                .iter()
+                .all(|o| o["height"].as_f64().unwrap() <= 0.006),
+            "{course}"
+        );
+    }
+    assert_ne!(courses[0], courses[1]);
+    // The fitness is the mean of eq. 6 over the two courses: the best walked
+    // again on each (walk --terrain) gives it back.
+    let mut sum = 0.0;
+    for (i, course) in courses.iter().enumerate() {
+        let file = format!("course{i}.json");
+        std::fs::write(dir.path().join(&file), course.to_string()).unwrap();
+        let walked: serde_json::Value = serde_json::from_str(&ok(
+            dir.path(),
+            &[
+                "walk",
+                "--params",
+                "course/best.json",
+                "--terrain",
+                &file,
+                "--open-loop",
+                "--seconds",
+                "3",
+                "--json",
+            ],
+        ))
+        .unwrap();
+        sum += walked["fitness"].as_f64().unwrap();
+    }
+    assert_eq!(best["fitness"].as_f64().unwrap(), sum / 2.0);
 }
 
 #[test]
@@ -256,6 +280,46 @@ fn bad_evolve_input_is_named_and_keeps_finished_work() {
             "/proc/nao-cpg-cannot-write",
         ),
         (vec!["evolve", "--resume", "nothing-here"], "nothing-here"),
+        (
+            vec![
+                "evolve",
+                "--obstacles",
+                "2",
+                "--courses",
+                "0",
+                "--out",
+                "c0",
+            ],
+            "--courses",
+        ),
+        (
+            vec![
+                "evolve",
+                "--obstacles",
+                "2",
+                "--max-height",
+                "NaN",
+                "--out",
+                "h1",
+            ],
+            "--max-height",
+        ),
+        (
+            vec![
+                "evolve",
+                "--obstacles",
+                "2",
+                "--max-height",
+                "0.001",
+                "--out",
+                "h2",
+            ],
+            "--max-height",
+        ),
+        (
+            vec!["evolve", "--courses", "3", "--out", "c1"],
+            "--obstacles",
+        ),
     ] {
         common::fails(dir.path(), &args, needle);
     }

@@ -48,7 +48,27 @@ fn reports_consistent_summaries_for_both_controllers() {
             .sum::<f64>()
             / 6.0;
         assert!((s["distance_m"]["value"].as_f64().unwrap() - mean).abs() < 1e-9);
+        let traversed = runs
+            .iter()
+            .filter(|r| r[k]["traversed"].as_bool().unwrap())
+            .count();
+        assert_eq!(s["traversals"].as_u64().unwrap() as usize, traversed);
+        // A traversal is a walk that did not fall.
+        assert!(
+            runs.iter()
+                .all(|r| !(r[k]["traversed"].as_bool().unwrap() && r[k]["fell"].as_bool().unwrap()))
+        );
     }
+    // The paired comparison counts the same runs.
+    let fell = |r: &serde_json::Value, k: usize| r[k]["fell"].as_bool().unwrap();
+    let paired = &v["paired"];
+    let count =
+        |f: &dyn Fn(&serde_json::Value) -> bool| runs.iter().filter(|r| f(r)).count() as u64;
+    assert_eq!(paired["both"], count(&|r| fell(r, 0) && fell(r, 1)));
+    assert_eq!(paired["only_open"], count(&|r| fell(r, 0) && !fell(r, 1)));
+    assert_eq!(paired["only_closed"], count(&|r| !fell(r, 0) && fell(r, 1)));
+    let p = paired["p_value"].as_f64().unwrap();
+    assert!((0.0..=1.0).contains(&p), "{paired}");
     // Open loop never resets; both controllers walked the same courses.
     assert!(
         runs.iter()
@@ -87,7 +107,40 @@ fn reports_consistent_summaries_for_both_controllers() {
         dir.path(),
         &["robustness", "--courses", "2", "--seconds", "2"],
     );
-    assert!(
-        table.contains("open loop") && table.contains("closed loop") && table.contains("falls")
+    for needle in ["open loop", "closed loop", "falls", "traversed", "McNemar"] {
+        assert!(table.contains(needle), "{needle}: {table}");
+    }
+}
+
+#[test]
+fn on_flat_ground_every_walk_that_stands_traverses() {
+    // No obstacle: the course ends at x = 0, so a walk traverses exactly
+    // when it does not fall.
+    let dir = tempfile::tempdir().unwrap();
+    let gait = common::repo_root().join("docs/evolved-seed-2.json");
+    let text = ok(
+        dir.path(),
+        &[
+            "robustness",
+            "--courses",
+            "2",
+            "--obstacles",
+            "0",
+            "--seconds",
+            "3",
+            "--params",
+            gait.to_str().unwrap(),
+            "--json",
+        ],
     );
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let mut standing = 0;
+    for r in v["runs"].as_array().unwrap() {
+        for run in r.as_array().unwrap() {
+            let fell = run["fell"].as_bool().unwrap();
+            assert_eq!(run["traversed"].as_bool().unwrap(), !fell, "{run}");
+            standing += usize::from(!fell);
+        }
+    }
+    assert!(standing > 0, "every walk fell: the check saw no traversal");
 }

@@ -140,16 +140,22 @@ pub struct FeedbackArgs {
     /// ramp (pose control starts after them); 0: the stand pose's pitch, from the first step.
     #[arg(long, value_name = "S", default_value_t = 0.0)]
     pub pose_reference: f64,
+    /// Eq. 7's gain K1, rad of BIAS1 per rad of trunk pitch (the paper's is 10).
+    #[arg(long, value_name = "K", default_value_t = cpg_core::feedback::PoseController::default().k1)]
+    pub k1: f32,
 }
 
 impl FeedbackArgs {
     /// The closed-loop controller these flags ask for.
-    pub fn control(&self) -> cpg_core::ControllerConfig {
-        cpg_core::ControllerConfig {
+    pub fn control(&self) -> anyhow::Result<cpg_core::ControllerConfig> {
+        let defaults = cpg_core::ControllerConfig::default();
+        Ok(cpg_core::ControllerConfig {
             phase_reset: !self.no_phase_reset,
             pose_control: !self.no_pose_control,
-            ..cpg_core::ControllerConfig::default()
-        }
+            pose: cpg_core::feedback::PoseController::new(self.k1, defaults.pose.theta_ref)
+                .map_err(|e| anyhow::anyhow!("--k1: {e}"))?,
+            ..defaults
+        })
     }
 }
 
@@ -273,7 +279,7 @@ pub struct EvolveArgs {
     #[arg(long, default_value = "evolve-out", value_name = "DIR")]
     pub out: PathBuf,
     /// Continue the run checkpointed in DIR (its settings are the checkpoint's); outputs go to DIR.
-    #[arg(long, value_name = "DIR", conflicts_with_all = ["population", "generations", "seed", "out", "seconds", "closed_loop", "obstacles", "course_seed"])]
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["population", "generations", "seed", "out", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "fall_credit"])]
     pub resume: Option<PathBuf>,
     /// Seconds each individual walks (a resumed run keeps its own, from DIR/evolve.json).
     #[arg(long, default_value_t = 16.0, value_name = "T")]
@@ -283,14 +289,31 @@ pub struct EvolveArgs {
     /// resumed run keeps its own, from DIR/evolve.json).
     #[arg(long)]
     pub closed_loop: bool,
-    /// Evaluate on a course of N random obstacles (nao-sim's default ranges: 2–12 mm high,
-    /// x from 0.2 to 2 m) instead of flat ground, the same course for every individual, so that
-    /// the search rewards gaits that step over obstacles.
+    /// Evaluate on courses of N random obstacles (nao-sim's default ranges: x from 0.2 to 2 m;
+    /// heights up to --max-height) instead of flat ground, the same courses for every
+    /// individual, so that the search rewards gaits that step over obstacles.
     #[arg(long, value_name = "N", default_value_t = 0)]
     pub obstacles: usize,
-    /// The seed of that course.
+    /// The seed of the first course; course i has seed S + i.
     #[arg(long, value_name = "S", default_value_t = 0)]
     pub course_seed: u64,
+    /// How many courses each individual walks (with --obstacles); its fitness is the mean of
+    /// eq. 6 over them, a fall scoring 0 on its course.
+    #[arg(long, value_name = "K", default_value_t = 1, requires = "obstacles")]
+    pub courses: usize,
+    /// The tallest obstacle of those courses, m (heights are drawn from 2 mm up to this).
+    #[arg(
+        long,
+        value_name = "M",
+        default_value_t = 0.012,
+        requires = "obstacles"
+    )]
+    pub max_height: f64,
+    /// What a fall keeps of eq. 6, 0 to 1: a fallen walk scores F·(α·d/T − γ·dev), d the
+    /// distance before the fall, T the walk's duration (0, the paper's: a fall scores 0). On
+    /// obstacle courses, where every random gait falls, this rewards getting further.
+    #[arg(long, value_name = "F", default_value_t = 0.0)]
+    pub fall_credit: f64,
     /// Probability that two parents are crossed.
     #[arg(long, default_value_t = 0.8, value_name = "P")]
     pub crossover_probability: f64,

@@ -7,6 +7,7 @@ use clap::Parser;
 mod args;
 mod body;
 mod commands;
+mod course_spec;
 mod params_file;
 mod workers;
 

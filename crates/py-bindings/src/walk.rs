@@ -520,6 +520,8 @@ fn walk_fitness_of(py: Python<'_>, seconds: f64, urdf: Option<PathBuf>) -> PyRes
     Ok(WalkFitness {
         model: body.model,
         config,
+        courses: Vec::new(),
+        fall_credit: 0.0,
     })
 }
 

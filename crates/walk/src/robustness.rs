@@ -76,6 +76,9 @@ pub struct CourseRun {
     pub course_seed: u64,
     /// Whether the robot fell.
     pub fell: bool,
+    /// Whether it traversed the course: did not fall, and its torso ended
+    /// past the far edge of the last obstacle.
+    pub traversed: bool,
     /// Forward distance, m.
     pub distance_m: f64,
     /// Lateral deviation at the end, m.
@@ -106,6 +109,10 @@ pub struct Summary {
     pub falls: usize,
     /// The fraction that fell, with Wilson's 95% score interval.
     pub fall_rate: Estimate,
+    /// Courses traversed (see [`CourseRun::traversed`]).
+    pub traversals: usize,
+    /// The fraction traversed, with Wilson's 95% score interval.
+    pub traversal_rate: Estimate,
     /// Mean forward distance, m, with a normal-approximation 95% interval.
     pub distance_m: Estimate,
     /// Mean lateral deviation, m, likewise.
@@ -121,8 +128,75 @@ pub struct Robustness {
     pub open_loop: Summary,
     /// With phase resetting and pose control.
     pub closed_loop: Summary,
+    /// The falls of the two on the same courses, compared.
+    pub paired: PairedFalls,
     /// Every course's two runs, open then closed.
     pub runs: Vec<(CourseRun, CourseRun)>,
+}
+
+/// The falls of open and closed loop course by course, and McNemar's exact
+/// test of whether they differ: the test for two controllers walking the
+/// same courses (the two fall rates' intervals treat them as independent
+/// samples, which they are not).
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct PairedFalls {
+    /// Courses on which both fell.
+    pub both: usize,
+    /// Courses on which only the open loop fell.
+    pub only_open: usize,
+    /// Courses on which only the closed loop fell.
+    pub only_closed: usize,
+    /// The two-sided exact McNemar p-value: the probability, if both
+    /// controllers fell equally often, of discordant courses at least this
+    /// lopsided (binomial with p = 1/2 over the discordant courses).
+    pub p_value: f64,
+}
+
+impl PairedFalls {
+    /// Compares the paired runs `(open, closed)`.
+    pub fn of(runs: &[(CourseRun, CourseRun)]) -> Self {
+        let count = |f: fn(&(CourseRun, CourseRun)) -> bool| runs.iter().filter(|r| f(r)).count();
+        let (only_open, only_closed) = (
+            count(|(o, c)| o.fell && !c.fell),
+            count(|(o, c)| c.fell && !o.fell),
+        );
+        Self {
+            both: count(|(o, c)| o.fell && c.fell),
+            only_open,
+            only_closed,
+            p_value: mcnemar_exact(only_open, only_closed),
+        }
+    }
+}
+
+/// Two-sided exact McNemar p-value for `b` and `c` discordant pairs:
+/// `min(1, 2·P[X ≤ min(b, c)])`, X ~ Binomial(b + c, 1/2).
+pub fn mcnemar_exact(b: usize, c: usize) -> f64 {
+    let n = b + c;
+    if n == 0 {
+        return 1.0;
+    }
+    // P[X = k] summed in logs, so that n in the thousands does not overflow.
+    let ln_half_n = -(n as f64) * std::f64::consts::LN_2;
+    let mut ln_choose = 0.0; // ln C(n, 0)
+    let mut tail = 0.0;
+    for k in 0..=b.min(c) {
+        if k > 0 {
+            ln_choose += ((n - k + 1) as f64).ln() - (k as f64).ln();
+        }
+        tail += (ln_choose + ln_half_n).exp();
+    }
+    (2.0 * tail).min(1.0)
+}
+
+/// Where a course ends: the far edge of its last obstacle, m (0 for flat
+/// ground).
+pub fn course_end_m(course: &ObstacleCourse) -> f64 {
+    course
+        .obstacles
+        .iter()
+        .map(|o| o.x + 0.5 * o.effective_width())
+        .fold(0.0, f64::max)
 }
 
 /// z for a two-sided 95% interval.
@@ -177,11 +251,14 @@ pub fn mean_interval(x: &[f64]) -> Estimate {
 
 fn summarise(runs: &[CourseRun]) -> Summary {
     let falls = runs.iter().filter(|r| r.fell).count();
+    let traversals = runs.iter().filter(|r| r.traversed).count();
     let pick = |f: fn(&CourseRun) -> f64| runs.iter().map(f).collect::<Vec<_>>();
     Summary {
         courses: runs.len(),
         falls,
         fall_rate: wilson(falls, runs.len()),
+        traversals,
+        traversal_rate: wilson(traversals, runs.len()),
         distance_m: mean_interval(&pick(|r| r.distance_m)),
         lateral_deviation_m: mean_interval(&pick(|r| r.lateral_deviation_m)),
         phase_resets: mean_interval(&pick(|r| f64::from(r.phase_resets))),
@@ -220,6 +297,7 @@ pub fn robustness(
         Ok(CourseRun {
             course_seed: seed,
             fell: out.metrics.fell,
+            traversed: !out.metrics.fell && out.metrics.distance_m >= course_end_m(course),
             distance_m: out.metrics.distance_m,
             lateral_deviation_m: out.metrics.lateral_deviation_m,
             phase_resets: out.phase_resets,
@@ -241,6 +319,7 @@ pub fn robustness(
     Ok(Robustness {
         open_loop: summarise(&open),
         closed_loop: summarise(&closed),
+        paired: PairedFalls::of(&runs),
         runs,
     })
 }
@@ -260,6 +339,34 @@ mod tests {
         let none = wilson(0, 50);
         assert_eq!(none.low, 0.0);
         assert!(none.high > 0.05 && none.high < 0.08, "{none:?}");
+    }
+
+    #[test]
+    fn mcnemar_matches_the_binomial_tail() {
+        // 10 discordant pairs split 8:2: 2·P[X ≤ 2] = 2·(1 + 10 + 45)/1024.
+        let p = mcnemar_exact(8, 2);
+        assert!((p - 112.0 / 1024.0).abs() < 1e-12, "{p}");
+        assert_eq!(mcnemar_exact(2, 8), p);
+        assert_eq!(mcnemar_exact(5, 5), 1.0);
+        assert_eq!(mcnemar_exact(0, 0), 1.0);
+        // 20:0 is very unlikely under equal rates: 2·2^-20.
+        assert!((mcnemar_exact(20, 0) - 2.0 / 1_048_576.0).abs() < 1e-15);
+        // Large counts stay finite.
+        let big = mcnemar_exact(3000, 2900);
+        assert!(big > 0.0 && big < 1.0, "{big}");
+    }
+
+    #[test]
+    fn a_course_ends_at_the_far_edge_of_its_last_obstacle() {
+        let course = ObstacleCourse::from_json(
+            r#"{ "obstacles": [
+                { "shape": "round", "x": 0.9, "height": 0.01 },
+                { "shape": "rectangular", "x": 0.3, "height": 0.005, "width": 0.02 }
+            ] }"#,
+        )
+        .unwrap();
+        assert!((course_end_m(&course) - 0.905).abs() < 1e-12);
+        assert_eq!(course_end_m(&ObstacleCourse::flat()), 0.0);
     }
 
     #[test]

@@ -5,7 +5,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use cpg_core::ControllerConfig;
 use ga::{
     Bounds, Convergence, Crossover, Ga, GaConfig, GenerationStats, Mutation, NegativeFitness,
@@ -19,7 +19,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::json;
 
 use crate::args::{CrossoverArg, EvolveArgs, MutationArg, NegativeArg};
-use crate::{body, workers};
+use crate::{body, course_spec, workers};
 
 pub fn run(args: &EvolveArgs) -> Result<()> {
     let model = body::model(&args.body)?;
@@ -33,11 +33,23 @@ pub fn run(args: &EvolveArgs) -> Result<()> {
             closed_loop: args.closed_loop,
             obstacles: args.obstacles,
             course_seed: args.course_seed,
+            courses: args.courses,
+            max_height_m: args.max_height,
+            fall_credit: args.fall_credit,
         },
     };
+    if !(0.0..=1.0).contains(&settings.fall_credit) {
+        bail!(
+            "--fall-credit must be from 0 to 1, got {}",
+            settings.fall_credit
+        );
+    }
+    if settings.courses == 0 {
+        bail!("--courses must be at least 1");
+    }
     // The paper evaluates open loop, on flat ground (§2.3, §4); --closed-loop
-    // evolves the gait with its feedback, --obstacles on one seeded course.
-    let mut walk_config = WalkConfig {
+    // evolves the gait with its feedback, --obstacles on seeded courses.
+    let walk_config = WalkConfig {
         seconds: settings.seconds,
         control: if settings.closed_loop {
             ControllerConfig::default()
@@ -46,15 +58,26 @@ pub fn run(args: &EvolveArgs) -> Result<()> {
         },
         ..WalkConfig::default()
     };
-    walk_config.sim.terrain = ObstacleCourse::random(
-        settings.course_seed,
-        settings.obstacles,
-        &CourseSpec::default(),
-    );
     walk_config.validate().context("invalid --seconds")?;
+    let courses = if settings.obstacles == 0 {
+        Vec::new()
+    } else {
+        let spec = course_spec::with_max_height(settings.max_height_m)?;
+        (0..settings.courses as u64)
+            .map(|i| {
+                ObstacleCourse::random(
+                    settings.course_seed.wrapping_add(i),
+                    settings.obstacles,
+                    &spec,
+                )
+            })
+            .collect()
+    };
     let fitness = WalkFitness {
         model,
         config: walk_config,
+        courses,
+        fall_credit: settings.fall_credit,
     };
     let problem = fitness.problem();
     prepare_folder(&out)?;
@@ -166,9 +189,27 @@ struct Settings {
     /// Obstacles on the evaluation course (0: flat ground, the paper's).
     #[serde(default)]
     obstacles: usize,
-    /// The seed of that course.
+    /// The seed of the first course; course i has seed `course_seed + i`.
     #[serde(default)]
     course_seed: u64,
+    /// How many courses (absent in runs from before the option: one).
+    #[serde(default = "one")]
+    courses: usize,
+    /// The tallest obstacle, m (absent in runs from before the option:
+    /// nao-sim's default, 12 mm).
+    #[serde(default = "default_max_height")]
+    max_height_m: f64,
+    /// What a fall keeps of eq. 6 (absent in runs from before the option: 0).
+    #[serde(default)]
+    fall_credit: f64,
+}
+
+fn one() -> usize {
+    1
+}
+
+fn default_max_height() -> f64 {
+    CourseSpec::default().height_range.1
 }
 
 /// The evaluation settings of the run in `dir`.
@@ -253,17 +294,31 @@ fn finish(
 ) -> Result<()> {
     let cp = ga::Checkpoint::read(dir)?;
     let params = params_from_genes(&outcome.best.genes).map_err(anyhow::Error::msg)?;
-    let replay = walk(&fitness.model, params, &fitness.config, &mut |_| {})?;
-    let m = &replay.metrics;
+    // The best gait walked again on every evaluation course (flat ground if
+    // none); "terrain" and "metrics" are the first course's walk, "courses"
+    // has every course's.
+    let terrains = if fitness.courses.is_empty() {
+        vec![fitness.config.sim.terrain.clone()]
+    } else {
+        fitness.courses.clone()
+    };
+    let mut config = fitness.config.clone();
+    let mut replays = Vec::with_capacity(terrains.len());
+    for terrain in &terrains {
+        config.sim.terrain = terrain.clone();
+        replays.push(walk(&fitness.model, params, &config, &mut |_| {})?.metrics);
+    }
+    let m = &replays[0];
     let metrics = json!({
         "evaluation": {
             "seconds": fitness.config.seconds,
             "control": if fitness.config.control.phase_reset { "closed loop" } else { "open loop" },
-            "terrain": if fitness.config.sim.terrain.obstacles.is_empty() {
+            "terrain": if fitness.courses.is_empty() {
                 json!("flat")
             } else {
-                json!(fitness.config.sim.terrain)
+                json!(fitness.courses[0])
             },
+            "courses": fitness.courses,
         },
         "metrics": {
             "distance_m": m.distance_m,
@@ -272,6 +327,12 @@ fn finish(
             "fell": m.fell,
             "strongly_oscillates": m.strongly_oscillates,
         },
+        "courses": replays.iter().map(|m| json!({
+            "distance_m": m.distance_m,
+            "velocity_mps": m.velocity_mps,
+            "lateral_deviation_m": m.lateral_deviation_m,
+            "fell": m.fell,
+        })).collect::<Vec<_>>(),
         "converged": outcome.converged,
     });
     write_atomic(
@@ -304,6 +365,14 @@ fn finish(
         m.lateral_deviation_m,
         m.fell
     );
+    if replays.len() > 1 {
+        let falls = replays.iter().filter(|m| m.fell).count();
+        let mean_v = replays.iter().map(|m| m.velocity_mps).sum::<f64>() / replays.len() as f64;
+        println!(
+            "on its {} courses: fell on {falls}, mean velocity {mean_v:.3} m/s (the line above is the first course)",
+            replays.len()
+        );
+    }
     if evaluations > 0 {
         println!(
             "{evaluations} evaluations in {seconds:.1} s ({:.1} per second)",

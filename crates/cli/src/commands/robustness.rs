@@ -1,24 +1,16 @@
 //! `nao-cpg robustness`: open against closed loop on seeded obstacle courses.
 
 use anyhow::{Context, Result, bail};
-use nao_sim::CourseSpec;
 use nao_walk::WalkConfig;
 use nao_walk::robustness::{Estimate, RobustnessConfig, Summary, robustness};
 
 use crate::args::RobustnessArgs;
-use crate::{body, params_file, workers};
+use crate::{body, course_spec, params_file, workers};
 
 pub fn run(args: &RobustnessArgs) -> Result<()> {
     let params = params_file::load(args.params.as_deref())?;
     let model = body::model(&args.body)?;
-    let spec = CourseSpec::default();
-    if !(args.max_height.is_finite() && args.max_height >= spec.height_range.0) {
-        bail!(
-            "--max-height must be at least {} m, got {}",
-            spec.height_range.0,
-            args.max_height
-        );
-    }
+    let spec = course_spec::with_max_height(args.max_height)?;
     if args.courses == 0 {
         bail!("--courses must be at least 1");
     }
@@ -28,17 +20,14 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
     let config = RobustnessConfig {
         courses: args.courses,
         obstacles: args.obstacles,
-        spec: CourseSpec {
-            height_range: (spec.height_range.0, args.max_height),
-            ..spec
-        },
+        spec,
         seed: args.seed,
         walk: WalkConfig {
             seconds: args.seconds,
             pose_reference_s: args.feedback.pose_reference,
             ..WalkConfig::default()
         },
-        closed_loop: args.feedback.control(),
+        closed_loop: args.feedback.control()?,
         push_n_s: (args.push > 0.0).then_some(args.push),
     };
     let pool = workers::pool(args.threads)?;
@@ -64,17 +53,23 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
         args.seed
     );
     println!("{:<22}{:<30}{:<30}", "", "open loop", "closed loop");
-    let falls = |s: &Summary| {
+    let count = |k: usize, n: usize, rate: &Estimate| {
         format!(
-            "{}/{} ({:.0}%–{:.0}%)",
-            s.falls,
-            s.courses,
-            100.0 * s.fall_rate.low,
-            100.0 * s.fall_rate.high
+            "{k}/{n} ({:.0}%–{:.0}%)",
+            100.0 * rate.low,
+            100.0 * rate.high
         )
     };
+    let falls = |s: &Summary| count(s.falls, s.courses, &s.fall_rate);
+    let traversals = |s: &Summary| count(s.traversals, s.courses, &s.traversal_rate);
     let est = |e: &Estimate| format!("{:.3} [{:.3}, {:.3}]", e.value, e.low, e.high);
     println!("{:<22}{:<30}{:<30}", "falls (95% CI)", falls(o), falls(c));
+    println!(
+        "{:<22}{:<30}{:<30}",
+        "traversed (95% CI)",
+        traversals(o),
+        traversals(c)
+    );
     println!(
         "{:<22}{:<30}{:<30}",
         "distance m (95% CI)",
@@ -92,6 +87,12 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
         "resets (95% CI)",
         est(&o.phase_resets),
         est(&c.phase_resets)
+    );
+    let p = &result.paired;
+    println!(
+        "paired: both fell on {}, only open loop on {}, only closed loop on {}; \
+         McNemar exact p = {:.2e}",
+        p.both, p.only_open, p.only_closed, p.p_value
     );
     Ok(())
 }

@@ -57,7 +57,7 @@ pub fn run(args: &WalkArgs) -> Result<()> {
     let mut config = WalkConfig {
         seconds: args.seconds,
         stop_on_fall: !args.no_stop_on_fall,
-        control: args.feedback.control(),
+        control: args.feedback.control()?,
         pose_reference_s: args.feedback.pose_reference,
         ..WalkConfig::default()
     };
