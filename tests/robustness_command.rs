@@ -144,3 +144,43 @@ fn on_flat_ground_every_walk_that_stands_traverses() {
     }
     assert!(standing > 0, "every walk fell: the check saw no traversal");
 }
+
+#[test]
+fn a_gait_evolved_closed_loop_falls_less_with_its_feedback_than_without() {
+    // docs/closed-loop-gait.json was evolved with its feedback on; on 40
+    // courses (seed 1) open loop falls on every one, closed loop on 26
+    // (measured): the margin must be one the intervals and the paired test
+    // support, not chance.
+    let dir = tempfile::tempdir().unwrap();
+    let gait = common::repo_root().join("docs/closed-loop-gait.json");
+    let text = ok(
+        dir.path(),
+        &[
+            "robustness",
+            "--params",
+            gait.to_str().unwrap(),
+            "--courses",
+            "40",
+            "--seed",
+            "1",
+            "--json",
+        ],
+    );
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let rate = |side: &str, end: &str| v[side]["fall_rate"][end].as_f64().unwrap();
+    println!(
+        "open {}, closed {}, paired {}",
+        v["open_loop"]["falls"], v["closed_loop"]["falls"], v["paired"]
+    );
+    assert!(
+        rate("closed_loop", "high") < rate("open_loop", "low"),
+        "the fall-rate intervals overlap: {} {}",
+        v["open_loop"]["fall_rate"],
+        v["closed_loop"]["fall_rate"]
+    );
+    assert!(
+        v["paired"]["p_value"].as_f64().unwrap() < 0.01,
+        "{}",
+        v["paired"]
+    );
+}
