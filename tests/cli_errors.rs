@@ -23,7 +23,15 @@ fn invalid_numbers_are_named() {
     );
     fails_with(&["walk", "--k1", "NaN", "--seconds", "1"], &[], "--k1");
     fails_with(
-        &["robustness", "--k1", "inf", "--courses", "1", "--seconds", "1"],
+        &[
+            "robustness",
+            "--k1",
+            "inf",
+            "--courses",
+            "1",
+            "--seconds",
+            "1",
+        ],
         &[],
         "--k1",
     );
