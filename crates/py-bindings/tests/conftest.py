@@ -2,6 +2,7 @@
 
 import importlib.util
 import pathlib
+import signal
 from collections.abc import Iterator
 from types import ModuleType
 
@@ -38,3 +39,18 @@ def load_example(name: str) -> ModuleType:
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
+
+
+@pytest.fixture
+def sigint_raises() -> Iterator[None]:
+    """Python's own SIGINT handler (KeyboardInterrupt) for the test.
+
+    Python installs it only if SIGINT was not ignored when the interpreter
+    started, and a shell without job control starts background commands
+    with SIGINT ignored: there `_thread.interrupt_main()` does nothing and a
+    Ctrl-C test would fail for a reason that is not the code's."""
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)

@@ -89,7 +89,7 @@ def test_batch_run_releases_the_gil() -> None:
     assert during > 1000
 
 
-def test_ctrl_c_stops_a_batch_run_at_a_stretch_boundary() -> None:
+def test_ctrl_c_stops_a_batch_run_at_a_stretch_boundary(sigint_raises: None) -> None:
     import _thread
 
     stretch = 1 << 16

@@ -79,7 +79,7 @@ def test_resume_continues_exactly(tiny: ga.GaResult, tmp_path: pathlib.Path) -> 
         ga.resume_walk(tmp_path, seconds=3.0)
 
 
-def test_ctrl_c_stops_a_walk_ga() -> None:
+def test_ctrl_c_stops_a_walk_ga(sigint_raises: None) -> None:
     threading.Timer(0.3, _thread.interrupt_main).start()
     started = time.perf_counter()
     with pytest.raises(KeyboardInterrupt):
