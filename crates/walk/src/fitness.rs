@@ -96,17 +96,22 @@ impl WalkFitness {
         )
     }
 
+    /// The grounds each individual walks: the courses, or the config's
+    /// terrain if there are none.
+    pub fn terrains(&self) -> &[ObstacleCourse] {
+        if self.courses.is_empty() {
+            core::slice::from_ref(&self.config.sim.terrain)
+        } else {
+            &self.courses
+        }
+    }
+
     /// The score of the genes on every course (on the config's terrain if
     /// there are none), in course order: eq. 6, with
     /// [`fall_credit`](Self::fall_credit) for a fall.
     pub fn per_course(&self, params: CpgParams) -> Result<Vec<f64>, crate::WalkError> {
-        let terrains = if self.courses.is_empty() {
-            core::slice::from_ref(&self.config.sim.terrain)
-        } else {
-            &self.courses[..]
-        };
         let mut config = self.config.clone();
-        terrains
+        self.terrains()
             .iter()
             .map(|course| {
                 config.sim.terrain = course.clone();

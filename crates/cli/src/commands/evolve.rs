@@ -297,14 +297,9 @@ fn finish(
     // The best gait walked again on every evaluation course (flat ground if
     // none); "terrain" and "metrics" are the first course's walk, "courses"
     // has every course's.
-    let terrains = if fitness.courses.is_empty() {
-        vec![fitness.config.sim.terrain.clone()]
-    } else {
-        fitness.courses.clone()
-    };
     let mut config = fitness.config.clone();
-    let mut replays = Vec::with_capacity(terrains.len());
-    for terrain in &terrains {
+    let mut replays = Vec::with_capacity(fitness.terrains().len());
+    for terrain in fitness.terrains() {
         config.sim.terrain = terrain.clone();
         replays.push(walk(&fitness.model, params, &config, &mut |_| {})?.metrics);
     }
