@@ -82,6 +82,14 @@ pub struct WalkMetrics {
     pub rms_trunk_rate: f64,
     /// The largest of the RMS pitch and roll deviations from their means, rad.
     pub rms_trunk_tilt: f64,
+    /// Swing-foot clearance, m: the mean, over the swings of both feet, of the highest the
+    /// foot's lowest point rose above the ground plane during the swing. A swing is an interval
+    /// of at least `MIN_SWING_S` (0.1 s) in which the foot bears no force; 0 when there was
+    /// none. A shuffling gait scores a few mm; stepping over an obstacle of height h needs
+    /// more than h.
+    pub swing_clearance_m: f64,
+    /// How many swings [`Self::swing_clearance_m`] averages.
+    pub swings: usize,
     /// The torso's path, `[t, x, y, z]` per sample.
     pub torso_path: Vec<[f64; 4]>,
 }
@@ -90,6 +98,17 @@ pub struct WalkMetrics {
 pub const OSCILLATION_RMS_RATE: f64 = 1.5;
 /// RMS trunk tilt threshold of [`WalkMetrics::strongly_oscillates`], rad.
 pub const OSCILLATION_RMS_TILT: f64 = 0.2;
+
+/// The shortest interval without foot force that counts as a swing, s: shorter ones are
+/// contact chatter, not steps.
+pub const MIN_SWING_S: f64 = 0.1;
+
+/// One foot's swing in progress: when it left the ground and its highest sole height since.
+#[derive(Clone, Copy, Debug)]
+struct Swing {
+    start_s: f64,
+    peak_m: f64,
+}
 
 /// Collects samples during a walk and computes [`WalkMetrics`]. Feed it every step (or every
 /// few steps) with [`WalkRecorder::record`]; stop early when [`WalkRecorder::fell`] says so.
@@ -101,6 +120,10 @@ pub struct WalkRecorder {
     tilt: Vec<[f64; 2]>,
     rate_sq: f64,
     rate_n: usize,
+    swing: [Option<Swing>; 2],
+    /// Sum and count of the finished swings' peaks.
+    clearance_sum: f64,
+    swings: usize,
 }
 
 impl WalkRecorder {
@@ -114,7 +137,36 @@ impl WalkRecorder {
     pub fn record(&mut self, sim: &Simulation, sensors: &Sensors) -> bool {
         let t = sim.time();
         let p = sim.torso_pose().translation;
-        self.record_sample(t, [f64::from(p.x), f64::from(p.y), f64::from(p.z)], sensors)
+        let fell = self.record_sample(t, [f64::from(p.x), f64::from(p.y), f64::from(p.z)], sensors);
+        if !fell {
+            self.record_feet(t, sim.sole_heights(), sensors.foot_total);
+        }
+        fell
+    }
+
+    /// Records the feet: time s, each sole's height above the ground plane m, each foot's
+    /// force N (left, right), for [`WalkMetrics::swing_clearance_m`].
+    pub fn record_feet(&mut self, t: f64, sole_heights_m: [f32; 2], foot_force_n: [f32; 2]) {
+        for side in 0..2 {
+            let height = f64::from(sole_heights_m[side]);
+            match (&mut self.swing[side], foot_force_n[side] > 0.0) {
+                (None, false) => {
+                    self.swing[side] = Some(Swing {
+                        start_s: t,
+                        peak_m: height,
+                    })
+                }
+                (Some(swing), false) => swing.peak_m = swing.peak_m.max(height),
+                (Some(swing), true) => {
+                    if t - swing.start_s >= MIN_SWING_S && swing.peak_m.is_finite() {
+                        self.clearance_sum += swing.peak_m;
+                        self.swings += 1;
+                    }
+                    self.swing[side] = None;
+                }
+                (None, true) => {}
+            }
+        }
     }
 
     /// Records one sample given explicitly: time s, torso position m, sensors.
@@ -188,6 +240,12 @@ impl WalkRecorder {
             strongly_oscillates: rms_rate > OSCILLATION_RMS_RATE || rms_tilt > OSCILLATION_RMS_TILT,
             rms_trunk_rate: rms_rate,
             rms_trunk_tilt: rms_tilt,
+            swing_clearance_m: if self.swings > 0 {
+                self.clearance_sum / self.swings as f64
+            } else {
+                0.0
+            },
+            swings: self.swings,
             torso_path: self.path.clone(),
         }
     }
@@ -205,6 +263,31 @@ mod tests {
         assert!(d.update(1.0, 0.15, 0.1, 0.0));
         assert!(d.update(1.5, 0.3, 0.0, 0.0), "a fall is final");
         assert_eq!(d.fall_time(), Some(1.0));
+    }
+
+    #[test]
+    fn swing_clearance_is_the_mean_peak_of_the_swings_long_enough_to_count() {
+        let mut r = WalkRecorder::new();
+        let dt = 0.01;
+        // Left foot: a 0.2 s swing peaking at 12 mm, then a 0.05 s flicker (chatter) at 30 mm,
+        // then a 0.3 s swing peaking at 8 mm. Right foot stands throughout.
+        let mut heights = vec![0.0; 5];
+        heights.extend((0..20).map(|i| 0.012 * (1.0 - ((i as f32 - 10.0) / 10.0).abs())));
+        heights.extend([0.0; 5]);
+        heights.extend([0.03; 5]);
+        heights.extend([0.0; 5]);
+        heights.extend((0..30).map(|i| 0.008 * (1.0 - ((i as f32 - 15.0) / 15.0).abs())));
+        heights.extend([0.0; 5]);
+        for (k, &h) in heights.iter().enumerate() {
+            let force = if h > 0.0 { 0.0 } else { 20.0 };
+            r.record_feet(k as f64 * dt, [h, 0.0], [force, 20.0]);
+        }
+        let (sum, n) = (r.clearance_sum, r.swings);
+        assert_eq!(n, 2, "the 0.05 s flicker is not a swing");
+        assert!(
+            (sum / n as f64 - 0.010).abs() < 1e-6,
+            "mean of 12 and 8 mm, got {sum}"
+        );
     }
 
     #[test]

@@ -267,6 +267,11 @@ pub struct PyWalkResult {
     rms_trunk_rate: f64,
     /// The larger RMS deviation of pitch and roll from their means, rad.
     rms_trunk_tilt: f64,
+    /// Mean over the swings of the highest the swinging foot's lowest point
+    /// rose above the ground plane, m (0 if no foot left the ground).
+    swing_clearance_m: f64,
+    /// How many swings (at least 0.1 s without foot force) it averages.
+    swings: usize,
     /// Eq. 6: `80 vel - 100 dev`, 0 after a fall or strong oscillation.
     fitness: f64,
     /// Phase resets the controller started (0 open loop).
@@ -415,6 +420,8 @@ pub fn walk(
         strongly_oscillates: m.strongly_oscillates,
         rms_trunk_rate: m.rms_trunk_rate,
         rms_trunk_tilt: m.rms_trunk_tilt,
+        swing_clearance_m: m.swing_clearance_m,
+        swings: m.swings,
         fitness: outcome.fitness,
         phase_resets: outcome.phase_resets,
         duration_s: m.duration_s,
@@ -522,6 +529,7 @@ fn walk_fitness_of(py: Python<'_>, seconds: f64, urdf: Option<PathBuf>) -> PyRes
         config,
         courses: Vec::new(),
         fall_credit: 0.0,
+        clearance_m: 0.0,
     })
 }
 

@@ -127,6 +127,8 @@ pub fn run(args: &WalkArgs) -> Result<()> {
             "fell": m.fell,
             "fall_time_s": m.fall_time_s,
             "strongly_oscillates": m.strongly_oscillates,
+            "swing_clearance_m": m.swing_clearance_m,
+            "swings": m.swings,
             "fitness": out.fitness,
             "phase_resets": out.phase_resets,
             "closed_loop": !args.open_loop,
@@ -148,6 +150,11 @@ pub fn run(args: &WalkArgs) -> Result<()> {
             Some(t) => println!("fell at {t:.2} s"),
             None => println!("did not fall"),
         }
+        println!(
+            "swing clearance {:.1} mm, mean of {} swings",
+            m.swing_clearance_m * 1e3,
+            m.swings
+        );
         println!(
             "strongly oscillates: {}; phase resets: {}; fitness {:.3} ({})",
             m.strongly_oscillates,

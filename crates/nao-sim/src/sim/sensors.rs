@@ -46,6 +46,20 @@ impl Simulation {
             .map(|f| *self.bodies[f.body].position() * f.link_in_body)
     }
 
+    /// Height of each foot's lowest point above the ground plane z = 0, m, left then right: the
+    /// bottom of the world-aligned bounding box of the foot's colliders. On flat ground it is
+    /// the sole's clearance (0 when a foot stands flat, a little below under contact
+    /// penetration).
+    pub fn sole_heights(&self) -> [f32; 2] {
+        self.feet.each_ref().map(|foot| {
+            foot.colliders
+                .iter()
+                .filter_map(|&ch| self.colliders.get(ch))
+                .map(|c| c.compute_aabb().mins.z)
+                .fold(f32::INFINITY, f32::min)
+        })
+    }
+
     /// Reads every sensor (the forces are those of the last step).
     pub fn sensors(&self) -> Sensors {
         let mut fsr = [[0.0; 4]; 2];
