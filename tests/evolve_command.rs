@@ -201,6 +201,116 @@ fn an_obstacle_course_run_evaluates_on_its_courses_and_records_them() {
     assert_eq!(best["fitness"].as_f64().unwrap(), sum / 2.0);
 }
 
+/// Reads `dir/file` as JSON.
+fn json_file(dir: &Path, file: &str) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join(file)).unwrap()).unwrap()
+}
+
+#[test]
+fn a_run_started_from_a_gait_keeps_its_score_under_the_clearance_target() {
+    let dir = tempfile::tempdir().unwrap();
+    let gait = common::repo_root().join("docs/evolved-seed-2.json");
+    let gait = gait.to_str().unwrap();
+    let short = ["--seconds", "4", "--open-loop", "--json"];
+    let walked: serde_json::Value = serde_json::from_str(&ok(
+        dir.path(),
+        &[&["walk", "--params", gait][..], &short].concat(),
+    ))
+    .unwrap();
+    // The gait's score under a 10 mm target: eq. 6 times min(1, c/10 mm) min(1, n/4 s).
+    let f = |k: &str| walked[k].as_f64().unwrap();
+    let expected =
+        f("fitness") * (f("swing_clearance_m") / 0.01).min(1.0) * (f("swings") / 4.0).min(1.0);
+    assert!(
+        expected > 0.0,
+        "the gait must score for the check to mean anything: {walked}"
+    );
+    assert!(
+        expected < f("fitness"),
+        "the target must cost this sliding gait something: {walked}"
+    );
+    let args = [
+        "evolve",
+        "--quiet",
+        "--out",
+        "seeded",
+        "--init",
+        gait,
+        "--clearance",
+        "0.01",
+        "--population",
+        "4",
+        "--generations",
+        "2",
+        "--seconds",
+        "4",
+        "--epsilon",
+        "0",
+    ];
+    ok(dir.path(), &args);
+    let run = dir.path().join("seeded");
+    assert_eq!(json_file(&run, "evolve.json")["clearance_m"], 0.01);
+    let best = json_file(&run, "best.json");
+    assert_eq!(best["evaluation"]["clearance_m"], 0.01);
+    assert!(best["metrics"]["swing_clearance_m"].is_number(), "{best}");
+    let history = std::fs::read_to_string(run.join("history.csv")).unwrap();
+    let first_best: f64 = history
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .nth(1)
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(
+        (first_best - expected).abs() < 1e-9 || first_best > expected,
+        "generation 0 holds the gait given, scored {expected}; its best is {first_best}"
+    );
+}
+
+#[test]
+fn a_closed_loop_run_keeps_its_feedback_settings_and_its_best_replays_with_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let feedback = ["--no-pose-control", "--k1", "2", "--pose-reference", "1"];
+    let mut args = vec![
+        "evolve",
+        "--quiet",
+        "--out",
+        "fb",
+        "--closed-loop",
+        "--population",
+        "6",
+        "--generations",
+        "2",
+        "--seconds",
+        "4",
+        "--seed",
+        "3",
+    ];
+    args.extend(feedback);
+    ok(dir.path(), &args);
+    let run = dir.path().join("fb");
+    let settings = json_file(&run, "evolve.json");
+    assert_eq!(
+        settings["feedback"],
+        serde_json::json!({"phase_reset": true, "pose_control": false, "k1": 2.0, "pose_reference_s": 1.0})
+    );
+    let best = json_file(&run, "best.json");
+    assert_eq!(best["evaluation"]["feedback"], settings["feedback"]);
+    let mut walk = vec![
+        "walk",
+        "--params",
+        "fb/best.json",
+        "--seconds",
+        "4",
+        "--json",
+    ];
+    walk.extend(feedback);
+    let walked: serde_json::Value = serde_json::from_str(&ok(dir.path(), &walk)).unwrap();
+    assert_eq!(walked["fitness"], best["fitness"]);
+}
+
 #[test]
 fn one_and_two_threads_give_the_same_run() {
     let dir = tempfile::tempdir().unwrap();
@@ -319,6 +429,22 @@ fn bad_evolve_input_is_named_and_keeps_finished_work() {
         (
             vec!["evolve", "--courses", "3", "--out", "c1"],
             "--obstacles",
+        ),
+        (
+            vec!["evolve", "--clearance", "NaN", "--out", "k1"],
+            "--clearance",
+        ),
+        (
+            vec!["evolve", "--clearance", "-0.01", "--out", "k2"],
+            "--clearance",
+        ),
+        (
+            vec!["evolve", "--init", "no-such-gait.json", "--out", "i1"],
+            "no-such-gait.json",
+        ),
+        (
+            vec!["evolve", "--closed-loop", "--k1", "NaN", "--out", "i2"],
+            "--k1",
         ),
     ] {
         common::fails(dir.path(), &args, needle);

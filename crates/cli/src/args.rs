@@ -279,7 +279,7 @@ pub struct EvolveArgs {
     #[arg(long, default_value = "evolve-out", value_name = "DIR")]
     pub out: PathBuf,
     /// Continue the run checkpointed in DIR (its settings are the checkpoint's); outputs go to DIR.
-    #[arg(long, value_name = "DIR", conflicts_with_all = ["population", "generations", "seed", "out", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "fall_credit"])]
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["population", "generations", "seed", "out", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "fall_credit", "clearance", "no_phase_reset", "no_pose_control", "pose_reference", "k1", "init"])]
     pub resume: Option<PathBuf>,
     /// Seconds each individual walks (a resumed run keeps its own, from DIR/evolve.json).
     #[arg(long, default_value_t = 16.0, value_name = "T")]
@@ -289,6 +289,14 @@ pub struct EvolveArgs {
     /// resumed run keeps its own, from DIR/evolve.json).
     #[arg(long)]
     pub closed_loop: bool,
+    /// The feedback of --closed-loop (ignored open loop).
+    #[command(flatten)]
+    pub feedback: FeedbackArgs,
+    /// Start from the gait in FILE (a best.json or a parameter file), as a member of the first
+    /// generation; repeat for several. The rest of that generation is random. For example, a
+    /// run on obstacle courses started from the best gait found on flat ground.
+    #[arg(long, value_name = "FILE")]
+    pub init: Vec<PathBuf>,
     /// Evaluate on courses of N random obstacles (nao-sim's default ranges: x from 0.2 to 2 m;
     /// heights up to --max-height) instead of flat ground, the same courses for every
     /// individual, so that the search rewards gaits that step over obstacles.
@@ -314,6 +322,12 @@ pub struct EvolveArgs {
     /// obstacle courses, where every random gait falls, this rewards getting further.
     #[arg(long, value_name = "F", default_value_t = 0.0)]
     pub fall_credit: f64,
+    /// The swing-foot clearance a gait must reach to keep its whole score, m (0, the paper's:
+    /// none). A walk's score is multiplied by min(1, c/M)·min(1, n/T), c its mean swing
+    /// clearance, n its swings, T its duration in s: the search then prefers gaits that lift
+    /// their feet and step about once a second over gaits that slide them.
+    #[arg(long, value_name = "M", default_value_t = 0.0)]
+    pub clearance: f64,
     /// Probability that two parents are crossed.
     #[arg(long, default_value_t = 0.8, value_name = "P")]
     pub crossover_probability: f64,

@@ -177,8 +177,24 @@ impl Ga {
         checkpoints: Option<&Path>,
         observer: &mut dyn FnMut(&Progress<'_>),
     ) -> Result<Outcome, GaError> {
+        self.run_from(fitness, &[], checkpoints, observer)
+    }
+
+    /// Runs from an initial population whose first individuals are
+    /// `initial` (for example the best of an earlier run on an easier
+    /// problem) and whose others are random, drawn exactly as [`Self::run`]
+    /// draws them. Each must have one gene per bound, within it; at most a
+    /// population's worth.
+    pub fn run_from<F: Fitness + ?Sized>(
+        &self,
+        fitness: &F,
+        initial: &[Vec<f64>],
+        checkpoints: Option<&Path>,
+        observer: &mut dyn FnMut(&Progress<'_>),
+    ) -> Result<Outcome, GaError> {
+        self.check_initial(initial)?;
         let mut rng = ChaCha8Rng::seed_from_u64(mix(self.config.seed, 0, 0));
-        let genes: Vec<Vec<f64>> = (0..self.config.population)
+        let mut genes: Vec<Vec<f64>> = (0..self.config.population)
             .map(|_| {
                 self.bounds
                     .as_slice()
@@ -187,7 +203,40 @@ impl Ga {
                     .collect()
             })
             .collect();
+        genes[..initial.len()].clone_from_slice(initial);
         self.continue_from(fitness, 0, genes, None, Vec::new(), checkpoints, observer)
+    }
+
+    fn check_initial(&self, initial: &[Vec<f64>]) -> Result<(), GaError> {
+        let invalid = |index, reason| Err(GaError::InvalidInitial { index, reason });
+        if initial.len() > self.config.population {
+            return invalid(
+                self.config.population,
+                format!(
+                    "{} given, more than the population of {}",
+                    initial.len(),
+                    self.config.population
+                ),
+            );
+        }
+        for (index, genes) in initial.iter().enumerate() {
+            if genes.len() != self.bounds.len() {
+                return invalid(
+                    index,
+                    format!(
+                        "{} genes, the bounds have {}",
+                        genes.len(),
+                        self.bounds.len()
+                    ),
+                );
+            }
+            for (gene, (&g, &(lo, hi))) in genes.iter().zip(self.bounds.as_slice()).enumerate() {
+                if !(lo..=hi).contains(&g) {
+                    return invalid(index, format!("gene {gene} = {g} is outside [{lo}, {hi}]"));
+                }
+            }
+        }
+        Ok(())
     }
 
     /// Continues the run checkpointed in `dir`, which must be of the same

@@ -67,6 +67,16 @@ pub enum GaError {
         /// What differs.
         reason: String,
     },
+    /// An individual given to start the run from that does not fit the
+    /// bounds (wrong gene count, a gene NaN or out of its bounds), or more
+    /// of them than the population holds.
+    #[error("initial individual {index} is invalid: {reason}")]
+    InvalidInitial {
+        /// Its index among those given.
+        index: usize,
+        /// What is wrong with it.
+        reason: String,
+    },
     /// The fitness function reported an error.
     #[error("fitness evaluation failed: {0}")]
     Fitness(String),

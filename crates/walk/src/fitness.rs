@@ -66,6 +66,28 @@ pub struct WalkFitness {
     /// the first obstacle, and eq. 6 then gives the search nothing to climb;
     /// this credits getting further before the fall.
     pub fall_credit: f64,
+    /// The swing-foot clearance a gait must reach to keep its whole score,
+    /// m (0: no requirement, the paper's). With a target `c*`, a walk's
+    /// score is multiplied by `min(1, c/c*) · min(1, n/T)`: `c` its mean
+    /// swing clearance and `n` its swings (see
+    /// [`WalkMetrics::swing_clearance_m`]), `T` the walk's duration in s, so
+    /// a gait must both lift its feet and step about once a second.
+    ///
+    /// Why: on flat ground the search finds gaits that slide their feet
+    /// (measured: the seed-2 gait walks 0.27 m/s with one swing in 10 s and
+    /// its soles never more than 2 mm up), and a 5 mm bar trips every one;
+    /// obstacles alone reward nothing until a gait already steps over one.
+    pub clearance_m: f64,
+}
+
+/// The factor by which [`WalkFitness::clearance_m`] scales a walk's score.
+pub fn clearance_factor(m: &WalkMetrics, target_m: f64, seconds: f64) -> f64 {
+    if target_m <= 0.0 {
+        return 1.0;
+    }
+    let lift = (m.swing_clearance_m / target_m).clamp(0.0, 1.0);
+    let stepping = (m.swings as f64 / seconds).clamp(0.0, 1.0);
+    lift * stepping
 }
 
 impl WalkFitness {
@@ -81,6 +103,9 @@ impl WalkFitness {
         }
         if self.fall_credit != 0.0 {
             description += &format!("|fall credit {}", self.fall_credit);
+        }
+        if self.clearance_m != 0.0 {
+            description += &format!("|clearance {}", self.clearance_m);
         }
         // FNV-1a over the description.
         let hash = description.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
@@ -121,13 +146,16 @@ impl WalkFitness {
             .collect()
     }
 
-    /// Eq. 6 of one walk, or its fall credit.
-    fn score(&self, m: &WalkMetrics) -> f64 {
-        if !m.fell || self.fall_credit == 0.0 {
-            return fitness(m);
-        }
-        let vel = m.distance_m / self.config.seconds;
-        (self.fall_credit * (ALPHA * vel - GAMMA * m.lateral_deviation_m)).max(0.0)
+    /// Eq. 6 of one walk, or its fall credit, times the clearance factor.
+    pub fn score(&self, m: &WalkMetrics) -> f64 {
+        let seconds = self.config.seconds;
+        let score = if !m.fell || self.fall_credit == 0.0 {
+            fitness(m)
+        } else {
+            let vel = m.distance_m / seconds;
+            (self.fall_credit * (ALPHA * vel - GAMMA * m.lateral_deviation_m)).max(0.0)
+        };
+        score * clearance_factor(m, self.clearance_m, seconds)
     }
 }
 
@@ -136,5 +164,40 @@ impl ga::Fitness for WalkFitness {
         let params = params_from_genes(genes)?;
         let scores = self.per_course(params).map_err(|e| e.to_string())?;
         Ok(scores.iter().sum::<f64>() / scores.len() as f64)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn metrics(clearance_m: f64, swings: usize) -> WalkMetrics {
+        WalkMetrics {
+            distance_m: 1.6,
+            velocity_mps: 0.1,
+            lateral_deviation_m: 0.0,
+            max_lateral_deviation_m: 0.0,
+            duration_s: 16.0,
+            fell: false,
+            fall_time_s: None,
+            strongly_oscillates: false,
+            rms_trunk_rate: 0.0,
+            rms_trunk_tilt: 0.0,
+            swing_clearance_m: clearance_m,
+            swings,
+            torso_path: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn the_clearance_factor_scales_by_lift_and_stepping_up_to_one() {
+        // No target: the paper's fitness untouched.
+        assert_eq!(clearance_factor(&metrics(0.0, 0), 0.0, 16.0), 1.0);
+        // Half the lift, a quarter of the swings.
+        assert_eq!(clearance_factor(&metrics(0.005, 4), 0.01, 16.0), 0.5 * 0.25);
+        // Beyond the target and beyond one swing a second: 1, not more.
+        assert_eq!(clearance_factor(&metrics(0.03, 40), 0.01, 16.0), 1.0);
+        // A gait that slides its feet scores nothing.
+        assert_eq!(clearance_factor(&metrics(0.0, 0), 0.01, 16.0), 0.0);
     }
 }

@@ -25,5 +25,7 @@ mod run;
 
 pub use config::{Push, WalkConfig};
 pub use error::WalkError;
-pub use fitness::{ALPHA, GAMMA, WalkFitness, fitness, gene_bounds, params_from_genes};
+pub use fitness::{
+    ALPHA, GAMMA, WalkFitness, clearance_factor, fitness, gene_bounds, params_from_genes,
+};
 pub use run::{StepView, WalkOutcome, walk};

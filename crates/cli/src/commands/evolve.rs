@@ -7,6 +7,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
 use cpg_core::ControllerConfig;
+use cpg_core::feedback::PoseController;
 use ga::{
     Bounds, Convergence, Crossover, Ga, GaConfig, GenerationStats, Mutation, NegativeFitness,
     Outcome, Progress,
@@ -19,7 +20,7 @@ use serde::{Deserialize, Serialize};
 use serde_json::json;
 
 use crate::args::{CrossoverArg, EvolveArgs, MutationArg, NegativeArg};
-use crate::{body, course_spec, workers};
+use crate::{body, course_spec, params_file, workers};
 
 pub fn run(args: &EvolveArgs) -> Result<()> {
     let model = body::model(&args.body)?;
@@ -36,8 +37,21 @@ pub fn run(args: &EvolveArgs) -> Result<()> {
             courses: args.courses,
             max_height_m: args.max_height,
             fall_credit: args.fall_credit,
+            clearance_m: args.clearance,
+            feedback: Feedback {
+                phase_reset: !args.feedback.no_phase_reset,
+                pose_control: !args.feedback.no_pose_control,
+                k1: args.feedback.k1,
+                pose_reference_s: args.feedback.pose_reference,
+            },
         },
     };
+    if !(0.0..=0.1).contains(&settings.clearance_m) {
+        bail!(
+            "--clearance must be from 0 to 0.1 m, got {}",
+            settings.clearance_m
+        );
+    }
     if !(0.0..=1.0).contains(&settings.fall_credit) {
         bail!(
             "--fall-credit must be from 0 to 1, got {}",
@@ -49,16 +63,40 @@ pub fn run(args: &EvolveArgs) -> Result<()> {
     }
     // The paper evaluates open loop, on flat ground (§2.3, §4); --closed-loop
     // evolves the gait with its feedback, --obstacles on seeded courses.
+    let (control, pose_reference_s) = if settings.closed_loop {
+        let f = settings.feedback;
+        let defaults = ControllerConfig::default();
+        let pose = PoseController::new(f.k1, defaults.pose.theta_ref)
+            .map_err(|e| anyhow::anyhow!("--k1: {e}"))?;
+        let control = ControllerConfig {
+            phase_reset: f.phase_reset,
+            pose_control: f.pose_control,
+            pose,
+            ..defaults
+        };
+        (control, f.pose_reference_s)
+    } else {
+        (ControllerConfig::open_loop(), 0.0)
+    };
     let walk_config = WalkConfig {
         seconds: settings.seconds,
-        control: if settings.closed_loop {
-            ControllerConfig::default()
-        } else {
-            ControllerConfig::open_loop()
-        },
+        control,
+        pose_reference_s,
         ..WalkConfig::default()
     };
-    walk_config.validate().context("invalid --seconds")?;
+    walk_config
+        .validate()
+        .context("invalid --seconds or --pose-reference")?;
+    let initial = args
+        .init
+        .iter()
+        .map(|path| {
+            Ok(params_file::load(Some(path))?
+                .genes()
+                .map(f64::from)
+                .to_vec())
+        })
+        .collect::<Result<Vec<_>>>()?;
     let courses = if settings.obstacles == 0 {
         Vec::new()
     } else {
@@ -78,6 +116,7 @@ pub fn run(args: &EvolveArgs) -> Result<()> {
         config: walk_config,
         courses,
         fall_credit: settings.fall_credit,
+        clearance_m: settings.clearance_m,
     };
     let problem = fitness.problem();
     prepare_folder(&out)?;
@@ -131,7 +170,7 @@ pub fn run(args: &EvolveArgs) -> Result<()> {
         }
     };
     let outcome = pool.install(|| match (&fresh, &args.resume) {
-        (Some(ga), _) => ga.run(&fitness, Some(&out), &mut observer),
+        (Some(ga), _) => ga.run_from(&fitness, &initial, Some(&out), &mut observer),
         (None, Some(dir)) => Ga::resume(&problem, &fitness, dir, &mut observer),
         (None, None) => unreachable!("a run is either fresh or resumed"),
     });
@@ -202,6 +241,34 @@ struct Settings {
     /// What a fall keeps of eq. 6 (absent in runs from before the option: 0).
     #[serde(default)]
     fall_credit: f64,
+    /// The swing clearance a gait must reach for its whole score, m
+    /// (absent in runs from before the option: 0, none).
+    #[serde(default)]
+    clearance_m: f64,
+    /// The feedback of a closed-loop run (absent in runs from before the
+    /// option: the paper's, both controllers, K1 = 10 from the stand pose).
+    #[serde(default)]
+    feedback: Feedback,
+}
+
+/// Which feedback a closed-loop run evaluates with (see `FeedbackArgs`).
+#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
+struct Feedback {
+    phase_reset: bool,
+    pose_control: bool,
+    k1: f32,
+    pose_reference_s: f64,
+}
+
+impl Default for Feedback {
+    fn default() -> Self {
+        Feedback {
+            phase_reset: true,
+            pose_control: true,
+            k1: PoseController::default().k1,
+            pose_reference_s: 0.0,
+        }
+    }
 }
 
 fn one() -> usize {
@@ -304,10 +371,18 @@ fn finish(
         replays.push(walk(&fitness.model, params, &config, &mut |_| {})?.metrics);
     }
     let m = &replays[0];
+    let control = &fitness.config.control;
     let metrics = json!({
         "evaluation": {
             "seconds": fitness.config.seconds,
-            "control": if fitness.config.control.phase_reset { "closed loop" } else { "open loop" },
+            "control": if control.phase_reset || control.pose_control { "closed loop" } else { "open loop" },
+            "feedback": {
+                "phase_reset": control.phase_reset,
+                "pose_control": control.pose_control,
+                "k1": control.pose.k1,
+                "pose_reference_s": fitness.config.pose_reference_s,
+            },
+            "clearance_m": fitness.clearance_m,
             "terrain": if fitness.courses.is_empty() {
                 json!("flat")
             } else {
@@ -321,12 +396,15 @@ fn finish(
             "lateral_deviation_m": m.lateral_deviation_m,
             "fell": m.fell,
             "strongly_oscillates": m.strongly_oscillates,
+            "swing_clearance_m": m.swing_clearance_m,
+            "swings": m.swings,
         },
         "courses": replays.iter().map(|m| json!({
             "distance_m": m.distance_m,
             "velocity_mps": m.velocity_mps,
             "lateral_deviation_m": m.lateral_deviation_m,
             "fell": m.fell,
+            "swing_clearance_m": m.swing_clearance_m,
         })).collect::<Vec<_>>(),
         "converged": outcome.converged,
     });
@@ -353,11 +431,12 @@ fn finish(
         .with_context(|| format!("cannot plot {}", dir.join(name).display()))?;
     }
     println!(
-        "best fitness {:.3} (generation {}): {:.3} m/s, lateral deviation {:.3} m, fell: {}",
+        "best fitness {:.3} (generation {}): {:.3} m/s, lateral deviation {:.3} m, swing clearance {:.1} mm, fell: {}",
         outcome.best.fitness,
         outcome.best.generation,
         m.velocity_mps,
         m.lateral_deviation_m,
+        m.swing_clearance_m * 1e3,
         m.fell
     );
     if replays.len() > 1 {
