@@ -184,3 +184,40 @@ fn a_gait_evolved_closed_loop_falls_less_with_its_feedback_than_without() {
         v["paired"]
     );
 }
+
+#[test]
+fn a_gait_evolved_to_lift_its_feet_falls_on_fewer_low_obstacle_courses_than_a_sliding_one() {
+    // docs/evolved-seed-2.json slides its feet (one swing in 10 s);
+    // docs/obstacle-gait.json was evolved with `--clearance` on courses of
+    // obstacles up to 6 mm and lifts its soles about 20 mm. On the same 40
+    // courses (seed 1, obstacles up to 6 mm), open loop, the second must fall
+    // on fewer by a margin the intervals support.
+    let dir = tempfile::tempdir().unwrap();
+    let falls = |gait: &str| {
+        let gait = common::repo_root().join(gait);
+        let text = ok(
+            dir.path(),
+            &[
+                "robustness",
+                "--params",
+                gait.to_str().unwrap(),
+                "--courses",
+                "40",
+                "--seed",
+                "1",
+                "--max-height",
+                "0.006",
+                "--json",
+            ],
+        );
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        println!("{gait:?}: open loop falls {}", v["open_loop"]["falls"]);
+        v["open_loop"]["fall_rate"].clone()
+    };
+    let sliding = falls("docs/evolved-seed-2.json");
+    let stepping = falls("docs/obstacle-gait.json");
+    assert!(
+        stepping["high"].as_f64().unwrap() < sliding["low"].as_f64().unwrap(),
+        "the fall-rate intervals overlap: sliding {sliding}, stepping {stepping}"
+    );
+}

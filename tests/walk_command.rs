@@ -22,6 +22,8 @@ fn reports_the_documented_metrics_as_json() {
         "fall_time_s",
         "fitness",
         "phase_resets",
+        "swing_clearance_m",
+        "swings",
     ] {
         assert!(v.get(key).is_some(), "no {key} in {v}");
     }
@@ -131,6 +133,44 @@ fn the_shipped_evolved_gait_walks_fast_and_straight() {
     assert!(m["duration_s"].as_f64().unwrap() > 15.99);
     assert!(m["velocity_mps"].as_f64().unwrap() >= 0.15, "{m}");
     assert!(m["lateral_deviation_m"].as_f64().unwrap() <= 0.05, "{m}");
+}
+
+#[test]
+fn swing_clearance_tells_a_stepping_gait_from_a_sliding_one() {
+    // Measured over 16 s open loop on flat ground: seed 2's gait lifts a
+    // foot clear of the ground once (5 mm), sliding them otherwise; the
+    // obstacle gait (evolved with --clearance 0.012) swings 40 times, its
+    // soles 22 mm up on average.
+    let dir = tempfile::tempdir().unwrap();
+    let walk = |gait: &str| {
+        let gait = common::repo_root().join(gait);
+        let m = json(
+            dir.path(),
+            &[
+                "walk",
+                "--params",
+                gait.to_str().unwrap(),
+                "--open-loop",
+                "--json",
+            ],
+        );
+        println!("{gait:?}: {m}");
+        assert_eq!(m["fell"], false, "{m}");
+        (
+            m["swing_clearance_m"].as_f64().unwrap(),
+            m["swings"].as_u64().unwrap(),
+        )
+    };
+    let (sliding_c, sliding_n) = walk("docs/evolved-seed-2.json");
+    let (stepping_c, stepping_n) = walk("docs/obstacle-gait.json");
+    assert!(
+        sliding_n < 8 && sliding_c < 0.008,
+        "{sliding_n} swings, {sliding_c} m"
+    );
+    assert!(
+        stepping_n >= 16 && stepping_c > 0.012,
+        "{stepping_n} swings, {stepping_c} m"
+    );
 }
 
 #[test]
