@@ -279,7 +279,7 @@ pub struct EvolveArgs {
     #[arg(long, default_value = "evolve-out", value_name = "DIR")]
     pub out: PathBuf,
     /// Continue the run checkpointed in DIR (its settings are the checkpoint's); outputs go to DIR.
-    #[arg(long, value_name = "DIR", conflicts_with_all = ["population", "generations", "seed", "out", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "fall_credit", "clearance", "no_phase_reset", "no_pose_control", "pose_reference", "k1", "init"])]
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["population", "generations", "seed", "out", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "fall_credit", "clearance", "gamma", "no_phase_reset", "no_pose_control", "pose_reference", "k1", "init"])]
     pub resume: Option<PathBuf>,
     /// Seconds each individual walks (a resumed run keeps its own, from DIR/evolve.json).
     #[arg(long, default_value_t = 16.0, value_name = "T")]
@@ -328,6 +328,10 @@ pub struct EvolveArgs {
     /// their feet and step about once a second over gaits that slide them.
     #[arg(long, value_name = "M", default_value_t = 0.0)]
     pub clearance: f64,
+    /// Eq. 6's γ, per m of lateral deviation (the paper's 100). On obstacle courses, which turn
+    /// the robot, a smaller γ lets the search trade heading for progress.
+    #[arg(long, value_name = "G", default_value_t = nao_walk::GAMMA)]
+    pub gamma: f64,
     /// Probability that two parents are crossed.
     #[arg(long, default_value_t = 0.8, value_name = "P")]
     pub crossover_probability: f64,

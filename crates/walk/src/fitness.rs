@@ -78,6 +78,13 @@ pub struct WalkFitness {
     /// its soles never more than 2 mm up), and a 5 mm bar trips every one;
     /// obstacles alone reward nothing until a gait already steps over one.
     pub clearance_m: f64,
+    /// γ of eq. 6 in this search, per m of lateral deviation ([`GAMMA`],
+    /// the paper's 100, by default). Why another: on obstacle courses the
+    /// obstacles turn the robot, and at γ = 100 a 0.1 m deviation costs
+    /// what 0.125 m/s earns, so the search settles on gaits that barely
+    /// move (measured: 0.04 m/s); a smaller γ lets it trade heading for
+    /// progress.
+    pub gamma: f64,
 }
 
 /// The factor by which [`WalkFitness::clearance_m`] scales a walk's score.
@@ -107,6 +114,7 @@ impl WalkFitness {
         if self.clearance_m != 0.0 {
             description += &format!("|clearance {}", self.clearance_m);
         }
+        // (γ is in the name below.)
         // FNV-1a over the description.
         let hash = description.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
             (h ^ u64::from(b)).wrapping_mul(0x100_0000_01b3)
@@ -116,8 +124,8 @@ impl WalkFitness {
             n => format!(", mean over {n} courses"),
         };
         format!(
-            "nao-cpg walk, f = {ALPHA} vel - {GAMMA} dev{courses}, {} s, config {hash:016x}",
-            self.config.seconds
+            "nao-cpg walk, f = {ALPHA} vel - {} dev{courses}, {} s, config {hash:016x}",
+            self.gamma, self.config.seconds
         )
     }
 
@@ -146,14 +154,21 @@ impl WalkFitness {
             .collect()
     }
 
-    /// Eq. 6 of one walk, or its fall credit, times the clearance factor.
+    /// Eq. 6 of one walk (with this search's γ), or its fall credit, times
+    /// the clearance factor.
     pub fn score(&self, m: &WalkMetrics) -> f64 {
         let seconds = self.config.seconds;
-        let score = if !m.fell || self.fall_credit == 0.0 {
-            fitness(m)
+        let score = if !m.fell {
+            if m.strongly_oscillates {
+                0.0
+            } else {
+                ALPHA * m.velocity_mps - self.gamma * m.lateral_deviation_m
+            }
+        } else if self.fall_credit == 0.0 {
+            0.0
         } else {
             let vel = m.distance_m / seconds;
-            (self.fall_credit * (ALPHA * vel - GAMMA * m.lateral_deviation_m)).max(0.0)
+            (self.fall_credit * (ALPHA * vel - self.gamma * m.lateral_deviation_m)).max(0.0)
         };
         score * clearance_factor(m, self.clearance_m, seconds)
     }
@@ -199,5 +214,26 @@ mod tests {
         assert_eq!(clearance_factor(&metrics(0.03, 40), 0.01, 16.0), 1.0);
         // A gait that slides its feet scores nothing.
         assert_eq!(clearance_factor(&metrics(0.0, 0), 0.01, 16.0), 0.0);
+    }
+
+    #[test]
+    fn the_score_is_eq_6_with_the_searchs_gamma_and_the_paper_s_by_default() {
+        let search = |gamma, fall_credit| WalkFitness {
+            model: nao_sim::nao::model().unwrap(),
+            config: WalkConfig::default(),
+            courses: Vec::new(),
+            fall_credit,
+            clearance_m: 0.0,
+            gamma,
+        };
+        let mut m = metrics(0.02, 30);
+        m.lateral_deviation_m = 0.05;
+        assert_eq!(search(GAMMA, 0.0).score(&m), fitness(&m));
+        assert_eq!(search(10.0, 0.0).score(&m), ALPHA * 0.1 - 10.0 * 0.05);
+        m.fell = true;
+        assert_eq!(search(10.0, 0.0).score(&m), 0.0);
+        // A fall keeps its credit of the distance over the whole walk's 16 s.
+        let credited = 0.5 * (ALPHA * 1.6 / 16.0 - 10.0 * 0.05);
+        assert!((search(10.0, 0.5).score(&m) - credited).abs() < 1e-12);
     }
 }

@@ -38,6 +38,7 @@ pub fn run(args: &EvolveArgs) -> Result<()> {
             max_height_m: args.max_height,
             fall_credit: args.fall_credit,
             clearance_m: args.clearance,
+            gamma: args.gamma,
             feedback: Feedback {
                 phase_reset: !args.feedback.no_phase_reset,
                 pose_control: !args.feedback.no_pose_control,
@@ -46,6 +47,9 @@ pub fn run(args: &EvolveArgs) -> Result<()> {
             },
         },
     };
+    if !(0.0..=1000.0).contains(&settings.gamma) {
+        bail!("--gamma must be from 0 to 1000, got {}", settings.gamma);
+    }
     if !(0.0..=0.1).contains(&settings.clearance_m) {
         bail!(
             "--clearance must be from 0 to 0.1 m, got {}",
@@ -117,6 +121,7 @@ pub fn run(args: &EvolveArgs) -> Result<()> {
         courses,
         fall_credit: settings.fall_credit,
         clearance_m: settings.clearance_m,
+        gamma: settings.gamma,
     };
     let problem = fitness.problem();
     prepare_folder(&out)?;
@@ -245,6 +250,9 @@ struct Settings {
     /// (absent in runs from before the option: 0, none).
     #[serde(default)]
     clearance_m: f64,
+    /// Eq. 6's γ (absent in runs from before the option: the paper's 100).
+    #[serde(default = "paper_gamma")]
+    gamma: f64,
     /// The feedback of a closed-loop run (absent in runs from before the
     /// option: the paper's, both controllers, K1 = 10 from the stand pose).
     #[serde(default)]
@@ -269,6 +277,10 @@ impl Default for Feedback {
             pose_reference_s: 0.0,
         }
     }
+}
+
+fn paper_gamma() -> f64 {
+    nao_walk::GAMMA
 }
 
 fn one() -> usize {
@@ -383,6 +395,7 @@ fn finish(
                 "pose_reference_s": fitness.config.pose_reference_s,
             },
             "clearance_m": fitness.clearance_m,
+            "gamma": fitness.gamma,
             "terrain": if fitness.courses.is_empty() {
                 json!("flat")
             } else {
