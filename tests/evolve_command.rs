@@ -434,6 +434,8 @@ fn bad_evolve_input_is_named_and_keeps_finished_work() {
             vec!["evolve", "--clearance", "NaN", "--out", "k1"],
             "--clearance",
         ),
+        (vec!["evolve", "--gamma", "NaN", "--out", "g1"], "--gamma"),
+        (vec!["evolve", "--gamma", "-1", "--out", "g2"], "--gamma"),
         (
             vec!["evolve", "--clearance", "-0.01", "--out", "k2"],
             "--clearance",
