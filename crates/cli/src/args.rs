@@ -148,15 +148,24 @@ pub struct FeedbackArgs {
 impl FeedbackArgs {
     /// The closed-loop controller these flags ask for.
     pub fn control(&self) -> anyhow::Result<cpg_core::ControllerConfig> {
-        let defaults = cpg_core::ControllerConfig::default();
-        Ok(cpg_core::ControllerConfig {
-            phase_reset: !self.no_phase_reset,
-            pose_control: !self.no_pose_control,
-            pose: cpg_core::feedback::PoseController::new(self.k1, defaults.pose.theta_ref)
-                .map_err(|e| anyhow::anyhow!("--k1: {e}"))?,
-            ..defaults
-        })
+        closed_loop(!self.no_phase_reset, !self.no_pose_control, self.k1)
     }
+}
+
+/// The paper's controller with each feedback on or off and eq. 7's gain `k1`.
+pub fn closed_loop(
+    phase_reset: bool,
+    pose_control: bool,
+    k1: f32,
+) -> anyhow::Result<cpg_core::ControllerConfig> {
+    let defaults = cpg_core::ControllerConfig::default();
+    Ok(cpg_core::ControllerConfig {
+        phase_reset,
+        pose_control,
+        pose: cpg_core::feedback::PoseController::new(k1, defaults.pose.theta_ref)
+            .map_err(|e| anyhow::anyhow!("--k1: {e}"))?,
+        ..defaults
+    })
 }
 
 /// Which body and ground.

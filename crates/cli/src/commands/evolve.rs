@@ -19,7 +19,7 @@ use nao_walk::{WalkConfig, WalkFitness, gene_bounds, params_from_genes, walk};
 use serde::{Deserialize, Serialize};
 use serde_json::json;
 
-use crate::args::{CrossoverArg, EvolveArgs, MutationArg, NegativeArg};
+use crate::args::{self, CrossoverArg, EvolveArgs, MutationArg, NegativeArg};
 use crate::{body, course_spec, params_file, workers};
 
 pub fn run(args: &EvolveArgs) -> Result<()> {
@@ -69,15 +69,7 @@ pub fn run(args: &EvolveArgs) -> Result<()> {
     // evolves the gait with its feedback, --obstacles on seeded courses.
     let (control, pose_reference_s) = if settings.closed_loop {
         let f = settings.feedback;
-        let defaults = ControllerConfig::default();
-        let pose = PoseController::new(f.k1, defaults.pose.theta_ref)
-            .map_err(|e| anyhow::anyhow!("--k1: {e}"))?;
-        let control = ControllerConfig {
-            phase_reset: f.phase_reset,
-            pose_control: f.pose_control,
-            pose,
-            ..defaults
-        };
+        let control = args::closed_loop(f.phase_reset, f.pose_control, f.k1)?;
         (control, f.pose_reference_s)
     } else {
         (ControllerConfig::open_loop(), 0.0)
