@@ -40,6 +40,13 @@ fn invalid_numbers_are_named() {
         &[],
         "--max-height",
     );
+    for length in ["NaN", "0.2", "25"] {
+        fails_with(
+            &["robustness", "--course-length", length, "--courses", "1"],
+            &[],
+            "--course-length",
+        );
+    }
 }
 
 #[test]

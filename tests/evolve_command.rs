@@ -139,6 +139,8 @@ fn an_obstacle_course_run_evaluates_on_its_courses_and_records_them() {
         "2",
         "--max-height",
         "0.006",
+        "--course-length",
+        "0.7",
         "--population",
         "8",
         "--generations",
@@ -163,14 +165,17 @@ fn an_obstacle_course_run_evaluates_on_its_courses_and_records_them() {
     assert_eq!(courses.len(), 2);
     assert_eq!(best["evaluation"]["terrain"], courses[0]);
     assert_eq!(best["courses"].as_array().unwrap().len(), 2);
-    // Seeds 9 and 10, three obstacles each, none taller than --max-height.
+    // Seeds 9 and 10, three obstacles each, none taller than --max-height,
+    // their centres from 0.2 m to --course-length.
+    assert_eq!(settings["course_length_m"], 0.7);
     for course in courses {
         let obstacles = course["obstacles"].as_array().unwrap();
         assert_eq!(obstacles.len(), 3, "{course}");
         assert!(
-            obstacles
-                .iter()
-                .all(|o| o["height"].as_f64().unwrap() <= 0.006),
+            obstacles.iter().all(|o| {
+                let x = o["x"].as_f64().unwrap();
+                o["height"].as_f64().unwrap() <= 0.006 && (0.2..=0.7).contains(&x)
+            }),
             "{course}"
         );
     }
@@ -435,6 +440,18 @@ fn bad_evolve_input_is_named_and_keeps_finished_work() {
             "--clearance",
         ),
         (vec!["evolve", "--gamma", "NaN", "--out", "g1"], "--gamma"),
+        (
+            vec![
+                "evolve",
+                "--obstacles",
+                "2",
+                "--course-length",
+                "0.1",
+                "--out",
+                "l1",
+            ],
+            "--course-length",
+        ),
         (vec!["evolve", "--gamma", "-1", "--out", "g2"], "--gamma"),
         (
             vec!["evolve", "--clearance", "-0.01", "--out", "k2"],

@@ -288,7 +288,7 @@ pub struct EvolveArgs {
     #[arg(long, default_value = "evolve-out", value_name = "DIR")]
     pub out: PathBuf,
     /// Continue the run checkpointed in DIR (its settings are the checkpoint's); outputs go to DIR.
-    #[arg(long, value_name = "DIR", conflicts_with_all = ["population", "generations", "seed", "out", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "fall_credit", "clearance", "gamma", "no_phase_reset", "no_pose_control", "pose_reference", "k1", "init"])]
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["population", "generations", "seed", "out", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "course_length", "fall_credit", "clearance", "gamma", "no_phase_reset", "no_pose_control", "pose_reference", "k1", "init"])]
     pub resume: Option<PathBuf>,
     /// Seconds each individual walks (a resumed run keeps its own, from DIR/evolve.json).
     #[arg(long, default_value_t = 16.0, value_name = "T")]
@@ -326,6 +326,14 @@ pub struct EvolveArgs {
         requires = "obstacles"
     )]
     pub max_height: f64,
+    /// Where the obstacles of those courses end, m: centres from 0.2 m to L.
+    #[arg(
+        long,
+        value_name = "L",
+        default_value_t = crate::course_spec::default_length(),
+        requires = "obstacles"
+    )]
+    pub course_length: f64,
     /// What a fall keeps of eq. 6, 0 to 1: a fallen walk scores F·(α·d/T − γ·dev), d the
     /// distance before the fall, T the walk's duration (0, the paper's: a fall scores 0). On
     /// obstacle courses, where every random gait falls, this rewards getting further.
@@ -415,6 +423,10 @@ pub struct RobustnessArgs {
     /// The tallest obstacle, m (heights are drawn from 2 mm up to this).
     #[arg(long, default_value_t = 0.012, value_name = "M")]
     pub max_height: f64,
+    /// Where the obstacles end, m: their centres are drawn from 0.2 m to L (a slow gait
+    /// traverses a shorter course in its 16 s; keep the density with fewer --obstacles).
+    #[arg(long, default_value_t = crate::course_spec::default_length(), value_name = "L")]
+    pub course_length: f64,
     /// The seed all courses derive from.
     #[arg(long, default_value_t = 0, value_name = "S")]
     pub seed: u64,

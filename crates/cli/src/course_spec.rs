@@ -1,11 +1,16 @@
-//! The obstacle ranges of `--max-height`, shared by `evolve` and `robustness`.
+//! The obstacle ranges of `--max-height` and `--course-length`, shared by `evolve` and
+//! `robustness`.
 
 use anyhow::{Result, bail};
 use nao_sim::CourseSpec;
 
+/// The longest course `--course-length` accepts, m (the ground is 100 m across).
+const LONGEST_M: f64 = 20.0;
+
 /// nao-sim's default course ranges with the tallest obstacle `max_height_m`
-/// (heights drawn from the default's 2 mm up to it).
-pub fn with_max_height(max_height_m: f64) -> Result<CourseSpec> {
+/// (heights drawn from the default's 2 mm up to it) and obstacle centres
+/// drawn from the default's 0.2 m up to `length_m`.
+pub fn ranges(max_height_m: f64, length_m: f64) -> Result<CourseSpec> {
     let spec = CourseSpec::default();
     if !(max_height_m.is_finite() && max_height_m >= spec.height_range.0 && max_height_m <= 0.2) {
         bail!(
@@ -14,8 +19,20 @@ pub fn with_max_height(max_height_m: f64) -> Result<CourseSpec> {
             max_height_m
         );
     }
+    let start = spec.x_range.0;
+    if !(length_m.is_finite() && length_m > start && length_m <= LONGEST_M) {
+        bail!(
+            "--course-length must be more than {start} m and at most {LONGEST_M} m, got {length_m}"
+        );
+    }
     Ok(CourseSpec {
         height_range: (spec.height_range.0, max_height_m),
+        x_range: (start, length_m),
         ..spec
     })
+}
+
+/// The default `--course-length`: nao-sim's, 2 m.
+pub fn default_length() -> f64 {
+    CourseSpec::default().x_range.1
 }

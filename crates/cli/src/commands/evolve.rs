@@ -36,6 +36,7 @@ pub fn run(args: &EvolveArgs) -> Result<()> {
             course_seed: args.course_seed,
             courses: args.courses,
             max_height_m: args.max_height,
+            course_length_m: args.course_length,
             fall_credit: args.fall_credit,
             clearance_m: args.clearance,
             gamma: args.gamma,
@@ -96,7 +97,7 @@ pub fn run(args: &EvolveArgs) -> Result<()> {
     let courses = if settings.obstacles == 0 {
         Vec::new()
     } else {
-        let spec = course_spec::with_max_height(settings.max_height_m)?;
+        let spec = course_spec::ranges(settings.max_height_m, settings.course_length_m)?;
         (0..settings.courses as u64)
             .map(|i| {
                 ObstacleCourse::random(
@@ -235,6 +236,10 @@ struct Settings {
     /// nao-sim's default, 12 mm).
     #[serde(default = "default_max_height")]
     max_height_m: f64,
+    /// Where the obstacles end, m (absent in runs from before the option:
+    /// nao-sim's default, 2 m).
+    #[serde(default = "course_spec::default_length")]
+    course_length_m: f64,
     /// What a fall keeps of eq. 6 (absent in runs from before the option: 0).
     #[serde(default)]
     fall_credit: f64,

@@ -10,7 +10,7 @@ use crate::{body, course_spec, params_file, workers};
 pub fn run(args: &RobustnessArgs) -> Result<()> {
     let params = params_file::load(args.params.as_deref())?;
     let model = body::model(&args.body)?;
-    let spec = course_spec::with_max_height(args.max_height)?;
+    let spec = course_spec::ranges(args.max_height, args.course_length)?;
     if args.courses == 0 {
         bail!("--courses must be at least 1");
     }
@@ -45,10 +45,11 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
         String::new()
     };
     println!(
-        "{} courses of {} obstacles up to {:.0} mm, {} s each, seed {}{push}",
+        "{} courses of {} obstacles up to {:.0} mm from 0.2 to {} m, {} s each, seed {}{push}",
         args.courses,
         args.obstacles,
         args.max_height * 1000.0,
+        args.course_length,
         args.seconds,
         args.seed
     );
