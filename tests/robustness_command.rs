@@ -187,11 +187,11 @@ fn a_gait_evolved_closed_loop_falls_less_with_its_feedback_than_without() {
 
 #[test]
 fn a_gait_evolved_to_lift_its_feet_falls_on_fewer_low_obstacle_courses_than_a_sliding_one() {
-    // docs/evolved-seed-2.json slides its feet (one swing in 10 s);
+    // docs/evolved-seed-2.json slides its feet (one swing in 16 s);
     // docs/obstacle-gait.json was evolved with `--clearance` on courses of
-    // obstacles up to 6 mm and lifts its soles about 20 mm. On the same 40
+    // obstacles up to 6 mm and lifts its soles about 9 mm. On the same 40
     // courses (seed 1, obstacles up to 6 mm), open loop, the second must fall
-    // on fewer by a margin the intervals support.
+    // on fewer by a margin the intervals support (measured: 6 against 40).
     let dir = tempfile::tempdir().unwrap();
     let falls = |gait: &str| {
         let gait = common::repo_root().join(gait);
@@ -220,4 +220,40 @@ fn a_gait_evolved_to_lift_its_feet_falls_on_fewer_low_obstacle_courses_than_a_sl
         stepping["high"].as_f64().unwrap() < sliding["low"].as_f64().unwrap(),
         "the fall-rate intervals overlap: sliding {sliding}, stepping {stepping}"
     );
+}
+
+#[test]
+fn the_obstacle_gait_traverses_short_low_courses() {
+    // docs/obstacle-gait.json makes about 0.9 m in 16 s, so it can traverse
+    // only courses that end within that: 3 obstacles up to 4 mm between 0.2
+    // and 0.8 m. Measured on these 40 courses (seed 1): open loop 39
+    // traversals, closed loop (phase resetting, no pose control) 33: the
+    // resets slow it (closed loop fell on none, open loop on one).
+    let dir = tempfile::tempdir().unwrap();
+    let gait = common::repo_root().join("docs/obstacle-gait.json");
+    let text = ok(
+        dir.path(),
+        &[
+            "robustness",
+            "--params",
+            gait.to_str().unwrap(),
+            "--courses",
+            "40",
+            "--seed",
+            "1",
+            "--max-height",
+            "0.004",
+            "--obstacles",
+            "3",
+            "--course-length",
+            "0.8",
+            "--no-pose-control",
+            "--json",
+        ],
+    );
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let rate = |side: &str| v[side]["traversal_rate"]["value"].as_f64().unwrap();
+    println!("open {}, closed {}", v["open_loop"], v["closed_loop"]);
+    assert!(rate("open_loop") >= 0.9, "{}", v["open_loop"]);
+    assert!(rate("closed_loop") >= 0.75, "{}", v["closed_loop"]);
 }

@@ -139,8 +139,8 @@ fn the_shipped_evolved_gait_walks_fast_and_straight() {
 fn swing_clearance_tells_a_stepping_gait_from_a_sliding_one() {
     // Measured over 16 s open loop on flat ground: seed 2's gait lifts a
     // foot clear of the ground once (5 mm), sliding them otherwise; the
-    // obstacle gait (evolved with --clearance 0.012) swings 40 times, its
-    // soles 22 mm up on average.
+    // obstacle gait (evolved with --clearance 0.01) swings 49 times, its
+    // soles 9.3 mm up on average.
     let dir = tempfile::tempdir().unwrap();
     let walk = |gait: &str| {
         let gait = common::repo_root().join(gait);
@@ -164,11 +164,11 @@ fn swing_clearance_tells_a_stepping_gait_from_a_sliding_one() {
     let (sliding_c, sliding_n) = walk("docs/evolved-seed-2.json");
     let (stepping_c, stepping_n) = walk("docs/obstacle-gait.json");
     assert!(
-        sliding_n < 8 && sliding_c < 0.008,
+        sliding_n < 8 && sliding_c < 0.007,
         "{sliding_n} swings, {sliding_c} m"
     );
     assert!(
-        stepping_n >= 16 && stepping_c > 0.012,
+        stepping_n >= 32 && stepping_c > 0.008,
         "{stepping_n} swings, {stepping_c} m"
     );
 }
