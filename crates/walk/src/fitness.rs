@@ -74,16 +74,15 @@ pub struct WalkFitness {
     /// a gait must both lift its feet and step about once a second.
     ///
     /// Why: on flat ground the search finds gaits that slide their feet
-    /// (measured: the seed-2 gait walks 0.27 m/s with one swing in 10 s and
-    /// its soles never more than 2 mm up), and a 5 mm bar trips every one;
+    /// (measured: the seed-2 gait walks 0.27 m/s and lifts a foot clear of
+    /// the ground once in 16 s, 5 mm up), and a 5 mm bar trips every one;
     /// obstacles alone reward nothing until a gait already steps over one.
     pub clearance_m: f64,
     /// γ of eq. 6 in this search, per m of lateral deviation ([`GAMMA`],
     /// the paper's 100, by default). Why another: on obstacle courses the
     /// obstacles turn the robot, and at γ = 100 a 0.1 m deviation costs
-    /// what 0.125 m/s earns, so the search settles on gaits that barely
-    /// move (measured: 0.04 m/s); a smaller γ lets it trade heading for
-    /// progress.
+    /// what 0.125 m/s earns. (Measured, though, the obstacle runs at γ = 10
+    /// found gaits of 0.04–0.07 m/s, little faster than at 100: 0.04.)
     pub gamma: f64,
 }
 
