@@ -57,6 +57,24 @@ def test_metrics_agree_with_the_trajectories(open_walk: nao_cpg.WalkResult) -> N
     assert "WalkResult(distance_m=" in repr(r)
 
 
+def test_swings_are_the_intervals_without_foot_force(open_walk: nao_cpg.WalkResult) -> None:
+    # A swing: at least 0.1 s in which a foot's sensors read no force, counted when the foot
+    # lands again; the walk's count must be the one its FSR trajectory shows.
+    r = open_walk
+    unloaded = r.fsr.sum(axis=2) <= 0.0
+    swings = 0
+    for side in range(2):
+        start = None
+        for k in range(len(r)):
+            if unloaded[k, side]:
+                start = r.t[k] if start is None else start
+            elif start is not None:
+                swings += r.t[k] - start >= 0.1 - 1e-9
+                start = None
+    assert swings > 0 and r.swings == swings
+    assert 0.0 < r.swing_clearance_m < 0.1
+
+
 def test_open_loop_the_pacemaker_is_the_free_network(open_walk: nao_cpg.WalkResult) -> None:
     r = open_walk
     # The walk runs the network 3 s on its own first (200 steps of 15 ms).
