@@ -222,15 +222,12 @@ fn a_gait_evolved_to_lift_its_feet_falls_on_fewer_low_obstacle_courses_than_a_sl
     );
 }
 
-#[test]
-fn the_obstacle_gait_traverses_short_low_courses() {
-    // docs/obstacle-gait.json makes about 0.9 m in 16 s, so it can traverse
-    // only courses that end within that: 3 obstacles up to 4 mm between 0.2
-    // and 0.8 m. Measured on these 40 courses (seed 1): open loop 39
-    // traversals, closed loop (phase resetting, no pose control) 33: the
-    // resets slow it (closed loop fell on none, open loop on one).
+/// Open- and closed-loop (phase resetting, no pose control) traversal rates
+/// of `gait` on 40 short low courses: 3 obstacles up to 4 mm between 0.2 and
+/// 0.8 m (seed 1).
+fn short_course_traversals(gait: &str) -> (f64, f64) {
     let dir = tempfile::tempdir().unwrap();
-    let gait = common::repo_root().join("docs/obstacle-gait.json");
+    let gait = common::repo_root().join(gait);
     let text = ok(
         dir.path(),
         &[
@@ -252,8 +249,22 @@ fn the_obstacle_gait_traverses_short_low_courses() {
         ],
     );
     let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    println!(
+        "{gait:?}: open {}, closed {}",
+        v["open_loop"], v["closed_loop"]
+    );
     let rate = |side: &str| v[side]["traversal_rate"]["value"].as_f64().unwrap();
-    println!("open {}, closed {}", v["open_loop"], v["closed_loop"]);
-    assert!(rate("open_loop") >= 0.9, "{}", v["open_loop"]);
-    assert!(rate("closed_loop") >= 0.75, "{}", v["closed_loop"]);
+    (rate("open_loop"), rate("closed_loop"))
+}
+
+#[test]
+fn the_evolved_obstacle_gaits_traverse_short_low_courses() {
+    // Both gaits make about 0.9-1.2 m in 16 s, so they can traverse only
+    // courses that end within that. Measured on these 40 courses:
+    // docs/obstacle-gait.json 39 open loop, 33 closed loop (the resets slow
+    // it); docs/short-course-gait.json, evolved on such courses, 38 and 36.
+    let (open, closed) = short_course_traversals("docs/obstacle-gait.json");
+    assert!(open >= 0.9 && closed >= 0.75, "{open} {closed}");
+    let (open, closed) = short_course_traversals("docs/short-course-gait.json");
+    assert!(open >= 0.9 && closed >= 0.85, "{open} {closed}");
 }
