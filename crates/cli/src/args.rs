@@ -322,7 +322,7 @@ pub struct EvolveArgs {
     #[arg(
         long,
         value_name = "M",
-        default_value_t = 0.012,
+        default_value_t = crate::course_spec::default_max_height(),
         requires = "obstacles"
     )]
     pub max_height: f64,
@@ -421,7 +421,7 @@ pub struct RobustnessArgs {
     #[arg(long, default_value_t = 8, value_name = "K")]
     pub obstacles: usize,
     /// The tallest obstacle, m (heights are drawn from 2 mm up to this).
-    #[arg(long, default_value_t = 0.012, value_name = "M")]
+    #[arg(long, default_value_t = crate::course_spec::default_max_height(), value_name = "M")]
     pub max_height: f64,
     /// Where the obstacles end, m: their centres are drawn from 0.2 m to L (a slow gait
     /// traverses a shorter course in its 16 s; keep the density with fewer --obstacles).

@@ -36,3 +36,8 @@ pub fn ranges(max_height_m: f64, length_m: f64) -> Result<CourseSpec> {
 pub fn default_length() -> f64 {
     CourseSpec::default().x_range.1
 }
+
+/// The default `--max-height`: nao-sim's, 12 mm.
+pub fn default_max_height() -> f64 {
+    CourseSpec::default().height_range.1
+}

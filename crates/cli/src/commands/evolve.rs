@@ -14,7 +14,7 @@ use ga::{
 };
 use indicatif::{ProgressBar, ProgressStyle};
 use nao_cpg_plots::{FitnessHistory, Size, fitness_history};
-use nao_sim::{CourseSpec, ObstacleCourse};
+use nao_sim::ObstacleCourse;
 use nao_walk::{WalkConfig, WalkFitness, gene_bounds, params_from_genes, walk};
 use serde::{Deserialize, Serialize};
 use serde_json::json;
@@ -234,7 +234,7 @@ struct Settings {
     courses: usize,
     /// The tallest obstacle, m (absent in runs from before the option:
     /// nao-sim's default, 12 mm).
-    #[serde(default = "default_max_height")]
+    #[serde(default = "course_spec::default_max_height")]
     max_height_m: f64,
     /// Where the obstacles end, m (absent in runs from before the option:
     /// nao-sim's default, 2 m).
@@ -282,10 +282,6 @@ fn paper_gamma() -> f64 {
 
 fn one() -> usize {
     1
-}
-
-fn default_max_height() -> f64 {
-    CourseSpec::default().height_range.1
 }
 
 /// The evaluation settings of the run in `dir`.

@@ -45,11 +45,12 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
         String::new()
     };
     println!(
-        "{} courses of {} obstacles up to {:.0} mm from 0.2 to {} m, {} s each, seed {}{push}",
+        "{} courses of {} obstacles up to {:.0} mm from {} to {} m, {} s each, seed {}{push}",
         args.courses,
         args.obstacles,
         args.max_height * 1000.0,
-        args.course_length,
+        config.spec.x_range.0,
+        config.spec.x_range.1,
         args.seconds,
         args.seed
     );
