@@ -117,23 +117,12 @@ fn on_flat_ground_every_walk_that_stands_traverses() {
     // No obstacle: the course ends at x = 0, so a walk traverses exactly
     // when it does not fall.
     let dir = tempfile::tempdir().unwrap();
-    let gait = common::repo_root().join("docs/evolved-seed-2.json");
-    let text = ok(
+    let v = common::json_with_gait(
         dir.path(),
-        &[
-            "robustness",
-            "--courses",
-            "2",
-            "--obstacles",
-            "0",
-            "--seconds",
-            "3",
-            "--params",
-            gait.to_str().unwrap(),
-            "--json",
-        ],
+        "robustness",
+        "docs/evolved-seed-2.json",
+        &["--courses", "2", "--obstacles", "0", "--seconds", "3"],
     );
-    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
     let mut standing = 0;
     for r in v["runs"].as_array().unwrap() {
         for run in r.as_array().unwrap() {
@@ -152,21 +141,12 @@ fn a_gait_evolved_closed_loop_falls_less_with_its_feedback_than_without() {
     // (measured): the margin must be one the intervals and the paired test
     // support, not chance.
     let dir = tempfile::tempdir().unwrap();
-    let gait = common::repo_root().join("docs/closed-loop-gait.json");
-    let text = ok(
+    let v = common::json_with_gait(
         dir.path(),
-        &[
-            "robustness",
-            "--params",
-            gait.to_str().unwrap(),
-            "--courses",
-            "40",
-            "--seed",
-            "1",
-            "--json",
-        ],
+        "robustness",
+        "docs/closed-loop-gait.json",
+        &["--courses", "40", "--seed", "1"],
     );
-    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
     let rate = |side: &str, end: &str| v[side]["fall_rate"][end].as_f64().unwrap();
     println!(
         "open {}, closed {}, paired {}",
@@ -194,24 +174,13 @@ fn a_gait_evolved_to_lift_its_feet_falls_on_fewer_low_obstacle_courses_than_a_sl
     // on fewer by a margin the intervals support (measured: 6 against 40).
     let dir = tempfile::tempdir().unwrap();
     let falls = |gait: &str| {
-        let gait = common::repo_root().join(gait);
-        let text = ok(
+        let v = common::json_with_gait(
             dir.path(),
-            &[
-                "robustness",
-                "--params",
-                gait.to_str().unwrap(),
-                "--courses",
-                "40",
-                "--seed",
-                "1",
-                "--max-height",
-                "0.006",
-                "--json",
-            ],
+            "robustness",
+            gait,
+            &["--courses", "40", "--seed", "1", "--max-height", "0.006"],
         );
-        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
-        println!("{gait:?}: open loop falls {}", v["open_loop"]["falls"]);
+        println!("{gait}: open loop falls {}", v["open_loop"]["falls"]);
         v["open_loop"]["fall_rate"].clone()
     };
     let sliding = falls("docs/evolved-seed-2.json");
@@ -227,13 +196,11 @@ fn a_gait_evolved_to_lift_its_feet_falls_on_fewer_low_obstacle_courses_than_a_sl
 /// 0.8 m (seed 1).
 fn short_course_traversals(gait: &str) -> (f64, f64) {
     let dir = tempfile::tempdir().unwrap();
-    let gait = common::repo_root().join(gait);
-    let text = ok(
+    let v = common::json_with_gait(
         dir.path(),
+        "robustness",
+        gait,
         &[
-            "robustness",
-            "--params",
-            gait.to_str().unwrap(),
             "--courses",
             "40",
             "--seed",
@@ -245,12 +212,10 @@ fn short_course_traversals(gait: &str) -> (f64, f64) {
             "--course-length",
             "0.8",
             "--no-pose-control",
-            "--json",
         ],
     );
-    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
     println!(
-        "{gait:?}: open {}, closed {}",
+        "{gait}: open {}, closed {}",
         v["open_loop"], v["closed_loop"]
     );
     let rate = |side: &str| v[side]["traversal_rate"]["value"].as_f64().unwrap();

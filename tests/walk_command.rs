@@ -117,16 +117,11 @@ fn the_shipped_evolved_gait_walks_fast_and_straight() {
     // docs/evolved-seed-2.json is `nao-cpg evolve --seed 2`'s best gait: it
     // must keep meeting issue 4's target on this body.
     let dir = tempfile::tempdir().unwrap();
-    let gait = common::repo_root().join("docs/evolved-seed-2.json");
-    let m = json(
+    let m = common::json_with_gait(
         dir.path(),
-        &[
-            "walk",
-            "--params",
-            gait.to_str().unwrap(),
-            "--open-loop",
-            "--json",
-        ],
+        "walk",
+        "docs/evolved-seed-2.json",
+        &["--open-loop"],
     );
     println!("{m}");
     assert_eq!(m["fell"], false);
@@ -143,18 +138,8 @@ fn swing_clearance_tells_a_stepping_gait_from_a_sliding_one() {
     // soles 9.3 mm up on average.
     let dir = tempfile::tempdir().unwrap();
     let walk = |gait: &str| {
-        let gait = common::repo_root().join(gait);
-        let m = json(
-            dir.path(),
-            &[
-                "walk",
-                "--params",
-                gait.to_str().unwrap(),
-                "--open-loop",
-                "--json",
-            ],
-        );
-        println!("{gait:?}: {m}");
+        let m = common::json_with_gait(dir.path(), "walk", gait, &["--open-loop"]);
+        println!("{gait}: {m}");
         assert_eq!(m["fell"], false, "{m}");
         (
             m["swing_clearance_m"].as_f64().unwrap(),

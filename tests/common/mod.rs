@@ -99,6 +99,16 @@ pub fn repo_root() -> std::path::PathBuf {
         .expect("the repository root exists")
 }
 
+/// Runs `nao-cpg <command> --params <gait> <args> --json` in `dir`, `gait` a path from the
+/// repository root (e.g. `docs/evolved-seed-2.json`), and parses the JSON it prints.
+pub fn json_with_gait(dir: &Path, command: &str, gait: &str, args: &[&str]) -> serde_json::Value {
+    let gait = repo_root().join(gait);
+    let mut all = vec![command, "--params", gait.to_str().expect("a UTF-8 path")];
+    all.extend(args);
+    all.push("--json");
+    serde_json::from_str(&ok(dir, &all)).expect("one JSON object")
+}
+
 /// Whether missing tools fail the tests instead of skipping them (`NAO_CPG_REQUIRE_TOOLS=1`,
 /// as `scripts/test` sets it).
 pub fn tools_required() -> bool {
