@@ -24,7 +24,14 @@ fn network_step(c: &mut Criterion) {
     ] {
         let mut net = PaperNetwork::paper(CpgParams::TABLE_4).with_integrator(integrator);
         group.bench_function(name, |b| {
-            b.iter(|| black_box(net.step(dt, black_box(&NetworkInputs::OPEN_LOOP))))
+            // The output stays where the step wrote it, as for a caller that
+            // reads its fields; returning it from the closure would time
+            // criterion moving 148 B of just-written memory too, whose loads
+            // cannot be forwarded from the step's stores (about 10 ns more).
+            b.iter(|| {
+                let out = net.step(dt, black_box(&NetworkInputs::OPEN_LOOP));
+                black_box(&out);
+            })
         });
     }
     let mut ctl = CpgController::new(

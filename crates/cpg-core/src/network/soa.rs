@@ -218,8 +218,12 @@ impl<const N: usize> NetworkState<N> {
     /// One forward-Euler step of `h` seconds: `x + h·f(x)`, as
     /// [`crate::Integrator::ForwardEuler`] computes it.
     pub fn euler(&mut self, d: &Drive<'_, N>, h: Real) {
-        let x0 = *self;
-        pass(d, &x0, (&x0, h, self), None);
+        // Into a fresh buffer and copied back, rather than from a copy of
+        // `self`: the pass's vector loads of a just-copied state would wait
+        // on the copy's stores (perf showed a sixth of the step there).
+        let mut next = Self::ZERO;
+        pass(d, self, (self, h, &mut next), None);
+        *self = next;
     }
 
     /// One classical Runge–Kutta step of `h` seconds, every stage's coupling
