@@ -47,6 +47,9 @@ fn invalid_numbers_are_named() {
             "--course-length",
         );
     }
+    for command in ["walk", "robustness", "evolve"] {
+        fails_with(&[command, "--reset-method", "snap"], &[], "--reset-method");
+    }
 }
 
 #[test]

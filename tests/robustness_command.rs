@@ -191,16 +191,18 @@ fn a_gait_evolved_to_lift_its_feet_falls_on_fewer_low_obstacle_courses_than_a_sl
     );
 }
 
-/// Open- and closed-loop (phase resetting, no pose control) traversal rates
-/// of `gait` on 40 short low courses: 3 obstacles up to 4 mm between 0.2 and
-/// 0.8 m (seed 1).
-fn short_course_traversals(gait: &str) -> (f64, f64) {
+/// Open- and closed-loop (phase resetting, no pose control, resets the way
+/// `reset_method` says) traversal rates of `gait` on 40 short low courses: 3
+/// obstacles up to 4 mm between 0.2 and 0.8 m (seed 1).
+fn short_course_traversals(gait: &str, reset_method: &str) -> (f64, f64) {
     let dir = tempfile::tempdir().unwrap();
     let v = common::json_with_gait(
         dir.path(),
         "robustness",
         gait,
         &[
+            "--reset-method",
+            reset_method,
             "--courses",
             "40",
             "--seed",
@@ -228,8 +230,22 @@ fn the_evolved_obstacle_gaits_traverse_short_low_courses() {
     // courses that end within that. Measured on these 40 courses:
     // docs/obstacle-gait.json 39 open loop, 33 closed loop (the resets slow
     // it); docs/short-course-gait.json, evolved on such courses, 38 and 36.
-    let (open, closed) = short_course_traversals("docs/obstacle-gait.json");
+    let (open, closed) = short_course_traversals("docs/obstacle-gait.json", "hold");
     assert!(open >= 0.9 && closed >= 0.75, "{open} {closed}");
-    let (open, closed) = short_course_traversals("docs/short-course-gait.json");
+    let (open, closed) = short_course_traversals("docs/short-course-gait.json", "hold");
     assert!(open >= 0.9 && closed >= 0.85, "{open} {closed}");
+}
+
+#[test]
+fn jump_resets_do_not_slow_the_obstacle_gait_on_short_courses() {
+    // Holding the pacemaker to reset it costs the obstacle gait 6 of these
+    // 40 traversals (39 open loop, 33 closed loop, above); jumping the
+    // network to the asked phase costs it none (39 and 39, as measured).
+    let (_, hold) = short_course_traversals("docs/obstacle-gait.json", "hold");
+    let (open, jump) = short_course_traversals("docs/obstacle-gait.json", "jump");
+    assert!(
+        jump >= 0.9 && jump >= open - 0.05,
+        "open {open}, jump {jump}"
+    );
+    assert!(jump > hold, "jump {jump}, hold {hold}");
 }

@@ -143,24 +143,54 @@ pub struct FeedbackArgs {
     /// Eq. 7's gain K1, rad of BIAS1 per rad of trunk pitch (the paper's is 10).
     #[arg(long, value_name = "K", default_value_t = cpg_core::feedback::PoseController::default().k1)]
     pub k1: f32,
+    /// How a phase reset reaches its phase: hold the pacemaker and release it (the paper's), or
+    /// jump the whole network there at once.
+    #[arg(long, value_enum, default_value_t = ResetMethodArg::Hold, value_name = "HOW")]
+    pub reset_method: ResetMethodArg,
+}
+
+/// How a phase reset reaches its phase (see cpg_core::ResetMethod).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ResetMethodArg {
+    /// Hold the pacemaker by feedback and release it at the asked zero phase (§3.1).
+    Hold,
+    /// Advance the whole network to the asked phase within the step.
+    Jump,
+}
+
+impl From<ResetMethodArg> for cpg_core::ResetMethod {
+    fn from(m: ResetMethodArg) -> Self {
+        match m {
+            ResetMethodArg::Hold => Self::Hold,
+            ResetMethodArg::Jump => Self::Jump,
+        }
+    }
 }
 
 impl FeedbackArgs {
     /// The closed-loop controller these flags ask for.
     pub fn control(&self) -> anyhow::Result<cpg_core::ControllerConfig> {
-        closed_loop(!self.no_phase_reset, !self.no_pose_control, self.k1)
+        closed_loop(
+            !self.no_phase_reset,
+            !self.no_pose_control,
+            self.k1,
+            self.reset_method.into(),
+        )
     }
 }
 
-/// The paper's controller with each feedback on or off and eq. 7's gain `k1`.
+/// The paper's controller with each feedback on or off, eq. 7's gain `k1`
+/// and the way a phase reset reaches its phase.
 pub fn closed_loop(
     phase_reset: bool,
     pose_control: bool,
     k1: f32,
+    reset_method: cpg_core::ResetMethod,
 ) -> anyhow::Result<cpg_core::ControllerConfig> {
     let defaults = cpg_core::ControllerConfig::default();
     Ok(cpg_core::ControllerConfig {
         phase_reset,
+        reset_method,
         pose_control,
         pose: cpg_core::feedback::PoseController::new(k1, defaults.pose.theta_ref)
             .map_err(|e| anyhow::anyhow!("--k1: {e}"))?,

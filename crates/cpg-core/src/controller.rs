@@ -9,12 +9,22 @@ use crate::oscillator::{Coupling, TimeStep};
 use crate::phase::{PhaseSample, PhaseTracker};
 use crate::{CpgError, Real};
 
+/// `⌊x⌋` for the phase arithmetic (`core` has no `floor` for `f32`).
+fn floor(x: Real) -> Real {
+    let t = (x as i32) as Real;
+    if t > x { t - 1.0 } else { t }
+}
+
 /// Which feedback is on, and how each is tuned.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ControllerConfig {
     /// Phase resetting from support-leg changes (§3.1). Default on.
     pub phase_reset: bool,
+    /// How a phase reset moves the network to its new phase. Default
+    /// [`ResetMethod::Hold`].
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub reset_method: ResetMethod,
     /// Pose control of BIAS1 (eq. 7). Default on.
     pub pose_control: bool,
     /// The resetter's tuning.
@@ -31,12 +41,32 @@ impl Default for ControllerConfig {
     fn default() -> Self {
         Self {
             phase_reset: true,
+            reset_method: ResetMethod::Hold,
             pose_control: true,
             reset: PhaseResetConfig::default(),
             trigger: ResetTriggerConfig::default(),
             support: SupportDetector::default(),
             pose: PoseController::default(),
         }
+    }
+}
+
+// By hand, to leave out the reset method when it is the paper's: GA
+// checkpoints name their problem by this text, and runs from before the
+// method could be chosen keep resuming.
+impl core::fmt::Debug for ControllerConfig {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        let mut d = f.debug_struct("ControllerConfig");
+        d.field("phase_reset", &self.phase_reset);
+        if self.reset_method != ResetMethod::Hold {
+            d.field("reset_method", &self.reset_method);
+        }
+        d.field("pose_control", &self.pose_control)
+            .field("reset", &self.reset)
+            .field("trigger", &self.trigger)
+            .field("support", &self.support)
+            .field("pose", &self.pose)
+            .finish()
     }
 }
 
@@ -49,6 +79,25 @@ impl ControllerConfig {
             ..Self::default()
         }
     }
+}
+
+/// How a phase reset brings the pattern to the phase a touchdown asks for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
+pub enum ResetMethod {
+    /// The paper's way (§3.1, Fig. 5): the pacemaker's neurons are held by
+    /// feedback and released so that its next zero phase falls when asked,
+    /// at least [`PhaseResetConfig::min_lead_fraction`] of a period later;
+    /// the slaves follow it within a period. While it is held the pattern
+    /// does not advance as it would.
+    #[default]
+    Hold,
+    /// The whole network is advanced, open loop, by the phase difference
+    /// (`(φ_asked − φ) mod 1` periods, in control steps) within the step
+    /// that saw the touchdown: every oscillator lands on the network's own
+    /// cycle at the asked phase at once, and the joint targets jump there.
+    Jump,
 }
 
 /// The sensor readings the feedback uses.
@@ -69,9 +118,9 @@ pub struct ControllerStep<const N: usize> {
     pub network: NetworkOutput<N>,
     /// The pacemaker's zero crossings and measured period after the step.
     pub pacemaker: PhaseSample,
-    /// The pacemaker's phase in `[0, 1)` after the step, reckoned with
-    /// [`CpgController::period`]; `None` before its first zero crossing and
-    /// while a reset is held.
+    /// The pacemaker's phase in `[0, 1)` after the step (and after a
+    /// [`ResetMethod::Jump`] in it), reckoned with [`CpgController::period`];
+    /// `None` before its first zero crossing and while a reset is held.
     pub phase: Option<Real>,
     /// The resetter's feedback during the step.
     pub reset: ResetStep,
@@ -155,6 +204,22 @@ impl<const N: usize> CpgController<N> {
         })
     }
 
+    /// Advances the network open loop by `seconds` (rounded to whole steps
+    /// of `dt`), the phase tracker with it, so that it keeps counting in the
+    /// pattern's own time: a [`ResetMethod::Jump`].
+    fn jump(&mut self, dt: TimeStep, seconds: Real, bias1: Option<Real>) -> NetworkOutput<N> {
+        let pacemaker = self.network.topology().pacemaker();
+        let steps = (seconds / dt.seconds() + 0.5) as u32;
+        let mut inputs = NetworkInputs::<N>::OPEN_LOOP;
+        inputs.bias1 = bias1;
+        let mut out = self.network.current(bias1);
+        for _ in 0..steps {
+            out = self.network.step(dt, &inputs);
+            self.tracker.update(dt, out.output(pacemaker));
+        }
+        out
+    }
+
     /// One control step of `dt` with the latest sensor readings.
     pub fn step(&mut self, dt: TimeStep, sensors: &Sensors) -> ControllerStep<N> {
         let pacemaker = self.network.topology().pacemaker();
@@ -184,6 +249,7 @@ impl<const N: usize> CpgController<N> {
 
         self.trigger.advance(dt.seconds());
         let mut reset_started = false;
+        let mut jump = None;
         let support_change = self
             .support
             .update(sensors.left_foot_n, sensors.right_foot_n)
@@ -195,15 +261,40 @@ impl<const N: usize> CpgController<N> {
                     phase,
                     self.resetter.min_lead(period),
                 );
-                if let (true, Some(lead)) = (self.config.phase_reset, change.reset_lead_s)
-                    && self.resetter.request(lead, period).is_ok()
-                {
-                    reset_started = true;
-                    self.resets += 1;
-                    self.tracker.restart();
+                if let (true, Some(lead)) = (self.config.phase_reset, change.reset_lead_s) {
+                    reset_started = match self.config.reset_method {
+                        ResetMethod::Hold => {
+                            let ok = self.resetter.request(lead, period).is_ok();
+                            if ok {
+                                self.tracker.restart();
+                            }
+                            ok
+                        }
+                        ResetMethod::Jump => {
+                            jump = phase.map(|now| {
+                                // The lead puts the next zero phase `lead`
+                                // from now: the phase asked for now is
+                                // 1 - lead / T (mod 1).
+                                let asked = 1.0 - lead / period;
+                                let shift = asked - now;
+                                shift - floor(shift)
+                            });
+                            jump.is_some()
+                        }
+                    };
+                    if reset_started {
+                        self.resets += 1;
+                    }
                 }
                 change
             });
+        let (network, phase) = match jump {
+            Some(shift) => {
+                let out = self.jump(dt, shift * self.period(), inputs.bias1);
+                (out, self.tracker.phase_with(self.period()))
+            }
+            None => (network, phase),
+        };
         ControllerStep {
             network,
             pacemaker: sample,

@@ -60,7 +60,7 @@ pub mod phase;
 /// The scalar type: `f32`, which the Cortex-M4F computes in hardware.
 pub type Real = f32;
 
-pub use controller::{ControllerConfig, ControllerStep, CpgController, Sensors};
+pub use controller::{ControllerConfig, ControllerStep, CpgController, ResetMethod, Sensors};
 pub use error::CpgError;
 pub use network::{
     CpgParams, GENE_COUNT, Gene, JOINT_COUNT, Joint, JointAngles, Network, NetworkInputs,

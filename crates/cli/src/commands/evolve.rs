@@ -6,8 +6,8 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
-use cpg_core::ControllerConfig;
 use cpg_core::feedback::PoseController;
+use cpg_core::{ControllerConfig, ResetMethod};
 use ga::{
     Bounds, Convergence, Crossover, Ga, GaConfig, GenerationStats, Mutation, NegativeFitness,
     Outcome, Progress,
@@ -45,6 +45,7 @@ pub fn run(args: &EvolveArgs) -> Result<()> {
                 pose_control: !args.feedback.no_pose_control,
                 k1: args.feedback.k1,
                 pose_reference_s: args.feedback.pose_reference,
+                reset_method: args.feedback.reset_method.into(),
             },
         },
     };
@@ -70,7 +71,7 @@ pub fn run(args: &EvolveArgs) -> Result<()> {
     // evolves the gait with its feedback, --obstacles on seeded courses.
     let (control, pose_reference_s) = if settings.closed_loop {
         let f = settings.feedback;
-        let control = args::closed_loop(f.phase_reset, f.pose_control, f.k1)?;
+        let control = args::closed_loop(f.phase_reset, f.pose_control, f.k1, f.reset_method)?;
         (control, f.pose_reference_s)
     } else {
         (ControllerConfig::open_loop(), 0.0)
@@ -263,6 +264,9 @@ struct Feedback {
     pose_control: bool,
     k1: f32,
     pose_reference_s: f64,
+    /// Runs from before the flag existed reset by holding.
+    #[serde(default)]
+    reset_method: ResetMethod,
 }
 
 impl Default for Feedback {
@@ -272,6 +276,7 @@ impl Default for Feedback {
             pose_control: true,
             k1: PoseController::default().k1,
             pose_reference_s: 0.0,
+            reset_method: ResetMethod::Hold,
         }
     }
 }
@@ -386,6 +391,7 @@ fn finish(
                 "pose_control": control.pose_control,
                 "k1": control.pose.k1,
                 "pose_reference_s": fitness.config.pose_reference_s,
+                "reset_method": control.reset_method,
             },
             "clearance_m": fitness.clearance_m,
             "gamma": fitness.gamma,
