@@ -6,7 +6,9 @@ use cpg_core::feedback::{
     Leg, PhaseResetConfig, PhaseResetter, PoseController, ResetTriggerConfig, SupportDetector,
 };
 use cpg_core::oscillator::OscillatorParams;
-use cpg_core::{ControllerConfig, Coupling, CpgController, PAPER_OSCILLATORS, Sensors};
+use cpg_core::{
+    ControllerConfig, Coupling, CpgController, PAPER_OSCILLATORS, ResetMethod, Sensors,
+};
 use numpy::{
     AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArrayLike1, PyUntypedArrayMethods,
 };
@@ -360,11 +362,24 @@ impl PyControllerRun {
 }
 
 /// The paper's network with phase resetting and pose control (§3), stepped
-/// from sensor readings.
+/// from sensor readings. `reset_method`: `"hold"` holds the pacemaker by
+/// feedback and releases it at the asked zero phase (the paper's, default);
+/// `"jump"` advances the whole network to the asked phase within the step.
 #[pyclass(name = "CpgController", module = "nao_cpg")]
 #[derive(Debug)]
 pub struct PyCpgController {
     inner: CpgController<PAPER_OSCILLATORS>,
+}
+
+/// `"hold"` or `"jump"`: how a phase reset reaches its phase.
+pub fn parse_reset_method(name: &str) -> PyResult<ResetMethod> {
+    match name {
+        "hold" => Ok(ResetMethod::Hold),
+        "jump" => Ok(ResetMethod::Jump),
+        _ => Err(errors::invalid(format!(
+            "reset_method {name:?} is unknown: use \"hold\" or \"jump\""
+        ))),
+    }
 }
 
 /// A sensor array as `f32`: any 1-D array-like of finite numbers.
@@ -388,7 +403,7 @@ fn sensor_values(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<f32>> {
 #[pymethods]
 impl PyCpgController {
     #[new]
-    #[pyo3(signature = (params=None, oscillator_params=None, *, phase_reset=true, pose_control=true, pose=None, reset=None, trigger=None, support=None, integrator="rk4"))]
+    #[pyo3(signature = (params=None, oscillator_params=None, *, phase_reset=true, pose_control=true, pose=None, reset=None, trigger=None, support=None, integrator="rk4", reset_method="hold"))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -401,11 +416,13 @@ impl PyCpgController {
         trigger: Option<PyRef<'_, PyResetTriggerConfig>>,
         support: Option<PyRef<'_, PySupportDetector>>,
         integrator: &str,
+        reset_method: &str,
     ) -> PyResult<Self> {
         let net = network::paper_network(params, oscillator_params, integrator)?;
         let defaults = ControllerConfig::default();
         let config = ControllerConfig {
             phase_reset,
+            reset_method: parse_reset_method(reset_method)?,
             pose_control,
             reset: reset.map_or(defaults.reset, |r| r.inner),
             trigger: trigger.map_or(defaults.trigger, |t| t.inner),

@@ -352,8 +352,10 @@ impl PyWalkResult {
 /// - `stop_on_fall`: end the walk at a fall (default); if false it runs
 ///   on, but the metrics stay those up to the fall.
 /// - `dt`: the physics and control step, s, in (0, 0.05] (default 0.015).
+/// - `reset_method`: how a phase reset reaches its phase, `"hold"` (the
+///   paper's, default) or `"jump"` (see `CpgController`).
 #[pyfunction]
-#[pyo3(signature = (params=None, *, seconds=16.0, open_loop=false, obstacles=None, seed=0, terrain=None, urdf=None, stop_on_fall=true, dt=None))]
+#[pyo3(signature = (params=None, *, seconds=16.0, open_loop=false, obstacles=None, seed=0, terrain=None, urdf=None, stop_on_fall=true, dt=None, reset_method="hold"))]
 #[allow(clippy::too_many_arguments)]
 pub fn walk(
     py: Python<'_>,
@@ -366,6 +368,7 @@ pub fn walk(
     urdf: Option<PathBuf>,
     stop_on_fall: bool,
     dt: Option<f64>,
+    reset_method: &str,
 ) -> PyResult<PyWalkResult> {
     let params = params_arg(params)?;
     let mut config = WalkConfig {
@@ -373,6 +376,7 @@ pub fn walk(
         stop_on_fall,
         ..WalkConfig::default()
     };
+    config.control.reset_method = crate::feedback::parse_reset_method(reset_method)?;
     if open_loop {
         config.control = ControllerConfig::open_loop();
     }

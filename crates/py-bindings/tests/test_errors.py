@@ -94,6 +94,7 @@ def test_wrong_gene_count_and_unknown_names() -> None:
         (lambda: nao_cpg.CpgController().run([1.0, 2.0], [1.0], [1.0]), "one length"),
         (lambda: nao_cpg.CpgController().run([np.nan], [1.0], [1.0]), r"left_force\[0\]"),
         (lambda: nao_cpg.PhaseResetter().request(0.0, 1.0), "lead time"),
+        (lambda: nao_cpg.CpgController(reset_method="snap"), "reset_method"),  # type: ignore[arg-type]
     ],
 )
 def test_bad_values_raise_invalid_parameter_error(call: object, match: str) -> None:

@@ -64,6 +64,36 @@ def test_support_changes_are_reported() -> None:
     assert set(changes.tolist()) == {0, 1}
 
 
+def test_jump_reset_keeps_the_phase_hold_suspends_it() -> None:
+    # Support changes every half period for 20 s, then one 0.3 periods after
+    # the last instead of 0.5: too soon, so each controller resets once.
+    period = nao_cpg.CpgController().period
+    n, dt = 2600, 0.01
+    half = 0.5 * period
+    steady = np.arange(0.0, 20.0, half)
+    changes = np.concatenate([steady, steady[-1] + 0.3 * period + np.arange(0.0, 6.0, half)])
+    t = np.arange(n) * dt
+    left = np.where(np.searchsorted(changes, t, side="right") % 2 == 0, 30.0, 0.0)
+    right = 30.0 - left
+    runs = {}
+    for method in ("hold", "jump"):
+        ctl = nao_cpg.CpgController(pose_control=False, reset_method=method)
+        runs[method] = (ctl.run(left, right, np.zeros(n), dt=dt), ctl.resets)
+    for method, (run, resets) in runs.items():
+        assert resets >= 1 and run.resets.sum() == resets, method
+    hold, jump = runs["hold"][0], runs["jump"][0]
+    first = int(np.argmax(hold.resets))
+    # Holding, the phase is unknown from the step after the request until
+    # release; jumping, it never is.
+    assert np.isnan(hold.phase[first + 1 : first + 5]).all()
+    j = int(np.argmax(jump.resets))
+    assert not np.isnan(jump.phase[j:]).any()
+    # Within the step of the early touchdown the phase jumps ahead (by
+    # about the 0.2 periods the touchdown came early), beyond one step's dt/T.
+    shift = (jump.phase[j] - jump.phase[j - 1] - dt / period + 0.5) % 1.0 - 0.5
+    assert abs(shift) > 0.05
+
+
 def test_phase_resetter_is_held_then_released() -> None:
     r = nao_cpg.PhaseResetter()
     period = r.period(0.462)

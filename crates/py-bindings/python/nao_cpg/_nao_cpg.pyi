@@ -10,6 +10,7 @@ import numpy.typing as npt
 _F32 = npt.NDArray[np.float32]
 _F64 = npt.NDArray[np.float64]
 _Integrator = Literal["rk4", "euler"]
+_ResetMethod = Literal["hold", "jump"]
 
 __all__ = [
     "CheckpointError",
@@ -359,6 +360,7 @@ class CpgController:
         trigger: ResetTriggerConfig | None = None,
         support: SupportDetector | None = None,
         integrator: _Integrator = "rk4",
+        reset_method: _ResetMethod = "hold",
     ) -> CpgController: ...
     @property
     def resets(self) -> int: ...
@@ -523,6 +525,7 @@ def walk(
     urdf: _Path | None = None,
     stop_on_fall: bool = True,
     dt: float | None = None,
+    reset_method: _ResetMethod = "hold",
 ) -> WalkResult: ...
 def nao_urdf() -> str: ...
 def walk_fitness(
