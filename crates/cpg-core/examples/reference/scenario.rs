@@ -6,7 +6,9 @@
 //! resetting and pose control on) is stepped at 10 ms for 8 s. Synthetic
 //! foot forces switch the support leg every half gait period, as measured
 //! by the controller, so the resetter learns each leg's touchdown phase; one
-//! touchdown then comes late, which must start a phase reset.
+//! touchdown then comes late, which must start a phase reset. The run is
+//! made twice, with each [`ResetMethod`]: holding the pacemaker, and
+//! jumping the network to the asked phase.
 //!
 //! Only `core` and `cpg_core`: this file is compiled into a `no_std`
 //! firmware as well. `{}` formats an `f32` as the shortest decimal that
@@ -17,7 +19,8 @@ use core::fmt::{self, Write};
 use core::mem::size_of;
 
 use cpg_core::{
-    ControllerConfig, CpgController, CpgParams, PAPER_OSCILLATORS, PaperNetwork, Sensors, TimeStep,
+    ControllerConfig, CpgController, CpgParams, PAPER_OSCILLATORS, PaperNetwork, ResetMethod,
+    Sensors, TimeStep,
 };
 
 /// Control step, s.
@@ -35,14 +38,35 @@ const LATE_FACTOR: f32 = 1.6;
 /// Normal force under the support foot, N (about the NAO's weight).
 const SUPPORT_N: f32 = 50.0;
 
-/// Runs the scenario and writes its report to `out`: a header, every
-/// `PRINT_EVERY`-th step as `step pacemaker target...` (the 12 CPG-driven
-/// joints in topology order, rad), a line per phase reset, the reset count,
-/// and the sizes of the controller and the network (which differ between
-/// targets with the width of `usize`; every other line must not).
+/// Runs the scenario with each reset method and writes its report to
+/// `out`: per method a header, every `PRINT_EVERY`-th step as
+/// `step pacemaker target...` (the 12 CPG-driven joints in topology order,
+/// rad) and a line per phase reset; then the total reset count, and the
+/// sizes of the controller and the network (which differ between targets
+/// with the width of `usize`; every other line must not).
 pub fn run(out: &mut dyn Write) -> fmt::Result {
+    let mut resets = 0;
+    for method in [ResetMethod::Hold, ResetMethod::Jump] {
+        writeln!(out, "# reset method {method:?}")?;
+        resets += run_with(out, method)?;
+    }
+    writeln!(out, "resets: {resets}")?;
+    writeln!(
+        out,
+        "size_of CpgController<{PAPER_OSCILLATORS}>: {} B",
+        size_of::<CpgController<PAPER_OSCILLATORS>>()
+    )?;
+    writeln!(out, "size_of PaperNetwork: {} B", size_of::<PaperNetwork>())
+}
+
+/// One run of the scenario with `method`; returns its phase resets.
+fn run_with(out: &mut dyn Write, method: ResetMethod) -> Result<u32, fmt::Error> {
     let network = PaperNetwork::paper(CpgParams::TABLE_4);
-    let Ok(mut controller) = CpgController::new(network, ControllerConfig::default()) else {
+    let config = ControllerConfig {
+        reset_method: method,
+        ..ControllerConfig::default()
+    };
+    let Ok(mut controller) = CpgController::new(network, config) else {
         out.write_str("error: the default controller is invalid\n")?;
         return Err(fmt::Error);
     };
@@ -100,11 +124,6 @@ pub fn run(out: &mut dyn Write) -> fmt::Result {
     }
 
     writeln!(out, "support changes: {changes}")?;
-    writeln!(out, "resets: {}", controller.resets())?;
-    writeln!(
-        out,
-        "size_of CpgController<{PAPER_OSCILLATORS}>: {} B",
-        size_of::<CpgController<PAPER_OSCILLATORS>>()
-    )?;
-    writeln!(out, "size_of PaperNetwork: {} B", size_of::<PaperNetwork>())
+    writeln!(out, "resets ({method:?}): {}", controller.resets())?;
+    Ok(controller.resets())
 }
