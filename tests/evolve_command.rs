@@ -277,7 +277,15 @@ fn a_run_started_from_a_gait_keeps_its_score_under_the_clearance_target() {
 #[test]
 fn a_closed_loop_run_keeps_its_feedback_settings_and_its_best_replays_with_them() {
     let dir = tempfile::tempdir().unwrap();
-    let feedback = ["--no-pose-control", "--k1", "2", "--pose-reference", "1"];
+    let feedback = [
+        "--no-pose-control",
+        "--k1",
+        "2",
+        "--pose-reference",
+        "1",
+        "--reset-method",
+        "jump",
+    ];
     let mut args = vec![
         "evolve",
         "--quiet",
@@ -299,7 +307,7 @@ fn a_closed_loop_run_keeps_its_feedback_settings_and_its_best_replays_with_them(
     let settings = json_file(&run, "evolve.json");
     assert_eq!(
         settings["feedback"],
-        serde_json::json!({"phase_reset": true, "pose_control": false, "k1": 2.0, "pose_reference_s": 1.0})
+        serde_json::json!({"phase_reset": true, "pose_control": false, "k1": 2.0, "pose_reference_s": 1.0, "reset_method": "jump"})
     );
     let best = json_file(&run, "best.json");
     assert_eq!(best["evaluation"]["feedback"], settings["feedback"]);

@@ -249,3 +249,12 @@ fn jump_resets_do_not_slow_the_obstacle_gait_on_short_courses() {
     );
     assert!(jump > hold, "jump {jump}, hold {hold}");
 }
+
+#[test]
+fn the_jump_gait_traverses_nine_in_ten_short_low_courses_closed_loop() {
+    // docs/jump-gait.json, evolved closed loop with jump resets on such
+    // courses up to 6 mm: 39 and 39 of these 40 (96-99 of 100 on three
+    // course seeds).
+    let (open, closed) = short_course_traversals("docs/jump-gait.json", "jump");
+    assert!(open >= 0.9 && closed >= 0.9, "open {open}, closed {closed}");
+}
