@@ -116,7 +116,9 @@ pub struct Sensors {
 pub struct ControllerStep<const N: usize> {
     /// The network's outputs and joint targets.
     pub network: NetworkOutput<N>,
-    /// The pacemaker's zero crossings and measured period after the step.
+    /// The pacemaker's zero crossings and measured period after the step
+    /// (before a [`ResetMethod::Jump`] in it, whose crossings the tracker
+    /// counts in pattern time).
     pub pacemaker: PhaseSample,
     /// The pacemaker's phase in `[0, 1)` after the step (and after a
     /// [`ResetMethod::Jump`] in it), reckoned with [`CpgController::period`];
