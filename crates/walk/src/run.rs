@@ -52,6 +52,11 @@ impl LowPass {
         Self { alpha, value: None }
     }
 
+    /// Starts over from `value`, as if it had been the input all along.
+    fn restart(&mut self, value: f32) {
+        self.value = Some(value);
+    }
+
     fn update(&mut self, x: f32) -> f32 {
         let v = match self.value {
             Some(v) => v + self.alpha * (x - v),
@@ -122,18 +127,24 @@ pub fn walk(
     let reference_to = reference_from + (config.pose_reference_s / dt_s).round() as usize;
     let (mut pitch_sum, mut gait_pitch) = (0.0_f64, None);
     for step in 0..steps {
+        if step == reference_to && reference_to != reference_from {
+            let mean = (pitch_sum / (reference_to - reference_from) as f64) as f32;
+            gait_pitch = Some(mean);
+            // The filter starts over from the mean: otherwise the stand
+            // pose's pitch, still in a slow filter, would be an error that
+            // pose control corrects for seconds after it starts.
+            pitch.restart(mean);
+        }
         let filtered = pitch.update(sensors.trunk_pitch);
-        let trunk_pitch_rad = if reference_to == reference_from {
-            filtered
-        } else if step < reference_to {
-            if step >= reference_from {
-                pitch_sum += f64::from(sensors.trunk_pitch);
+        let trunk_pitch_rad = match gait_pitch {
+            Some(mean) => control.pose.theta_ref + (filtered - mean),
+            None if reference_to == reference_from => filtered,
+            None => {
+                if step >= reference_from {
+                    pitch_sum += f64::from(sensors.trunk_pitch);
+                }
+                control.pose.theta_ref
             }
-            control.pose.theta_ref
-        } else {
-            let mean = *gait_pitch
-                .get_or_insert((pitch_sum / (reference_to - reference_from) as f64) as f32);
-            control.pose.theta_ref + (filtered - mean)
         };
         let input = CpgSensors {
             left_foot_n: sensors.foot_total[0],

@@ -5,20 +5,11 @@
 //! Pose control is off in both: with eq. 7 at K1 = 10 this gait falls at 2.8 s even on flat
 //! ground (see the README), so it would hide what phase resetting does.
 
-use cpg_core::{ControllerConfig, CpgParams};
+mod common;
+
+use cpg_core::ControllerConfig;
 use nao_sim::{Obstacle, ObstacleCourse, ObstacleShape};
 use nao_walk::{WalkConfig, walk};
-
-/// docs/evolved-seed-2.json: `nao-cpg evolve --seed 2`'s best gait.
-fn gait() -> CpgParams {
-    let text = std::fs::read_to_string(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../docs/evolved-seed-2.json"
-    ))
-    .unwrap();
-    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
-    serde_json::from_value(v["params"].clone()).unwrap()
-}
 
 fn config(seconds: f64, course: ObstacleCourse) -> WalkConfig {
     let mut config = WalkConfig {
@@ -39,7 +30,7 @@ fn thirty_seconds_on_flat_ground_trigger_no_reset() {
     let mut changes = 0;
     let out = walk(
         &model,
-        gait(),
+        common::seed_2_gait(),
         &config(30.0, ObstacleCourse::flat()),
         &mut |v| {
             changes += usize::from(v.control.support_change.is_some());
@@ -69,11 +60,16 @@ fn stepping_on_a_board_triggers_a_reset_there() {
         }],
     };
     let mut resets = Vec::new();
-    let out = walk(&model, gait(), &config(16.0, board), &mut |v| {
-        if v.control.reset_started {
-            resets.push((v.time_s, v.sim.torso_pose().translation.x));
-        }
-    })
+    let out = walk(
+        &model,
+        common::seed_2_gait(),
+        &config(16.0, board),
+        &mut |v| {
+            if v.control.reset_started {
+                resets.push((v.time_s, v.sim.torso_pose().translation.x));
+            }
+        },
+    )
     .unwrap();
     println!(
         "resets (t s, torso x m): {resets:?}; fell at {:?}",

@@ -2,6 +2,8 @@
 //! robot; with `pose_reference_s` the pose controller sees no error until the gait's own mean
 //! pitch is known, and corrects against that mean afterwards.
 
+mod common;
+
 use cpg_core::CpgParams;
 use nao_walk::{Push, WalkConfig, walk};
 
@@ -82,4 +84,44 @@ fn pose_control_waits_for_the_gaits_own_reference() {
     println!("largest correction: {early} rad before 2.5 s, {late} rad after");
     assert_eq!(early, 0.0);
     assert!(late > 1e-3, "{late}");
+}
+
+#[test]
+fn pose_control_starts_from_the_gaits_mean_even_through_a_slow_filter() {
+    // With a 5 s pitch filter that had run from the stand pose, the stand
+    // pose's pitch would still weigh e^(-2.5/5) = 0.6 in it when pose
+    // control starts at 2.5 s, and read as an error; the filter starts over
+    // from the gait's mean instead.
+    let model = nao_sim::nao::model().unwrap();
+    let config = WalkConfig {
+        seconds: 3.0,
+        pose_reference_s: 1.5,
+        pitch_filter_s: 5.0,
+        control: cpg_core::ControllerConfig {
+            // K1 = 0: the error is still computed and reported, and the
+            // gait walks as without pose control.
+            pose: cpg_core::feedback::PoseController::new(0.0, 0.0).unwrap(),
+            ..cpg_core::ControllerConfig::default()
+        },
+        ..WalkConfig::default()
+    };
+    let mut largest = 0.0_f32;
+    let (mut stand, mut window) = (None, Vec::new());
+    let out = walk(&model, common::seed_2_gait(), &config, &mut |v| {
+        stand.get_or_insert(v.sensors.trunk_pitch);
+        if (1.0..2.5).contains(&v.time_s) {
+            window.push(v.sensors.trunk_pitch);
+        }
+        if let Some(p) = v.control.pose {
+            largest = largest.max(p.error.abs());
+        }
+    })
+    .unwrap();
+    assert!(!out.metrics.fell);
+    let mean = window.iter().sum::<f32>() / window.len() as f32;
+    let offset = (stand.unwrap() - mean).abs();
+    println!("largest error {largest} rad; stand pose {offset} rad off the gait's mean");
+    // What a filter that kept the stand pose would have read at the start.
+    assert!(0.6 * offset > 0.01, "{offset}: the test would not tell");
+    assert!(largest < 0.1 * 0.6 * offset, "{largest}");
 }
