@@ -212,7 +212,7 @@ fn walk_plots_the_phase_resets_and_the_torso_path() {
         check_png_size(&png, 640, 480);
         let text = check_svg(&svg, 640, 480);
         if name == "phase_reset" && v["phase_resets"].as_u64().unwrap() > 0 {
-            assert!(text.contains("hold start"), "the resets are marked");
+            assert!(text.contains("reset instant"), "the resets are marked");
         }
         if name == "torso_path" {
             assert!(

@@ -25,7 +25,8 @@ pub struct PhaseReset {
     pub left_force: Vec<f64>,
     /// Vertical force under the right sole, N.
     pub right_force: Vec<f64>,
-    /// Instants, s, at which a reset began holding the pacemaker.
+    /// Instants, s, at which a reset began: a hold of the pacemaker, or a
+    /// jump of the network (which has no release). Labelled "reset instant".
     pub hold_starts: Vec<f64>,
     /// Instants, s, at which the pacemaker was released.
     pub releases: Vec<f64>,
@@ -73,7 +74,7 @@ impl PhaseReset {
     ) -> DrawResult<DB> {
         let y = chart.y_range();
         for (instants, colour, label) in [
-            (&self.hold_starts, HOLD, "hold start"),
+            (&self.hold_starts, HOLD, "reset instant"),
             (&self.releases, RELEASE, "release"),
         ] {
             if instants.is_empty() {

@@ -35,7 +35,7 @@ fn phase_reset_renders_png_and_svg() {
         "pacemaker o",
         "left foot",
         "right foot",
-        "hold start",
+        "reset instant",
         "release",
     ];
     common::assert_svg(&dir.path().join("reset.svg"), size, &labels);
