@@ -97,6 +97,9 @@ pub enum ResetMethod {
     /// (`(φ_asked − φ) mod 1` periods, in control steps) within the step
     /// that saw the touchdown: every oscillator lands on the network's own
     /// cycle at the asked phase at once, and the joint targets jump there.
+    /// That control step costs up to a period's worth of extra network steps
+    /// (`T / dt`: about 45 at Table 4's genes and 10 ms), which a firmware's
+    /// control period must allow for.
     Jump,
 }
 
