@@ -98,7 +98,7 @@ pub enum ResetMethod {
     /// that saw the touchdown: every oscillator lands on the network's own
     /// cycle at the asked phase at once, and the joint targets jump there.
     /// That control step costs up to a period's worth of extra network steps
-    /// (`T / dt`: about 45 at Table 4's genes and 10 ms), which a firmware's
+    /// (`T / dt`: about 100 at Table 4's genes, T = 1.0 s, and 10 ms), which a firmware's
     /// control period must allow for.
     Jump,
 }
