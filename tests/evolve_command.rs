@@ -325,6 +325,44 @@ fn a_closed_loop_run_keeps_its_feedback_settings_and_its_best_replays_with_them(
 }
 
 #[test]
+fn a_closed_loop_run_from_before_the_reset_method_resumes_holding() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = [
+        "evolve",
+        "--quiet",
+        "--out",
+        "old",
+        "--closed-loop",
+        "--no-pose-control",
+        "--population",
+        "6",
+        "--generations",
+        "2",
+        "--seconds",
+        "4",
+        "--seed",
+        "5",
+    ];
+    ok(dir.path(), &args);
+    let run = dir.path().join("old");
+    // What evolve.json looked like before --reset-method existed.
+    let mut settings = json_file(&run, "evolve.json");
+    assert_eq!(settings["feedback"]["reset_method"], "hold");
+    settings["feedback"]
+        .as_object_mut()
+        .unwrap()
+        .remove("reset_method");
+    std::fs::write(run.join("evolve.json"), settings.to_string()).unwrap();
+    let best = json_file(&run, "best.json");
+    // Resuming matches the checkpoint's problem (or it would be refused)
+    // and evaluates as before.
+    ok(dir.path(), &["evolve", "--quiet", "--resume", "old"]);
+    let resumed = json_file(&run, "best.json");
+    assert_eq!(resumed["fitness"], best["fitness"]);
+    assert_eq!(resumed["evaluation"]["feedback"]["reset_method"], "hold");
+}
+
+#[test]
 fn one_and_two_threads_give_the_same_run() {
     let dir = tempfile::tempdir().unwrap();
     evolve(dir.path(), "one", "1");
