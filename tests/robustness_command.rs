@@ -225,23 +225,18 @@ fn short_course_traversals(gait: &str, reset_method: &str) -> (f64, f64) {
 }
 
 #[test]
-fn the_evolved_obstacle_gaits_traverse_short_low_courses() {
+fn the_evolved_obstacle_gaits_traverse_short_low_courses_and_jump_resets_do_not_slow_them() {
     // Both gaits make about 0.9-1.2 m in 16 s, so they can traverse only
     // courses that end within that. Measured on these 40 courses:
     // docs/obstacle-gait.json 39 open loop, 33 closed loop (the resets slow
     // it); docs/short-course-gait.json, evolved on such courses, 38 and 36.
-    let (open, closed) = short_course_traversals("docs/obstacle-gait.json", "hold");
-    assert!(open >= 0.9 && closed >= 0.75, "{open} {closed}");
+    let (open, hold) = short_course_traversals("docs/obstacle-gait.json", "hold");
+    assert!(open >= 0.9 && hold >= 0.75, "{open} {hold}");
     let (open, closed) = short_course_traversals("docs/short-course-gait.json", "hold");
     assert!(open >= 0.9 && closed >= 0.85, "{open} {closed}");
-}
-
-#[test]
-fn jump_resets_do_not_slow_the_obstacle_gait_on_short_courses() {
-    // Holding the pacemaker to reset it costs the obstacle gait 6 of these
-    // 40 traversals (39 open loop, 33 closed loop, above); jumping the
-    // network to the asked phase costs it none (39 and 39, as measured).
-    let (_, hold) = short_course_traversals("docs/obstacle-gait.json", "hold");
+    // Holding the pacemaker to reset it costs the obstacle gait 6 of the
+    // 40 traversals; jumping the network to the asked phase costs it none
+    // (39 and 39, as measured).
     let (open, jump) = short_course_traversals("docs/obstacle-gait.json", "jump");
     assert!(
         jump >= 0.9 && jump >= open - 0.05,
