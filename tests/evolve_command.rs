@@ -22,6 +22,19 @@ const SMALL: [&str; 10] = [
     "11",
 ];
 
+/// A tiny closed-loop run: enough to write a best gait and a checkpoint.
+const TINY_CLOSED_LOOP: [&str; 9] = [
+    "--closed-loop",
+    "--population",
+    "6",
+    "--generations",
+    "2",
+    "--seconds",
+    "4",
+    "--seed",
+    "3",
+];
+
 fn evolve(dir: &Path, out: &str, threads: &str) {
     let mut args = vec!["evolve", "--quiet", "--out", out, "--threads", threads];
     args.extend(SMALL);
@@ -286,21 +299,8 @@ fn a_closed_loop_run_keeps_its_feedback_settings_and_its_best_replays_with_them(
         "--reset-method",
         "jump",
     ];
-    let mut args = vec![
-        "evolve",
-        "--quiet",
-        "--out",
-        "fb",
-        "--closed-loop",
-        "--population",
-        "6",
-        "--generations",
-        "2",
-        "--seconds",
-        "4",
-        "--seed",
-        "3",
-    ];
+    let mut args = vec!["evolve", "--quiet", "--out", "fb"];
+    args.extend(TINY_CLOSED_LOOP);
     args.extend(feedback);
     ok(dir.path(), &args);
     let run = dir.path().join("fb");
@@ -327,22 +327,8 @@ fn a_closed_loop_run_keeps_its_feedback_settings_and_its_best_replays_with_them(
 #[test]
 fn a_closed_loop_run_from_before_the_reset_method_resumes_holding() {
     let dir = tempfile::tempdir().unwrap();
-    let args = [
-        "evolve",
-        "--quiet",
-        "--out",
-        "old",
-        "--closed-loop",
-        "--no-pose-control",
-        "--population",
-        "6",
-        "--generations",
-        "2",
-        "--seconds",
-        "4",
-        "--seed",
-        "5",
-    ];
+    let mut args = vec!["evolve", "--quiet", "--out", "old", "--no-pose-control"];
+    args.extend(TINY_CLOSED_LOOP);
     ok(dir.path(), &args);
     let run = dir.path().join("old");
     // What evolve.json looked like before --reset-method existed.
@@ -354,6 +340,15 @@ fn a_closed_loop_run_from_before_the_reset_method_resumes_holding() {
         .remove("reset_method");
     std::fs::write(run.join("evolve.json"), settings.to_string()).unwrap();
     let best = json_file(&run, "best.json");
+    // The method is the run's: a flag cannot change it on resume.
+    let changed = nao_cpg(
+        dir.path(),
+        &["evolve", "--resume", "old", "--reset-method", "jump"],
+    );
+    assert!(
+        !changed.status.success(),
+        "--resume with --reset-method must be refused"
+    );
     // Resuming matches the checkpoint's problem (or it would be refused)
     // and evaluates as before.
     ok(dir.path(), &["evolve", "--quiet", "--resume", "old"]);
