@@ -33,7 +33,7 @@ pub struct ControllerConfig {
     pub trigger: ResetTriggerConfig,
     /// Support-leg detection from foot forces.
     pub support: SupportDetector,
-    /// Eq. 7's gain and reference.
+    /// Eq. 7's gains and reference.
     pub pose: PoseController,
 }
 
@@ -147,6 +147,8 @@ pub struct CpgController<const N: usize> {
     trigger: ResetTrigger,
     support: SupportDetector,
     resets: u32,
+    /// Eq. 7's accumulated pitch error for its integral term, rad·s.
+    pose_error_s: Real,
 }
 
 impl<const N: usize> CpgController<N> {
@@ -154,7 +156,7 @@ impl<const N: usize> CpgController<N> {
     pub fn new(network: Network<N>, config: ControllerConfig) -> Result<Self, CpgError> {
         let resetter = PhaseResetter::new(network.oscillator_params(), config.reset)?;
         let trigger = ResetTrigger::new(config.trigger)?;
-        PoseController::new(config.pose.k1, config.pose.theta_ref)?;
+        PoseController::with_integral(config.pose.k1, config.pose.theta_ref, config.pose.ki)?;
         let support =
             SupportDetector::new(config.support.min_load_n, config.support.switch_margin_n)?;
         Ok(Self {
@@ -165,6 +167,7 @@ impl<const N: usize> CpgController<N> {
             trigger,
             support,
             resets: 0,
+            pose_error_s: 0.0,
         })
     }
 
@@ -236,9 +239,13 @@ impl<const N: usize> CpgController<N> {
             Coupling::NONE,
         );
         let pose = self.config.pose_control.then(|| {
-            self.config.pose.correct(
+            let pose = &self.config.pose;
+            let theta = sensors.trunk_pitch_rad;
+            self.pose_error_s = pose.integrate(self.pose_error_s, theta, dt.seconds());
+            pose.correct_with(
                 self.network.params().get(Gene::Bias1),
-                sensors.trunk_pitch_rad,
+                theta,
+                self.pose_error_s,
             )
         });
         let mut inputs = NetworkInputs::<N>::OPEN_LOOP;

@@ -7,6 +7,6 @@ mod support;
 mod trigger;
 
 pub use phase_reset::{PhaseResetConfig, PhaseResetter, ResetStep};
-pub use pose::{PoseController, PoseCorrection};
+pub use pose::{INTEGRAL_LIMIT_RAD, PoseController, PoseCorrection};
 pub use support::{Leg, SupportDetector};
 pub use trigger::{ResetTrigger, ResetTriggerConfig, SupportChange, Verdict};
