@@ -1,89 +1,191 @@
-//! How fast the trunk pitch recovers from a push, with and without pose
-//! control (issue 5's push must-show), printed as a table.
+//! How the trunk pitch recovers from pushes, with and without pose control
+//! (issue 5's push must-show), printed as tables.
 //!
-//! The gait walks flat ground; at 8 s a horizontal impulse along x hits the
-//! torso. The trunk pitch, averaged over a sliding 1 s window (about two
-//! steps, so the within-step swing cancels), is compared with its mean over
-//! the 3 s before the push: the table gives the largest departure after the
-//! push and how long after it the averaged pitch last left a ±0.01 rad band.
-//! Pose control uses the gait's own mean pitch as eq. 7's reference
-//! (`pose_reference_s` = 3 s); phase resetting is on throughout.
+//! Each gait walks flat ground and is pushed along x on the torso. The trunk
+//! pitch, averaged over a sliding 1 s window (about two steps, so the
+//! within-step swing cancels), is compared with its mean over the 3 s before
+//! the push. Pose control uses the gait's own mean pitch as eq. 7's reference
+//! (`pose_reference_s` = 3 s); phase resetting is on throughout (jump resets
+//! for the jump gait, which was evolved with them).
 //!
-//! Run: `cargo run --release -p nao-walk --example push_recovery [GAIT.json]`
-//! (default `docs/evolved-seed-2.json`, from the repository root).
+//! - Blows (±0.3, ±0.6 N s at 8 s): the largest departure after the blow and
+//!   how long after it the averaged pitch last left ±[`BLOW_BAND_RAD`].
+//! - Steady pushes (±1, ±2 N for 5 s from 8, 8.3, 8.6 or 9.1 s): the largest
+//!   departure from [`SETTLE_S`] after the push starts until it ends, and in
+//!   how many of the runs it stayed within ±[`STEADY_BAND_RAD`]; "none" is
+//!   the same measure without a push, the gait's own wander.
+//!
+//! Run: `cargo run --release -p nao-walk --example push_recovery [GAIT.json ...]`
+//! (default: the gaits in docs/, from the repository root).
 
-use cpg_core::{ControllerConfig, CpgParams};
+use cpg_core::feedback::PoseController;
+use cpg_core::{ControllerConfig, CpgParams, ResetMethod};
 use nao_walk::{Push, WalkConfig, walk};
 
-const PUSH_AT_S: f64 = 8.0;
-const BAND_RAD: f32 = 0.01;
+const BLOW_AT_S: f64 = 8.0;
+const BLOW_BAND_RAD: f32 = 0.01;
+const STEADY_S: f64 = 5.0;
+const SETTLE_S: f64 = 2.0;
+const STEADY_BAND_RAD: f32 = 0.02;
+const ONSETS_S: [f64; 4] = [8.0, 8.3, 8.6, 9.1];
+
+/// Eq. 7 off, alone (K1 = 0.5) and with the integral term (K_I = 2 /s).
+const POSE: [(&str, Option<(f32, f32)>); 3] = [
+    ("off", None),
+    ("K1 0.5", Some((0.5, 0.0))),
+    ("K1 0.5 KI 2", Some((0.5, 2.0))),
+];
+
+struct Run {
+    fell: bool,
+    /// (time s, 1 s mean pitch rad) after the window fills.
+    mean_pitch: Vec<(f64, f32)>,
+}
+
+fn run(
+    params: CpgParams,
+    jump: bool,
+    pose: Option<(f32, f32)>,
+    push: Option<Push>,
+    seconds: f64,
+) -> Result<Run, Box<dyn std::error::Error>> {
+    let (k1, ki) = pose.unwrap_or((0.0, 0.0));
+    let control = ControllerConfig {
+        pose_control: pose.is_some(),
+        pose: PoseController::with_integral(k1, 0.0, ki)?,
+        reset_method: if jump {
+            ResetMethod::Jump
+        } else {
+            ResetMethod::Hold
+        },
+        ..ControllerConfig::default()
+    };
+    let config = WalkConfig {
+        seconds,
+        control,
+        pose_reference_s: 3.0,
+        pushes: push.into_iter().collect(),
+        ..WalkConfig::default()
+    };
+    let model = nao_sim::nao::model()?;
+    let mut pitch = Vec::new();
+    let out = walk(&model, params, &config, &mut |v| {
+        pitch.push((v.time_s, v.sensors.trunk_pitch));
+    })?;
+    let window = (1.0 / f64::from(config.sim.dt)).round() as usize;
+    let mean_pitch = pitch
+        .windows(window)
+        .map(|w| {
+            (
+                w[w.len() - 1].0,
+                w.iter().map(|p| p.1).sum::<f32>() / w.len() as f32,
+            )
+        })
+        .collect();
+    Ok(Run {
+        fell: out.metrics.fell,
+        mean_pitch,
+    })
+}
+
+impl Run {
+    fn mean_over(&self, from: f64, to: f64) -> f32 {
+        let v: Vec<f32> = self.between(from, to).map(|p| p.1).collect();
+        v.iter().sum::<f32>() / v.len().max(1) as f32
+    }
+
+    fn between(&self, from: f64, to: f64) -> impl DoubleEndedIterator<Item = &(f64, f32)> + Clone {
+        self.mean_pitch
+            .iter()
+            .filter(move |p| (from..=to).contains(&p.0))
+    }
+
+    /// Largest departure of the mean pitch from its 3 s mean before `at`, over `[from, to]`.
+    fn departure(&self, at: f64, from: f64, to: f64) -> f32 {
+        let base = self.mean_over(at - 3.0, at);
+        self.between(from, to)
+            .map(|p| (p.1 - base).abs())
+            .fold(0.0, f32::max)
+    }
+}
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let path = std::env::args()
-        .nth(1)
-        .unwrap_or_else(|| "docs/evolved-seed-2.json".into());
-    let value: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path)?)?;
-    let params: CpgParams = serde_json::from_value(value.get("params").cloned().unwrap_or(value))?;
-    let model = nao_sim::nao::model()?;
-    println!("gait {path}; push at {PUSH_AT_S} s; band ±{BAND_RAD} rad on the 1 s mean pitch");
-    println!("impulse N s | pose control | fell | peak departure rad | last outside band, s after");
-    for impulse in [0.3_f32, 0.6, -0.3, -0.6] {
-        for k1 in [None, Some(0.3_f32), Some(1.0), Some(3.0), Some(10.0)] {
-            let control = ControllerConfig {
-                pose_control: k1.is_some(),
-                pose: cpg_core::feedback::PoseController::new(k1.unwrap_or(10.0), 0.0)?,
-                ..ControllerConfig::default()
-            };
-            let config = WalkConfig {
-                seconds: PUSH_AT_S + 6.0,
-                control,
-                pose_reference_s: 3.0,
-                pushes: vec![Push {
-                    at_s: PUSH_AT_S,
-                    impulse_n_s: [impulse, 0.0, 0.0],
-                }],
-                ..WalkConfig::default()
-            };
-            let mut pitch = Vec::new();
-            let out = walk(&model, params, &config, &mut |v| {
-                pitch.push((v.time_s, v.sensors.trunk_pitch));
-            })?;
-            let window = (1.0 / f64::from(config.sim.dt)).round() as usize;
-            let mean: Vec<(f64, f32)> = pitch
-                .windows(window)
-                .map(|w| {
-                    (
-                        w[w.len() - 1].0,
-                        w.iter().map(|p| p.1).sum::<f32>() / w.len() as f32,
-                    )
-                })
-                .collect();
-            let before: Vec<f32> = mean
-                .iter()
-                .filter(|(t, _)| (PUSH_AT_S - 3.0..PUSH_AT_S).contains(t))
-                .map(|p| p.1)
-                .collect();
-            let base = before.iter().sum::<f32>() / before.len().max(1) as f32;
-            let after = mean.iter().filter(|(t, _)| *t > PUSH_AT_S);
-            let peak = after
-                .clone()
-                .map(|p| (p.1 - base).abs())
-                .fold(0.0, f32::max);
-            let last_out = after
-                .rev()
-                .find(|p| (p.1 - base).abs() > BAND_RAD)
-                .map_or("never".into(), |p| format!("{:.2}", p.0 - PUSH_AT_S));
-            let fell = if out.metrics.fell {
-                format!("at {:.2} s", out.metrics.duration_s)
-            } else {
-                "no".into()
-            };
-            let pose = k1.map_or("off".into(), |k| format!("K1 = {k}"));
-            if out.metrics.fell && out.metrics.duration_s < PUSH_AT_S {
-                println!("{impulse:+11.1} | {pose:>12} | {fell:>9} | (fell before the push)");
-                continue;
+    let mut paths: Vec<String> = std::env::args().skip(1).collect();
+    if paths.is_empty() {
+        paths = [
+            "evolved-seed-2",
+            "obstacle-gait",
+            "short-course-gait",
+            "jump-gait",
+        ]
+        .map(|g| format!("docs/{g}.json"))
+        .into();
+    }
+    for path in &paths {
+        let value: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path)?)?;
+        let params: CpgParams =
+            serde_json::from_value(value.get("params").cloned().unwrap_or(value))?;
+        let jump = path.contains("jump");
+        println!("\n{path}{}", if jump { " (jump resets)" } else { "" });
+        println!(
+            "blows at {BLOW_AT_S} s: peak departure rad / last outside ±{BLOW_BAND_RAD} rad, s after"
+        );
+        println!(
+            "{:>12} | {:>14} {:>14} {:>14} {:>14}",
+            "pose control", "+0.3 N s", "-0.3 N s", "+0.6 N s", "-0.6 N s"
+        );
+        for (name, pose) in POSE {
+            let mut line = format!("{name:>12} |");
+            for impulse in [0.3_f32, -0.3, 0.6, -0.6] {
+                let push = Push::blow(BLOW_AT_S, [impulse, 0.0, 0.0]);
+                let r = run(params, jump, pose, Some(push), BLOW_AT_S + 6.0)?;
+                if r.fell {
+                    line += &format!(" {:>14}", "fell");
+                    continue;
+                }
+                let end = BLOW_AT_S + 6.0;
+                let base = r.mean_over(BLOW_AT_S - 3.0, BLOW_AT_S);
+                let peak = r.departure(BLOW_AT_S, BLOW_AT_S, end);
+                let last = r
+                    .between(BLOW_AT_S, end)
+                    .rev()
+                    .find(|p| (p.1 - base).abs() > BLOW_BAND_RAD)
+                    .map_or("never".into(), |p| format!("{:.2}", p.0 - BLOW_AT_S));
+                line += &format!(" {:>14}", format!("{peak:.3} / {last}"));
             }
-            println!("{impulse:+11.1} | {pose:>12} | {fell:>9} | {peak:18.3} | {last_out}");
+            println!("{line}");
+        }
+        println!(
+            "steady pushes for {STEADY_S} s, from {ONSETS_S:?} s: largest departure rad from {SETTLE_S} s in to the end (runs within ±{STEADY_BAND_RAD} rad)"
+        );
+        println!(
+            "{:>12} | {:>14} {:>14} {:>14} {:>14} {:>14}",
+            "pose control", "none", "+1 N", "-1 N", "+2 N", "-2 N"
+        );
+        for (name, pose) in POSE {
+            let mut line = format!("{name:>12} |");
+            for force in [0.0_f32, 1.0, -1.0, 2.0, -2.0] {
+                let (mut worst, mut within, mut falls) = (0.0_f32, 0, 0);
+                for at in ONSETS_S {
+                    let push =
+                        (force != 0.0).then(|| Push::steady(at, [force, 0.0, 0.0], STEADY_S));
+                    let r = run(params, jump, pose, push, at + STEADY_S + 1.0)?;
+                    if r.fell {
+                        falls += 1;
+                        continue;
+                    }
+                    let d = r.departure(at, at + SETTLE_S, at + STEADY_S);
+                    worst = worst.max(d);
+                    within += usize::from(d <= STEADY_BAND_RAD);
+                }
+                let fell = if falls > 0 {
+                    format!(" {falls}F")
+                } else {
+                    String::new()
+                };
+                line += &format!(" {:>14}", format!("{worst:.3} ({within}/4){fell}"));
+            }
+            println!("{line}");
         }
     }
     Ok(())

@@ -48,14 +48,55 @@ pub struct WalkConfig {
     pub pushes: Vec<Push>,
 }
 
-/// A push: an impulse on the torso's centre of mass, delivered within the step that begins at
-/// or after `at_s` (robustness perturbation, issue 5).
+/// A push: an impulse on the torso's centre of mass (robustness perturbation, issue 5),
+/// delivered within the step that begins at or after `at_s`, or spread over `duration_s` as a
+/// steady force.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Push {
     /// Time of the push from the start of the walk, s.
     pub at_s: f64,
     /// The impulse, world frame (x forward, y left, z up), N s.
     pub impulse_n_s: [f32; 3],
+    /// How long the push lasts, s. 0 (the default): a blow, within one step. Longer: a steady
+    /// force of `impulse_n_s / duration_s` N from `at_s` on, each step taking the share of the
+    /// impulse that falls within it (a hand leaning on the robot, a tow, wind).
+    #[serde(default)]
+    pub duration_s: f64,
+}
+
+impl Push {
+    /// A blow of `impulse_n_s` at `at_s`.
+    pub fn blow(at_s: f64, impulse_n_s: [f32; 3]) -> Self {
+        Self {
+            at_s,
+            impulse_n_s,
+            duration_s: 0.0,
+        }
+    }
+
+    /// A steady force of `force_n` N from `at_s` for `duration_s` s.
+    pub fn steady(at_s: f64, force_n: [f32; 3], duration_s: f64) -> Self {
+        Self {
+            at_s,
+            impulse_n_s: force_n.map(|f| f * duration_s as f32),
+            duration_s,
+        }
+    }
+
+    /// The share of the impulse delivered in the step over `[start, end)` s, N s.
+    pub(crate) fn impulse_within(&self, start: f64, end: f64) -> Option<[f32; 3]> {
+        let share = if self.duration_s == 0.0 {
+            if (start..end).contains(&self.at_s) {
+                1.0
+            } else {
+                0.0
+            }
+        } else {
+            let overlap = end.min(self.at_s + self.duration_s) - start.max(self.at_s);
+            overlap.max(0.0) / self.duration_s
+        };
+        (share > 0.0).then(|| self.impulse_n_s.map(|j| j * share as f32))
+    }
 }
 
 impl Default for WalkConfig {
@@ -103,6 +144,13 @@ impl WalkConfig {
             }
             if let Some(&v) = push.impulse_n_s.iter().find(|v| !v.is_finite()) {
                 return bad("push impulse_n_s", f64::from(v), "must be finite");
+            }
+            if !(push.duration_s.is_finite() && push.duration_s >= 0.0) {
+                return bad(
+                    "push duration_s",
+                    push.duration_s,
+                    "must be a finite time >= 0 s",
+                );
             }
         }
         Ok(())

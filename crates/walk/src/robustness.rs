@@ -33,6 +33,9 @@ pub struct RobustnessConfig {
     /// course one horizontal push of `J` N s on the torso (see [`course_push`]),
     /// the same for both controllers. Default none.
     pub push_n_s: Option<f32>,
+    /// How long each push lasts, s ([`Push::duration_s`]): 0 (the default) a
+    /// blow, longer a steady force of `J / push_duration_s` N.
+    pub push_duration_s: f64,
 }
 
 impl Default for RobustnessConfig {
@@ -45,21 +48,22 @@ impl Default for RobustnessConfig {
             closed_loop: ControllerConfig::default(),
             walk: WalkConfig::default(),
             push_n_s: None,
+            push_duration_s: 0.0,
         }
     }
 }
 
 /// The push of a course: `impulse` N s in a horizontal direction drawn
-/// uniformly, at a time drawn uniformly from the middle half of the walk
-/// (after the start-up, before the end), from a ChaCha8 generator seeded
-/// with the course's seed.
-pub fn course_push(course_seed: u64, impulse: f32, seconds: f64) -> Push {
+/// uniformly, starting at a time drawn uniformly from the middle half of the
+/// walk (after the start-up, before the end), from a ChaCha8 generator
+/// seeded with the course's seed, and lasting `duration_s`.
+pub fn course_push(course_seed: u64, impulse: f32, duration_s: f64, seconds: f64) -> Push {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(course_seed ^ 0x5055_5348);
     let at_s = rng.random_range(0.25 * seconds..0.75 * seconds);
     let angle: f32 = rng.random_range(0.0..std::f32::consts::TAU);
     Push {
-        at_s,
-        impulse_n_s: [impulse * angle.cos(), impulse * angle.sin(), 0.0],
+        duration_s,
+        ..Push::blow(at_s, [impulse * angle.cos(), impulse * angle.sin(), 0.0])
     }
 }
 
@@ -291,7 +295,7 @@ pub fn robustness(
         walk_config.sim.terrain = course.clone();
         let push = config
             .push_n_s
-            .map(|j| course_push(seed, j, walk_config.seconds));
+            .map(|j| course_push(seed, j, config.push_duration_s, walk_config.seconds));
         walk_config.pushes.extend(push);
         let out = walk(model, params, &walk_config, &mut |_| {})?;
         Ok(CourseRun {

@@ -158,12 +158,11 @@ pub fn walk(
             sim.set_target_clamped(id, target);
         }
         let (start, end) = (step as f64 * dt_s, (step + 1) as f64 * dt_s);
-        for push in config
+        for [x, y, z] in config
             .pushes
             .iter()
-            .filter(|p| (start..end).contains(&p.at_s))
+            .filter_map(|p| p.impulse_within(start, end))
         {
-            let [x, y, z] = push.impulse_n_s;
             sim.push(nao_sim::rapier3d::math::Vector::new(x, y, z))?;
         }
         sim.step();
