@@ -22,6 +22,20 @@ fn invalid_numbers_are_named() {
         "--seconds",
     );
     fails_with(&["walk", "--k1", "NaN", "--seconds", "1"], &[], "--k1");
+    fails_with(&["walk", "--ki", "NaN", "--seconds", "1"], &[], "--ki");
+    fails_with(
+        &[
+            "robustness",
+            "--push",
+            "1",
+            "--push-duration",
+            "-2",
+            "--courses",
+            "1",
+        ],
+        &[],
+        "--push-duration",
+    );
     fails_with(
         &[
             "robustness",

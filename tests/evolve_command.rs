@@ -294,6 +294,8 @@ fn a_closed_loop_run_keeps_its_feedback_settings_and_its_best_replays_with_them(
         "--no-pose-control",
         "--k1",
         "2",
+        "--ki",
+        "1",
         "--pose-reference",
         "1",
         "--reset-method",
@@ -307,7 +309,7 @@ fn a_closed_loop_run_keeps_its_feedback_settings_and_its_best_replays_with_them(
     let settings = json_file(&run, "evolve.json");
     assert_eq!(
         settings["feedback"],
-        serde_json::json!({"phase_reset": true, "pose_control": false, "k1": 2.0, "pose_reference_s": 1.0, "reset_method": "jump"})
+        serde_json::json!({"phase_reset": true, "pose_control": false, "k1": 2.0, "ki": 1.0, "pose_reference_s": 1.0, "reset_method": "jump"})
     );
     let best = json_file(&run, "best.json");
     assert_eq!(best["evaluation"]["feedback"], settings["feedback"]);
@@ -331,13 +333,13 @@ fn a_closed_loop_run_from_before_the_reset_method_resumes_holding() {
     args.extend(TINY_CLOSED_LOOP);
     ok(dir.path(), &args);
     let run = dir.path().join("old");
-    // What evolve.json looked like before --reset-method existed.
+    // What evolve.json looked like before --reset-method and --ki existed.
     let mut settings = json_file(&run, "evolve.json");
     assert_eq!(settings["feedback"]["reset_method"], "hold");
-    settings["feedback"]
-        .as_object_mut()
-        .unwrap()
-        .remove("reset_method");
+    assert_eq!(settings["feedback"]["ki"], 0.0);
+    let feedback = settings["feedback"].as_object_mut().unwrap();
+    feedback.remove("reset_method");
+    feedback.remove("ki");
     std::fs::write(run.join("evolve.json"), settings.to_string()).unwrap();
     let best = json_file(&run, "best.json");
     // The method is the run's: a flag cannot change it on resume.
@@ -505,6 +507,10 @@ fn bad_evolve_input_is_named_and_keeps_finished_work() {
         (
             vec!["evolve", "--closed-loop", "--k1", "NaN", "--out", "i2"],
             "--k1",
+        ),
+        (
+            vec!["evolve", "--closed-loop", "--ki", "inf", "--out", "i3"],
+            "--ki",
         ),
     ] {
         common::fails(dir.path(), &args, needle);

@@ -103,6 +103,26 @@ fn reports_consistent_summaries_for_both_controllers() {
             "{p}"
         );
     }
+    // A steady push: the same impulse, spread over its duration.
+    let steady = ok(
+        dir.path(),
+        &[
+            "robustness",
+            "--courses",
+            "2",
+            "--seconds",
+            "3",
+            "--push",
+            "0.4",
+            "--push-duration",
+            "0.5",
+            "--json",
+        ],
+    );
+    let v: serde_json::Value = serde_json::from_str(&steady).unwrap();
+    for r in v["runs"].as_array().unwrap() {
+        assert_eq!(r[0]["push"]["duration_s"], 0.5, "{r}");
+    }
     let table = ok(
         dir.path(),
         &["robustness", "--courses", "2", "--seconds", "2"],

@@ -143,6 +143,11 @@ pub struct FeedbackArgs {
     /// Eq. 7's gain K1, rad of BIAS1 per rad of trunk pitch (the paper's is 10).
     #[arg(long, value_name = "K", default_value_t = cpg_core::feedback::PoseController::default().k1)]
     pub k1: f32,
+    /// The gain of an integral term added to eq. 7 (beyond the paper), rad of BIAS1 per rad·s
+    /// of accumulated pitch error, bounded to 0.3 rad: it removes the lasting offset of a
+    /// steady push, which eq. 7 alone only shrinks. 0: eq. 7 as published.
+    #[arg(long, value_name = "K", default_value_t = 0.0)]
+    pub ki: f32,
     /// How a phase reset reaches its phase: hold the pacemaker and release it (the paper's), or
     /// jump the whole network there at once.
     #[arg(long, value_enum, default_value_t = ResetMethodArg::Hold, value_name = "HOW")]
@@ -174,17 +179,19 @@ impl FeedbackArgs {
             !self.no_phase_reset,
             !self.no_pose_control,
             self.k1,
+            self.ki,
             self.reset_method.into(),
         )
     }
 }
 
 /// The paper's controller with each feedback on or off, eq. 7's gain `k1`
-/// and the way a phase reset reaches its phase.
+/// (and an integral term's, `ki`) and the way a phase reset reaches its phase.
 pub fn closed_loop(
     phase_reset: bool,
     pose_control: bool,
     k1: f32,
+    ki: f32,
     reset_method: cpg_core::ResetMethod,
 ) -> anyhow::Result<cpg_core::ControllerConfig> {
     let defaults = cpg_core::ControllerConfig::default();
@@ -192,8 +199,8 @@ pub fn closed_loop(
         phase_reset,
         reset_method,
         pose_control,
-        pose: cpg_core::feedback::PoseController::new(k1, defaults.pose.theta_ref)
-            .map_err(|e| anyhow::anyhow!("--k1: {e}"))?,
+        pose: cpg_core::feedback::PoseController::with_integral(k1, defaults.pose.theta_ref, ki)
+            .map_err(|e| anyhow::anyhow!("--k1/--ki: {e}"))?,
         ..defaults
     })
 }
@@ -318,7 +325,7 @@ pub struct EvolveArgs {
     #[arg(long, default_value = "evolve-out", value_name = "DIR")]
     pub out: PathBuf,
     /// Continue the run checkpointed in DIR (its settings are the checkpoint's); outputs go to DIR.
-    #[arg(long, value_name = "DIR", conflicts_with_all = ["population", "generations", "seed", "out", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "course_length", "fall_credit", "clearance", "gamma", "no_phase_reset", "no_pose_control", "pose_reference", "k1", "reset_method", "init"])]
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["population", "generations", "seed", "out", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "course_length", "fall_credit", "clearance", "gamma", "no_phase_reset", "no_pose_control", "pose_reference", "k1", "ki", "reset_method", "init"])]
     pub resume: Option<PathBuf>,
     /// Seconds each individual walks (a resumed run keeps its own, from DIR/evolve.json).
     #[arg(long, default_value_t = 16.0, value_name = "T")]
@@ -467,6 +474,9 @@ pub struct RobustnessArgs {
     /// direction at a seeded time in the middle half of the walk (0: no push).
     #[arg(long, value_name = "J", default_value_t = 0.0)]
     pub push: f32,
+    /// Spread each push over S seconds, a steady force of J / S N (0: a blow within one step).
+    #[arg(long, value_name = "S", default_value_t = 0.0)]
+    pub push_duration: f64,
     #[command(flatten)]
     pub feedback: FeedbackArgs,
     /// Worker threads; default: one per core.

@@ -44,6 +44,7 @@ pub fn run(args: &EvolveArgs) -> Result<()> {
                 phase_reset: !args.feedback.no_phase_reset,
                 pose_control: !args.feedback.no_pose_control,
                 k1: args.feedback.k1,
+                ki: args.feedback.ki,
                 pose_reference_s: args.feedback.pose_reference,
                 reset_method: args.feedback.reset_method.into(),
             },
@@ -71,7 +72,7 @@ pub fn run(args: &EvolveArgs) -> Result<()> {
     // evolves the gait with its feedback, --obstacles on seeded courses.
     let (control, pose_reference_s) = if settings.closed_loop {
         let f = settings.feedback;
-        let control = args::closed_loop(f.phase_reset, f.pose_control, f.k1, f.reset_method)?;
+        let control = args::closed_loop(f.phase_reset, f.pose_control, f.k1, f.ki, f.reset_method)?;
         (control, f.pose_reference_s)
     } else {
         (ControllerConfig::open_loop(), 0.0)
@@ -263,6 +264,9 @@ struct Feedback {
     phase_reset: bool,
     pose_control: bool,
     k1: f32,
+    /// Runs from before `--ki` used eq. 7 alone.
+    #[serde(default)]
+    ki: f32,
     pose_reference_s: f64,
     /// Runs from before the flag existed reset by holding.
     #[serde(default)]
@@ -275,6 +279,7 @@ impl Default for Feedback {
             phase_reset: true,
             pose_control: true,
             k1: PoseController::default().k1,
+            ki: 0.0,
             pose_reference_s: 0.0,
             reset_method: ResetMethod::Hold,
         }
@@ -390,6 +395,7 @@ fn finish(
                 "phase_reset": control.phase_reset,
                 "pose_control": control.pose_control,
                 "k1": control.pose.k1,
+                "ki": control.pose.ki,
                 "pose_reference_s": fitness.config.pose_reference_s,
                 "reset_method": control.reset_method,
             },

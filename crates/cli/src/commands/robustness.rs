@@ -17,6 +17,12 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
     if !(args.push.is_finite() && args.push >= 0.0) {
         bail!("--push must be an impulse >= 0 N s, got {}", args.push);
     }
+    if !(args.push_duration.is_finite() && args.push_duration >= 0.0) {
+        bail!(
+            "--push-duration must be a time >= 0 s, got {}",
+            args.push_duration
+        );
+    }
     let config = RobustnessConfig {
         courses: args.courses,
         obstacles: args.obstacles,
@@ -29,6 +35,7 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
         },
         closed_loop: args.feedback.control()?,
         push_n_s: (args.push > 0.0).then_some(args.push),
+        push_duration_s: args.push_duration,
     };
     let pool = workers::pool(args.threads)?;
     let result = pool
@@ -39,7 +46,14 @@ pub fn run(args: &RobustnessArgs) -> Result<()> {
         return Ok(());
     }
     let (o, c) = (&result.open_loop, &result.closed_loop);
-    let push = if args.push > 0.0 {
+    let push = if args.push > 0.0 && args.push_duration > 0.0 {
+        format!(
+            ", one {} N s push over {} s each ({:.2} N)",
+            args.push,
+            args.push_duration,
+            f64::from(args.push) / args.push_duration
+        )
+    } else if args.push > 0.0 {
         format!(", one {} N s push each", args.push)
     } else {
         String::new()
