@@ -27,7 +27,9 @@ fn leg_name(leg: Leg) -> &'static str {
     }
 }
 
-/// Eq. 7: `BIAS1_new = BIAS1 + k1 (θ_trunk − θ_ref)`.
+/// Eq. 7: `BIAS1_new = BIAS1 + k1 (θ_trunk − θ_ref)`, plus `ki ∫(θ_trunk − θ_ref) dt`
+/// when `ki` (1/s) is not 0, an integral term beyond the paper (bounded to
+/// `INTEGRAL_LIMIT_RAD`) that removes the offset a steady push leaves.
 #[pyclass(name = "PoseController", module = "nao_cpg", frozen, eq)]
 #[derive(Debug, Clone, PartialEq)]
 pub struct PyPoseController {
@@ -40,7 +42,9 @@ pub struct PyPoseController {
 pub struct PyPoseCorrection {
     /// `θ_trunk − θ_ref`.
     error: f32,
-    /// `k1 (θ_trunk − θ_ref)`.
+    /// `ki ∫(θ_trunk − θ_ref) dt` (0 when `ki` is).
+    integral: f32,
+    /// `k1 (θ_trunk − θ_ref)` plus the integral term.
     correction: f32,
     /// `BIAS1_new`.
     bias1: f32,
@@ -50,8 +54,8 @@ pub struct PyPoseCorrection {
 impl PyPoseCorrection {
     fn __repr__(&self) -> String {
         format!(
-            "PoseCorrection(error={}, correction={}, bias1={})",
-            self.error, self.correction, self.bias1
+            "PoseCorrection(error={}, integral={}, correction={}, bias1={})",
+            self.error, self.integral, self.correction, self.bias1
         )
     }
 }
@@ -59,10 +63,10 @@ impl PyPoseCorrection {
 #[pymethods]
 impl PyPoseController {
     #[new]
-    #[pyo3(signature = (k1=10.0, theta_ref=0.0))]
-    fn new(k1: f32, theta_ref: f32) -> PyResult<Self> {
+    #[pyo3(signature = (k1=10.0, theta_ref=0.0, ki=0.0))]
+    fn new(k1: f32, theta_ref: f32, ki: f32) -> PyResult<Self> {
         Ok(Self {
-            inner: PoseController::new(k1, theta_ref).map_err(errors::cpg)?,
+            inner: PoseController::with_integral(k1, theta_ref, ki).map_err(errors::cpg)?,
         })
     }
 
@@ -78,11 +82,32 @@ impl PyPoseController {
         self.inner.theta_ref
     }
 
-    /// Eq. 7 for the gene's `bias1` and the measured trunk pitch `theta`.
-    fn correct(&self, bias1: f32, theta: f32) -> PyPoseCorrection {
-        let c = self.inner.correct(bias1, theta);
+    /// The integral term's gain, 1/s.
+    #[getter]
+    fn ki(&self) -> f32 {
+        self.inner.ki
+    }
+
+    /// The accumulated pitch error, rad·s, after `dt` more seconds at `theta`
+    /// (held where the integral term reaches its bound; 0 when `ki` is).
+    fn integrate(&self, accumulated: f32, theta: f32, dt: f32) -> PyResult<f32> {
+        if !(dt.is_finite() && dt >= 0.0) {
+            return Err(errors::invalid(format!(
+                "dt must be a finite time >= 0 s, got {dt}"
+            )));
+        }
+        Ok(self.inner.integrate(accumulated, theta, dt))
+    }
+
+    /// Eq. 7 for the gene's `bias1` and the measured trunk pitch `theta`,
+    /// with the integral term of the `accumulated` error (rad·s, from
+    /// `integrate`).
+    #[pyo3(signature = (bias1, theta, accumulated=0.0))]
+    fn correct(&self, bias1: f32, theta: f32, accumulated: f32) -> PyPoseCorrection {
+        let c = self.inner.correct_with(bias1, theta, accumulated);
         PyPoseCorrection {
             error: c.error,
+            integral: c.integral,
             correction: c.correction,
             bias1: c.bias1,
         }
@@ -90,8 +115,8 @@ impl PyPoseController {
 
     fn __repr__(&self) -> String {
         format!(
-            "PoseController(k1={}, theta_ref={})",
-            self.inner.k1, self.inner.theta_ref
+            "PoseController(k1={}, theta_ref={}, ki={})",
+            self.inner.k1, self.inner.theta_ref, self.inner.ki
         )
     }
 }

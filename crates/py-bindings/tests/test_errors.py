@@ -90,6 +90,8 @@ def test_wrong_gene_count_and_unknown_names() -> None:
         (lambda: nao_cpg.Network().run(-1), "steps"),
         (lambda: nao_cpg.Network().run(10, bias1=float("inf")), "bias1"),
         (lambda: nao_cpg.PoseController(k1=float("nan")), "k1"),
+        (lambda: nao_cpg.PoseController(ki=float("inf")), "ki"),
+        (lambda: nao_cpg.PoseController(ki=1.0).integrate(0.0, 0.1, -0.01), "dt"),
         (lambda: nao_cpg.PhaseResetConfig(track_gain=1.5), "track_gain"),
         (lambda: nao_cpg.CpgController().run([1.0, 2.0], [1.0], [1.0]), "one length"),
         (lambda: nao_cpg.CpgController().run([np.nan], [1.0], [1.0]), r"left_force\[0\]"),

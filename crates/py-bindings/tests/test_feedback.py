@@ -14,6 +14,24 @@ def test_pose_controller_is_eq_7() -> None:
     assert r.correction == pytest.approx(0.3)
     assert r.bias1 == pytest.approx(-0.3)
     assert nao_cpg.PoseController().k1 == 10
+    assert r.integral == 0.0
+
+
+def test_the_integral_term_accumulates_the_error_and_is_bounded() -> None:
+    c = nao_cpg.PoseController(k1=0.5, theta_ref=0.0, ki=2.0)
+    acc = 0.0
+    for _ in range(100):
+        acc = c.integrate(acc, 0.01, 0.01)
+    assert acc == pytest.approx(0.01, rel=1e-4)
+    r = c.correct(-0.6, 0.01, acc)
+    assert r.integral == pytest.approx(0.02, rel=1e-4)
+    assert r.correction == pytest.approx(0.005 + 0.02, rel=1e-4)
+    # A lasting 0.5 rad error winds the term up to its bound and no further.
+    for _ in range(1000):
+        acc = c.integrate(acc, 0.5, 0.01)
+    assert c.correct(-0.6, 0.0, acc).integral == pytest.approx(nao_cpg.INTEGRAL_LIMIT_RAD)
+    # Without ki nothing accumulates: eq. 7 as published.
+    assert nao_cpg.PoseController(k1=1.0).integrate(0.0, 0.5, 1.0) == 0.0
 
 
 def test_open_loop_controller_equals_the_network() -> None:
