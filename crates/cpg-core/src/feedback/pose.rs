@@ -97,7 +97,15 @@ impl PoseController {
             return 0.0;
         }
         let bound = INTEGRAL_LIMIT_RAD / if self.ki < 0.0 { -self.ki } else { self.ki };
-        (accumulated + (theta_trunk - self.theta_ref) * dt_s).clamp(-bound, bound)
+        let sum = accumulated + (theta_trunk - self.theta_ref) * dt_s;
+        // By comparison rather than `clamp`, which panics on a NaN bound.
+        if sum > bound {
+            bound
+        } else if sum < -bound {
+            -bound
+        } else {
+            sum
+        }
     }
 
     /// Eq. 7 for the gene's `bias1` and the measured trunk pitch
