@@ -1,6 +1,7 @@
-//! Pushes and eq. 7's reference in a walk: a push (a blow or a steady force) is delivered at its time and moves the
-//! robot; with `pose_reference_s` the pose controller sees no error until the gait's own mean
-//! pitch is known, and corrects against that mean afterwards.
+//! Pushes and eq. 7's reference in a walk: a push (a blow, or a steady force) is delivered at
+//! its time and moves the robot; with `pose_reference_s` the pose controller sees no error
+//! until the gait's own mean pitch is known, and corrects against that mean afterwards; under
+//! a steady push the integral term brings the trunk pitch back.
 
 mod common;
 
