@@ -273,3 +273,40 @@ fn the_jump_gait_traverses_nine_in_ten_short_low_courses_closed_loop() {
     let (open, closed) = short_course_traversals("docs/jump-gait.json", "jump");
     assert!(open >= 0.9 && closed >= 0.9, "open {open}, closed {closed}");
 }
+
+#[test]
+fn walk_replays_a_robustness_course_by_its_seed() {
+    // The course a robustness run reports by `course_seed` is the one
+    // `walk --obstacles N --seed S` builds with the same ranges.
+    let dir = tempfile::tempdir().unwrap();
+    let course = [
+        "--obstacles",
+        "3",
+        "--course-length",
+        "0.8",
+        "--max-height",
+        "0.01",
+        "--seconds",
+        "6",
+        "--no-pose-control",
+    ];
+    let gait = "docs/jump-gait.json";
+    let mut args = vec!["--courses", "2"];
+    args.extend(course);
+    let v = common::json_with_gait(dir.path(), "robustness", gait, &args);
+    for run in v["runs"].as_array().unwrap() {
+        let closed = &run[1];
+        let seed = closed["course_seed"].as_u64().unwrap().to_string();
+        let mut args = vec!["--seed", seed.as_str()];
+        args.extend(course);
+        let walked = common::json_with_gait(dir.path(), "walk", gait, &args);
+        assert_eq!(walked["distance_m"], closed["distance_m"], "{walked}");
+        assert_eq!(walked["fell"], closed["fell"]);
+        assert_eq!(walked["phase_resets"], closed["phase_resets"]);
+    }
+    common::fails(
+        dir.path(),
+        &["walk", "--obstacles", "2", "--max-height", "1"],
+        "--max-height",
+    );
+}

@@ -235,9 +235,16 @@ pub struct WalkArgs {
     /// A random obstacle course of N obstacles, drawn from --seed.
     #[arg(long, value_name = "N")]
     pub obstacles: Option<usize>,
-    /// The seed of the random obstacle course.
+    /// The seed of the random obstacle course (a `robustness --json` run's `course_seed`
+    /// walks that course again, with its --max-height and --course-length).
     #[arg(long, default_value_t = 0, value_name = "S", requires = "obstacles")]
     pub seed: u64,
+    /// The random course's tallest obstacle, m (heights are drawn from 2 mm up to this).
+    #[arg(long, default_value_t = crate::course_spec::default_max_height(), value_name = "M", requires = "obstacles")]
+    pub max_height: f64,
+    /// Where the random course's obstacles end, m.
+    #[arg(long, default_value_t = crate::course_spec::default_length(), value_name = "L", requires = "obstacles")]
+    pub course_length: f64,
     /// Keep simulating after a fall (by default the walk stops there).
     #[arg(long)]
     pub no_stop_on_fall: bool,

@@ -1,4 +1,4 @@
-//! The obstacle ranges of `--max-height` and `--course-length`, shared by `evolve` and
+//! The obstacle ranges of `--max-height` and `--course-length`, shared by `evolve`, `walk` and
 //! `robustness`.
 
 use anyhow::{Result, bail};

@@ -6,12 +6,12 @@ use anyhow::{Context, Result, anyhow};
 use cpg_core::{ControllerConfig, Topology};
 use nao_cpg_plots::{Obstacle, PhaseReset, Size, TorsoPath, phase_reset, torso_path};
 use nao_record::{RecordError, Recorder, RecordingStats};
-use nao_sim::{CourseSpec, ObstacleCourse, ObstacleShape};
+use nao_sim::{ObstacleCourse, ObstacleShape};
 use nao_walk::{StepView, WalkConfig, walk};
 use serde_json::{Value, json};
 
 use crate::args::WalkArgs;
-use crate::{body, params_file};
+use crate::{body, course_spec, params_file};
 
 /// What the plots need from each step of the walk.
 #[derive(Debug, Default)]
@@ -67,7 +67,11 @@ pub fn run(args: &WalkArgs) -> Result<()> {
     config.sim.terrain = match (&args.terrain, args.obstacles) {
         (Some(path), _) => ObstacleCourse::from_file(path)
             .with_context(|| format!("cannot load the terrain {}", path.display()))?,
-        (None, Some(n)) => ObstacleCourse::random(args.seed, n, &CourseSpec::default()),
+        (None, Some(n)) => ObstacleCourse::random(
+            args.seed,
+            n,
+            &course_spec::ranges(args.max_height, args.course_length)?,
+        ),
         (None, None) => ObstacleCourse::flat(),
     };
     config.validate().context("invalid walk settings")?;
