@@ -60,6 +60,13 @@ impl PyPoseCorrection {
     }
 }
 
+impl PyPoseController {
+    /// The controller itself.
+    pub(crate) fn controller(&self) -> PoseController {
+        self.inner
+    }
+}
+
 #[pymethods]
 impl PyPoseController {
     #[new]

@@ -19,7 +19,7 @@ use std::sync::OnceLock;
 use cpg_core::{ControllerConfig, CpgError, CpgParams, GENE_COUNT, Topology};
 use ga::{Bounds, Ga};
 use nao_sim::{CourseSpec, ObstacleCourse, RobotModel, Simulation};
-use nao_walk::{StepView, WalkConfig, WalkError, WalkFitness, gene_bounds};
+use nao_walk::{Push, StepView, WalkConfig, WalkError, WalkFitness, gene_bounds};
 use numpy::{
     AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayLike2, PyArrayMethods,
     PyUntypedArrayMethods,
@@ -354,8 +354,17 @@ impl PyWalkResult {
 /// - `dt`: the physics and control step, s, in (0, 0.05] (default 0.015).
 /// - `reset_method`: how a phase reset reaches its phase, `"hold"` (the
 ///   paper's, default) or `"jump"` (see `CpgController`).
+/// - `phase_reset`, `pose_control`: each feedback on (default) or off.
+/// - `pose`: eq. 7's gains, a `PoseController` (default K1 = 10, no
+///   integral term); its `theta_ref` is replaced by the stand pose's pitch,
+///   or with `pose_reference` > 0 by the gait's own mean pitch over that
+///   many seconds after the start-up ramp (pose control starts after them).
+/// - `pushes`: pushes on the torso, each `(at_s, impulse)` (a blow of
+///   `impulse`, three numbers in N s, world x forward, y left, z up) or
+///   `(at_s, impulse, duration_s)` (spread over `duration_s` as a steady
+///   force).
 #[pyfunction]
-#[pyo3(signature = (params=None, *, seconds=16.0, open_loop=false, obstacles=None, seed=0, terrain=None, urdf=None, stop_on_fall=true, dt=None, reset_method="hold"))]
+#[pyo3(signature = (params=None, *, seconds=16.0, open_loop=false, obstacles=None, seed=0, terrain=None, urdf=None, stop_on_fall=true, dt=None, reset_method="hold", phase_reset=true, pose_control=true, pose=None, pose_reference=0.0, pushes=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn walk(
     py: Python<'_>,
@@ -369,14 +378,26 @@ pub fn walk(
     stop_on_fall: bool,
     dt: Option<f64>,
     reset_method: &str,
+    phase_reset: bool,
+    pose_control: bool,
+    pose: Option<PyRef<'_, crate::feedback::PyPoseController>>,
+    pose_reference: f64,
+    pushes: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<PyWalkResult> {
     let params = params_arg(params)?;
     let mut config = WalkConfig {
         seconds,
         stop_on_fall,
+        pose_reference_s: pose_reference,
+        pushes: pushes.map(push_list).transpose()?.unwrap_or_default(),
         ..WalkConfig::default()
     };
     config.control.reset_method = crate::feedback::parse_reset_method(reset_method)?;
+    config.control.phase_reset = phase_reset;
+    config.control.pose_control = pose_control;
+    if let Some(pose) = pose {
+        config.control.pose = pose.controller();
+    }
     if open_loop {
         config.control = ControllerConfig::open_loop();
     }
@@ -448,6 +469,57 @@ pub fn walk(
 }
 
 /// `v` as an (n, cols) array (cols may be 0).
+/// `walk`'s `pushes`: a sequence of `(at_s, impulse)` or `(at_s, impulse,
+/// duration_s)`, `impulse` any three numbers (a list, a tuple, a numpy
+/// array). The walk checks the values; here only the shapes and types.
+fn push_list(obj: &Bound<'_, PyAny>) -> PyResult<Vec<Push>> {
+    let shape = |i: usize, why: &str| {
+        PyTypeError::new_err(format!(
+            "pushes[{i}] must be (at_s, impulse) or (at_s, impulse, duration_s) with impulse \
+             three numbers in N s: {why}"
+        ))
+    };
+    let mut out = Vec::new();
+    for (i, item) in obj
+        .try_iter()
+        .map_err(|e| PyTypeError::new_err(format!("pushes must be a sequence: {e}")))?
+        .enumerate()
+    {
+        let item = item?;
+        let fields: Vec<Bound<'_, PyAny>> = item
+            .try_iter()
+            .map_err(|e| shape(i, &e.to_string()))?
+            .collect::<PyResult<_>>()?;
+        if !(2..=3).contains(&fields.len()) {
+            return Err(shape(i, &format!("it has {} items", fields.len())));
+        }
+        let at_s = fields[0]
+            .extract::<f64>()
+            .map_err(|e| shape(i, &e.to_string()))?;
+        let impulse: Vec<f64> = fields[1]
+            .try_iter()
+            .map_err(|e| shape(i, &e.to_string()))?
+            .map(|v| v?.extract::<f64>())
+            .collect::<PyResult<_>>()
+            .map_err(|e| shape(i, &e.to_string()))?;
+        let [x, y, z] = impulse[..] else {
+            return Err(shape(
+                i,
+                &format!("the impulse has {} numbers", impulse.len()),
+            ));
+        };
+        let duration_s: f64 = match fields.get(2) {
+            Some(d) => d.extract::<f64>().map_err(|e| shape(i, &e.to_string()))?,
+            None => 0.0,
+        };
+        out.push(Push {
+            duration_s,
+            ..Push::blow(at_s, [narrow(x), narrow(y), narrow(z)])
+        });
+    }
+    Ok(out)
+}
+
 fn rows(py: Python<'_>, v: Vec<f32>, n: usize, cols: usize) -> PyResult<Py<PyArray2<f32>>> {
     Ok(v.into_pyarray(py).reshape([n, cols])?.unbind())
 }

@@ -157,6 +157,11 @@ TABLE_4 = nao_cpg.CpgParams.table_4().genes.astype(float)
         lambda: nao_cpg.walk(obstacles="many"),  # type: ignore[arg-type]
         lambda: nao_cpg.walk(urdf=3),  # type: ignore[arg-type]
         lambda: nao_cpg.walk(terrain=["course.json"]),  # type: ignore[arg-type]
+        lambda: nao_cpg.walk(pushes=5),  # type: ignore[arg-type]
+        lambda: nao_cpg.walk(pushes=[(1.0,)]),  # type: ignore[list-item]
+        lambda: nao_cpg.walk(pushes=[(1.0, [0.5, 0.0])]),  # type: ignore[list-item]
+        lambda: nao_cpg.walk(pushes=[("soon", [0.5, 0.0, 0.0])]),  # type: ignore[list-item]
+        lambda: nao_cpg.walk(pose=0.5),  # type: ignore[arg-type]
         lambda: nao_cpg.walk_fitness("abc"),
         lambda: nao_cpg.walk_fitness(TABLE_4),
         lambda: ga.run_walk(population=4, generations=1, callback=5),  # type: ignore[arg-type]
@@ -195,6 +200,9 @@ def test_walk_nan_and_out_of_range_genes_are_named(gene: str) -> None:
         (lambda: nao_cpg.walk(dt=float("inf")), "dt"),
         (lambda: nao_cpg.walk(dt=1e-6), "steps a walk may record"),
         (lambda: nao_cpg.walk(obstacles=-1), "obstacles"),
+        (lambda: nao_cpg.walk(pushes=[(1.0, [np.nan, 0.0, 0.0])]), "push impulse_n_s"),
+        (lambda: nao_cpg.walk(pushes=[(1.0, [1.0, 0.0, 0.0], -2.0)]), "push duration_s"),
+        (lambda: nao_cpg.walk(pose_reference=-1.0), "pose_reference_s"),
         (lambda: nao_cpg.walk(obstacles=2, terrain="course.json"), "not both"),
         (lambda: nao_cpg.walk_fitness(np.zeros((2, 3))), "shape"),
         (lambda: nao_cpg.walk_fitness([TABLE_4], threads=0), "threads"),

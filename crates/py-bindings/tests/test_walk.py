@@ -1,7 +1,8 @@
 """A simulated walk from Python: its metrics agree with its numpy
 trajectories, open loop its pacemaker is exactly the free network's, it is
 the walk fitness the GA uses, it is reproducible, it takes the course, the
-time step and the URDF it is given, and it releases the GIL."""
+time step, the URDF, the feedback and the pushes it is given, and it
+releases the GIL."""
 
 import json
 import re
@@ -170,3 +171,37 @@ def test_a_walk_releases_the_gil() -> None:
         thread.join()
     # Holding the GIL would let the counter run only at switch intervals.
     assert during > 1000
+
+
+def _departure(w: nao_cpg.WalkResult, start: float, end: float) -> float:
+    """Largest departure of the 1 s mean trunk pitch, from 2 s after `start`
+    to `end`, from its mean over the 3 s before `start`."""
+    dt = float(w.t[1] - w.t[0])
+    window = round(1.0 / dt)
+    mean = np.convolve(w.trunk_pitch, np.ones(window) / window, mode="valid")
+    t = w.t[window - 1 :]
+    base = mean[(t >= start - 3.0) & (t < start)].mean()
+    return float(np.abs(mean[(t >= start + 2.0) & (t <= end)] - base).max())
+
+
+def test_a_steady_push_and_the_integral_term_from_python() -> None:
+    gait = json.loads((pathlib.Path(__file__).parents[3] / "docs/evolved-seed-2.json").read_text())
+    params = nao_cpg.CpgParams.from_dict(gait["params"])
+    push = [(8.0, np.array([-1.0 * 5.0, 0.0, 0.0]), 5.0)]  # 1 N backwards for 5 s
+    open_ = nao_cpg.walk(params, seconds=13.0, pose_reference=3.0, pushes=push, pose_control=False)
+    pi = nao_cpg.walk(
+        params,
+        seconds=13.0,
+        pose_reference=3.0,
+        pushes=push,
+        pose=nao_cpg.PoseController(k1=0.5, ki=2.0),
+    )
+    assert not open_.fell and not pi.fell
+    off, held = _departure(open_, 8.0, 13.0), _departure(pi, 8.0, 13.0)
+    # As the Rust test measures: about 0.023 rad off open loop, 0.006 with K_I.
+    assert off > 0.02 and held < 0.012, (off, held)
+    # The push moved the robot: without it the walk is another.
+    still = nao_cpg.walk(params, pose_control=False, seconds=13.0, pose_reference=3.0)
+    assert still.distance_m != open_.distance_m
+    # No phase reset on flat ground with phase resetting off or on.
+    assert nao_cpg.walk(params, phase_reset=False, pose_control=False, seconds=4.0).phase_resets == 0

@@ -533,6 +533,11 @@ def walk(
     stop_on_fall: bool = True,
     dt: float | None = None,
     reset_method: _ResetMethod = "hold",
+    phase_reset: bool = True,
+    pose_control: bool = True,
+    pose: PoseController | None = None,
+    pose_reference: float = 0.0,
+    pushes: Sequence[tuple[float, npt.ArrayLike] | tuple[float, npt.ArrayLike, float]] | None = None,
 ) -> WalkResult: ...
 def nao_urdf() -> str: ...
 def walk_fitness(

@@ -54,6 +54,14 @@ def main() -> None:
     fsr: npt.NDArray[np.float32] = walked.fsr
     fell: bool = walked.fell
     fall_time: float | None = walked.fall_time_s
+    pushed: nao_cpg.WalkResult = nao_cpg.walk(
+        params,
+        seconds=1.0,
+        pose=nao_cpg.PoseController(k1=0.5, ki=2.0),
+        pose_reference=0.3,
+        pushes=[(0.5, [0.2, 0.0, 0.0]), (0.6, np.array([0.0, 1.0, 0.0]), 0.2)],
+    )
+    pitch: npt.NDArray[np.float32] = pushed.trunk_pitch
     population = np.tile(params.genes.astype(np.float64), (2, 1))
     walk_values: npt.NDArray[np.float64] = nao_cpg.walk_fitness(population, seconds=1.0, threads=1)
     evolved: ga.GaResult = ga.run_walk(population=4, generations=1, seconds=0.5, threads=1)
