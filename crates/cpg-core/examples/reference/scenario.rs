@@ -2,13 +2,14 @@
 //! Cortex-M4F firmware (`crates/cpg-core/firmware`) both run and print, so
 //! that `scripts/firmware-test` can compare the two outputs digit for digit.
 //!
-//! The paper's network with Table 4's genes and the default feedback (phase
-//! resetting and pose control on) is stepped at 10 ms for 8 s. Synthetic
-//! foot forces switch the support leg every half gait period, as measured
-//! by the controller, so the resetter learns each leg's touchdown phase; one
-//! touchdown then comes late, which must start a phase reset. The run is
-//! made twice, with each [`ResetMethod`]: holding the pacemaker, and
-//! jumping the network to the asked phase.
+//! The paper's network with Table 4's genes and both feedbacks on (phase
+//! resetting, and pose control with eq. 7's integral term) is stepped at
+//! 10 ms for 8 s. Synthetic foot forces switch the support leg every half
+//! gait period, as measured by the controller, so the resetter learns each
+//! leg's touchdown phase; one touchdown then comes late, which must start a
+//! phase reset. The trunk rocks in a slow triangle wave, which pose control
+//! answers through BIAS1. The run is made twice, with each [`ResetMethod`]:
+//! holding the pacemaker, and jumping the network to the asked phase.
 //!
 //! Only `core` and `cpg_core`: this file is compiled into a `no_std`
 //! firmware as well. `{}` formats an `f32` as the shortest decimal that
@@ -18,6 +19,7 @@
 use core::fmt::{self, Write};
 use core::mem::size_of;
 
+use cpg_core::feedback::PoseController;
 use cpg_core::{
     ControllerConfig, CpgController, CpgParams, PAPER_OSCILLATORS, PaperNetwork, ResetMethod,
     Sensors, TimeStep,
@@ -37,11 +39,29 @@ const LATE_CHANGE: u32 = 9;
 const LATE_FACTOR: f32 = 1.6;
 /// Normal force under the support foot, N (about the NAO's weight).
 const SUPPORT_N: f32 = 50.0;
+/// The trunk's rocking: amplitude, rad, and period, in steps.
+const ROCK_RAD: f32 = 0.02;
+const ROCK_STEPS: u32 = 400;
+/// Eq. 7's gains: K1, and the integral term's K_I, 1/s.
+const K1: f32 = 1.0;
+const KI: f32 = 2.0;
+
+/// The trunk pitch at `step`: a triangle wave of [`ROCK_RAD`] (no `sin` in
+/// `core`).
+fn trunk_pitch(step: u32) -> f32 {
+    let x = (step % ROCK_STEPS) as f32 / ROCK_STEPS as f32;
+    let tri = if x < 0.5 {
+        4.0 * x - 1.0
+    } else {
+        3.0 - 4.0 * x
+    };
+    ROCK_RAD * tri
+}
 
 /// Runs the scenario with each reset method and writes its report to
 /// `out`: per method a header, every `PRINT_EVERY`-th step as
-/// `step pacemaker target...` (the 12 CPG-driven joints in topology order,
-/// rad) and a line per phase reset; then the total reset count, and the
+/// `step pacemaker target... bias1` (the 12 CPG-driven joints in topology
+/// order, then eq. 7's BIAS1, rad) and a line per phase reset; then the total reset count, and the
 /// sizes of the controller and the network (which differ between targets
 /// with the width of `usize`; every other line must not).
 pub fn run(out: &mut dyn Write) -> fmt::Result {
@@ -62,8 +82,12 @@ pub fn run(out: &mut dyn Write) -> fmt::Result {
 /// One run of the scenario with `method`; returns its phase resets.
 fn run_with(out: &mut dyn Write, method: ResetMethod) -> Result<u32, fmt::Error> {
     let network = PaperNetwork::paper(CpgParams::TABLE_4);
+    let Ok(pose) = PoseController::with_integral(K1, 0.0, KI) else {
+        return Err(fmt::Error);
+    };
     let config = ControllerConfig {
         reset_method: method,
+        pose,
         ..ControllerConfig::default()
     };
     let Ok(mut controller) = CpgController::new(network, config) else {
@@ -80,7 +104,7 @@ fn run_with(out: &mut dyn Write, method: ResetMethod) -> Result<u32, fmt::Error>
     for joint in topology.nodes().iter().filter_map(|n| n.joint) {
         write!(out, " {joint}")?;
     }
-    out.write_str("\n")?;
+    out.write_str(" BIAS1\n")?;
 
     let mut left_support = true;
     let mut changes: u32 = 0;
@@ -90,7 +114,7 @@ fn run_with(out: &mut dyn Write, method: ResetMethod) -> Result<u32, fmt::Error>
         let sensors = Sensors {
             left_foot_n: support_foot(left_support),
             right_foot_n: support_foot(!left_support),
-            trunk_pitch_rad: 0.0,
+            trunk_pitch_rad: trunk_pitch(step),
         };
         let result = controller.step(dt, &sensors);
 
@@ -99,7 +123,10 @@ fn run_with(out: &mut dyn Write, method: ResetMethod) -> Result<u32, fmt::Error>
             for joint in topology.nodes().iter().filter_map(|n| n.joint) {
                 write!(out, " {}", result.network.targets[joint])?;
             }
-            out.write_str("\n")?;
+            match result.pose {
+                Some(pose) => writeln!(out, " {}", pose.bias1)?,
+                None => out.write_str(" -\n")?,
+            }
         }
         if result.reset_started {
             let lead = result.support_change.and_then(|c| c.reset_lead_s);
