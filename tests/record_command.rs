@@ -16,7 +16,7 @@ use serde_json::Value;
 const MODULES: &[&str] = &["mcap", "mcap_protobuf"];
 
 /// The topics the recording documents (crates/record), with their schemas and encodings.
-const TOPICS: [(&str, &str, &str); 8] = [
+const TOPICS: [(&str, &str, &str); 9] = [
     ("/tf", "foxglove.FrameTransforms", "protobuf"),
     ("/scene", "foxglove.SceneUpdate", "protobuf"),
     ("/joints/angles", "nao_cpg.JointState", "json"),
@@ -25,6 +25,7 @@ const TOPICS: [(&str, &str, &str); 8] = [
     ("/fsr", "nao_cpg.FootForces", "json"),
     ("/imu", "nao_cpg.Imu", "json"),
     ("/cpg/phase_reset", "nao_cpg.PhaseResetEvent", "json"),
+    ("/cpg/pose", "nao_cpg.PoseCorrection", "json"),
 ];
 
 /// Runs tests/read_mcap.py on `file`; returns its exit status success, its JSON, its stderr.

@@ -83,6 +83,16 @@ pub(crate) struct PhaseResetEvent {
     pub reset_lead_s: Option<f32>,
 }
 
+/// `/cpg/pose`: eq. 7 term by term, rad.
+#[derive(Debug, Serialize)]
+pub(crate) struct PoseCorrection {
+    pub timestamp: Time,
+    pub error: f32,
+    pub integral: f32,
+    pub correction: f32,
+    pub bias1: f32,
+}
+
 const TIME: &str = r#"{"type":"object","title":"time","properties":{"sec":{"type":"integer","minimum":0},"nsec":{"type":"integer","minimum":0,"maximum":999999999}}}"#;
 
 /// The JSON schema of each message, by schema name.
@@ -108,6 +118,9 @@ pub(crate) fn schema(name: &str) -> String {
         "nao_cpg.Imu" => format!(
             r#""description":"Trunk pitch and roll, rad; gyrometer, rad/s, torso frame","properties":{{"timestamp":{TIME},"trunk_pitch":{{"type":"number"}},"trunk_roll":{{"type":"number"}},"gyro":{{"type":"object","properties":{{"x":{{"type":"number"}},"y":{{"type":"number"}},"z":{{"type":"number"}}}}}}}}"#
         ),
+        "nao_cpg.PoseCorrection" => format!(
+            r#""description":"Pose control (eq. 7), rad: the trunk pitch error, the integral term, the whole correction and BIAS1 after it","properties":{{"timestamp":{TIME},"error":{{"type":"number"}},"integral":{{"type":"number"}},"correction":{{"type":"number"}},"bias1":{{"type":"number"}}}}"#
+        ),
         "nao_cpg.PhaseResetEvent" => {
             let text = r#"{"type":["string","null"]}"#;
             format!(
@@ -130,6 +143,7 @@ mod tests {
             "nao_cpg.CpgOutputs",
             "nao_cpg.FootForces",
             "nao_cpg.Imu",
+            "nao_cpg.PoseCorrection",
             "nao_cpg.PhaseResetEvent",
         ] {
             let v: serde_json::Value = serde_json::from_str(&super::schema(name)).unwrap();

@@ -22,6 +22,7 @@
 //! | `/fsr` | `nao_cpg.FootForces` (JSON) | every recorded step |
 //! | `/imu` | `nao_cpg.Imu` (JSON) | every recorded step |
 //! | `/cpg/phase_reset` | `nao_cpg.PhaseResetEvent` (JSON) | each reset start and release, on every step (not decimated) |
+//! | `/cpg/pose` | `nao_cpg.PoseCorrection` (JSON) | every recorded step with pose control on |
 //!
 //! - `/tf`: one transform per link of the [`RobotModel`](nao_sim::RobotModel) — every link, those merged into
 //!   their parents by the model reduction too — from its parent link's frame, the root's from
@@ -45,7 +46,9 @@
 //!   total (N) and the centre of pressure in the foot frame (m, `null` when unloaded). `/imu`:
 //!   trunk pitch and roll (rad) and the gyrometer (rad/s, torso frame). `/cpg/phase_reset`:
 //!   `event` (`"started"` or `"released"`), the time, and for a start the support change that
-//!   caused it (leg, verdict, interval, phase, lead time).
+//!   caused it (leg, verdict, interval, phase, lead time). `/cpg/pose`: eq. 7 term by term
+//!   (rad): the filtered trunk pitch's `error` from the reference, the `integral` term, the whole
+//!   `correction` and the `bias1` it gives.
 //!
 //! # Example
 //!
@@ -67,8 +70,9 @@
 //! assert!(error.is_none());
 //! let stats = recorder.finish()?;
 //! assert_eq!(stats.steps, 20); // 0.3 s at the default 15 ms step
-//! // Per step: /tf, the two joint topics, the CPG, the FSRs and the IMU; plus the scene.
-//! assert!(stats.messages >= 1 + 6 * stats.steps);
+//! // Per step: /tf, the two joint topics, the CPG, the FSRs, the IMU and (closed loop) the
+//! // pose controller; plus the scene.
+//! assert!(stats.messages >= 1 + 7 * stats.steps);
 //! assert_eq!(stats.bytes, std::fs::metadata(&path)?.len());
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```

@@ -20,7 +20,7 @@ use crate::json;
 use crate::scene::{self, WORLD, quat, vec3};
 
 /// Every topic a recording has, in the order its channels are written.
-pub const TOPICS: [&str; 8] = [
+pub const TOPICS: [&str; 9] = [
     "/tf",
     "/scene",
     "/joints/angles",
@@ -29,6 +29,7 @@ pub const TOPICS: [&str; 8] = [
     "/fsr",
     "/imu",
     "/cpg/phase_reset",
+    "/cpg/pose",
 ];
 
 /// What a finished recording holds.
@@ -70,6 +71,7 @@ struct Channels {
     fsr: u16,
     imu: u16,
     reset: u16,
+    pose: u16,
 }
 
 /// Writes a walk to an MCAP file; see the [crate] documentation for what goes in it.
@@ -193,6 +195,7 @@ impl Recorder {
             fsr: json_channel(TOPICS[5], "nao_cpg.FootForces")?,
             imu: json_channel(TOPICS[6], "nao_cpg.Imu")?,
             reset: json_channel(TOPICS[7], "nao_cpg.PhaseResetEvent")?,
+            pose: json_channel(TOPICS[8], "nao_cpg.PoseCorrection")?,
         };
 
         let locked: HashMap<String, f32> = options.locked_joints.iter().cloned().collect();
@@ -450,6 +453,20 @@ impl Recorder {
                     },
                 },
             )?;
+            if let Some(pose) = view.control.pose {
+                self.put_json(
+                    self.channels.pose,
+                    ns,
+                    "nao_cpg.PoseCorrection",
+                    &json::PoseCorrection {
+                        timestamp: time,
+                        error: pose.error,
+                        integral: pose.integral,
+                        correction: pose.correction,
+                        bias1: pose.bias1,
+                    },
+                )?;
+            }
             self.steps += 1;
         }
 

@@ -101,6 +101,8 @@ fn recording_reads_back_with_schemas_topics_and_one_transform_per_link_per_step(
         "/cpg/outputs",
         "/fsr",
         "/imu",
+        // The walk is closed loop: pose control reports every step.
+        "/cpg/pose",
     ] {
         assert_eq!(per_topic[topic], steps, "{topic}");
     }
