@@ -468,7 +468,6 @@ pub fn walk(
     })
 }
 
-/// `v` as an (n, cols) array (cols may be 0).
 /// `walk`'s `pushes`: a sequence of `(at_s, impulse)` or `(at_s, impulse,
 /// duration_s)`, `impulse` any three numbers (a list, a tuple, a numpy
 /// array). The walk checks the values; here only the shapes and types.
@@ -520,6 +519,7 @@ fn push_list(obj: &Bound<'_, PyAny>) -> PyResult<Vec<Push>> {
     Ok(out)
 }
 
+/// `v` as an (n, cols) array (cols may be 0).
 fn rows(py: Python<'_>, v: Vec<f32>, n: usize, cols: usize) -> PyResult<Py<PyArray2<f32>>> {
     Ok(v.into_pyarray(py).reshape([n, cols])?.unbind())
 }
