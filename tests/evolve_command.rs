@@ -512,6 +512,18 @@ fn bad_evolve_input_is_named_and_keeps_finished_work() {
             vec!["evolve", "--closed-loop", "--ki", "inf", "--out", "i3"],
             "--ki",
         ),
+        (
+            vec![
+                "evolve",
+                "--obstacles",
+                "2",
+                "--traverse-bonus",
+                "-1",
+                "--out",
+                "t1",
+            ],
+            "--traverse-bonus",
+        ),
     ] {
         common::fails(dir.path(), &args, needle);
     }
@@ -545,5 +557,62 @@ fn bad_evolve_input_is_named_and_keeps_finished_work() {
         String::from_utf8_lossy(&out.stderr).contains("another run"),
         "{}",
         String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn a_traversed_course_adds_the_traverse_bonus() {
+    // Courses without obstacles end at x = 0: a walk that stands traverses
+    // them, so seed 2's gait, put into the first generation, scores eq. 6
+    // plus the bonus on each of the two.
+    let dir = tempfile::tempdir().unwrap();
+    let gait = common::repo_root().join("docs/evolved-seed-2.json");
+    let gait = gait.to_str().unwrap();
+    let walked: serde_json::Value = serde_json::from_str(&ok(
+        dir.path(),
+        &[
+            "walk",
+            "--params",
+            gait,
+            "--open-loop",
+            "--seconds",
+            "3",
+            "--json",
+        ],
+    ))
+    .unwrap();
+    assert_eq!(walked["fell"], false);
+    let eq_6 = walked["fitness"].as_f64().unwrap();
+    let args = [
+        "evolve",
+        "--quiet",
+        "--out",
+        "bonus",
+        "--init",
+        gait,
+        "--obstacles",
+        "0",
+        "--courses",
+        "2",
+        "--traverse-bonus",
+        "5",
+        "--population",
+        "4",
+        "--generations",
+        "1",
+        "--seconds",
+        "3",
+        "--epsilon",
+        "0",
+    ];
+    ok(dir.path(), &args);
+    let run = dir.path().join("bonus");
+    assert_eq!(json_file(&run, "evolve.json")["traverse_bonus"], 5.0);
+    let best = json_file(&run, "best.json");
+    assert_eq!(best["evaluation"]["traverse_bonus"], 5.0);
+    let best_fitness = best["fitness"].as_f64().unwrap();
+    assert!(
+        (best_fitness - (eq_6 + 5.0)).abs() < 1e-9 || best_fitness > eq_6 + 5.0,
+        "{best_fitness} against eq. 6 {eq_6} + 5"
     );
 }

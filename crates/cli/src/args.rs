@@ -332,7 +332,7 @@ pub struct EvolveArgs {
     #[arg(long, default_value = "evolve-out", value_name = "DIR")]
     pub out: PathBuf,
     /// Continue the run checkpointed in DIR (its settings are the checkpoint's); outputs go to DIR.
-    #[arg(long, value_name = "DIR", conflicts_with_all = ["population", "generations", "seed", "out", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "course_length", "fall_credit", "clearance", "gamma", "no_phase_reset", "no_pose_control", "pose_reference", "k1", "ki", "reset_method", "init"])]
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["population", "generations", "seed", "out", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "course_length", "fall_credit", "clearance", "gamma", "traverse_bonus", "no_phase_reset", "no_pose_control", "pose_reference", "k1", "ki", "reset_method", "init"])]
     pub resume: Option<PathBuf>,
     /// Seconds each individual walks (a resumed run keeps its own, from DIR/evolve.json).
     #[arg(long, default_value_t = 16.0, value_name = "T")]
@@ -393,6 +393,11 @@ pub struct EvolveArgs {
     /// the robot, a smaller γ lets the search trade heading for progress.
     #[arg(long, value_name = "G", default_value_t = nao_walk::GAMMA)]
     pub gamma: f64,
+    /// Added to a course's score when the walk traverses it (no fall, the torso past the last
+    /// obstacle), 0 to 100 (0, the paper's: nothing). Eq. 6 alone ranks a slow gait that
+    /// survives above a faster one that gets across more often.
+    #[arg(long, value_name = "B", default_value_t = 0.0, requires = "obstacles")]
+    pub traverse_bonus: f64,
     /// Probability that two parents are crossed.
     #[arg(long, default_value_t = 0.8, value_name = "P")]
     pub crossover_probability: f64,

@@ -607,6 +607,7 @@ fn walk_fitness_of(py: Python<'_>, seconds: f64, urdf: Option<PathBuf>) -> PyRes
         fall_credit: 0.0,
         clearance_m: 0.0,
         gamma: nao_walk::GAMMA,
+        traverse_bonus: 0.0,
     })
 }
 

@@ -84,6 +84,13 @@ pub struct WalkFitness {
     /// what 0.125 m/s earns. (Measured, though, the obstacle runs at γ = 10
     /// found gaits of 0.04–0.07 m/s, little faster than at 100: 0.04.)
     pub gamma: f64,
+    /// Added to a course's score when the walk traverses it: no fall, and
+    /// the torso past the far edge of the last obstacle, as
+    /// [`crate::robustness`] counts it (0, the paper's: nothing). Why: on
+    /// short courses up to 10 mm eq. 6 ranks a slow gait that survives
+    /// (0.045 m/s, 10–17% falls, but 26–41% traversed in 16 s) above a
+    /// faster one that trips more; the bonus pays for getting across.
+    pub traverse_bonus: f64,
 }
 
 /// The factor by which [`WalkFitness::clearance_m`] scales a walk's score.
@@ -113,6 +120,9 @@ impl WalkFitness {
         if self.clearance_m != 0.0 {
             description += &format!("|clearance {}", self.clearance_m);
         }
+        if self.traverse_bonus != 0.0 {
+            description += &format!("|traverse bonus {}", self.traverse_bonus);
+        }
         // (γ is in the name below.)
         // FNV-1a over the description.
         let hash = description.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
@@ -140,7 +150,8 @@ impl WalkFitness {
 
     /// The score of the genes on every course (on the config's terrain if
     /// there are none), in course order: eq. 6, with
-    /// [`fall_credit`](Self::fall_credit) for a fall.
+    /// [`fall_credit`](Self::fall_credit) for a fall and
+    /// [`traverse_bonus`](Self::traverse_bonus) for a traversal.
     pub fn per_course(&self, params: CpgParams) -> Result<Vec<f64>, crate::WalkError> {
         let mut config = self.config.clone();
         self.terrains()
@@ -148,7 +159,7 @@ impl WalkFitness {
             .map(|course| {
                 config.sim.terrain = course.clone();
                 let out = walk(&self.model, params, &config, &mut |_| {})?;
-                Ok(self.score(&out.metrics))
+                Ok(self.score(&out.metrics) + self.bonus(&out.metrics, course))
             })
             .collect()
     }
@@ -170,6 +181,15 @@ impl WalkFitness {
             (self.fall_credit * (ALPHA * vel - self.gamma * m.lateral_deviation_m)).max(0.0)
         };
         score * clearance_factor(m, self.clearance_m, seconds)
+    }
+}
+
+impl WalkFitness {
+    /// [`traverse_bonus`](Self::traverse_bonus) if the walk `m` traversed
+    /// `course`, else 0.
+    pub fn bonus(&self, m: &WalkMetrics, course: &ObstacleCourse) -> f64 {
+        let traversed = !m.fell && m.distance_m >= crate::robustness::course_end_m(course);
+        if traversed { self.traverse_bonus } else { 0.0 }
     }
 }
 
@@ -224,6 +244,7 @@ mod tests {
             fall_credit,
             clearance_m: 0.0,
             gamma,
+            traverse_bonus: 0.0,
         };
         let mut m = metrics(0.02, 30);
         m.lateral_deviation_m = 0.05;
@@ -234,5 +255,40 @@ mod tests {
         // A fall keeps its credit of the distance over the whole walk's 16 s.
         let credited = 0.5 * (ALPHA * 1.6 / 16.0 - 10.0 * 0.05);
         assert!((search(10.0, 0.5).score(&m) - credited).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_traversal_earns_the_bonus_and_nothing_else_does() {
+        let search = WalkFitness {
+            model: nao_sim::nao::model().unwrap(),
+            config: WalkConfig::default(),
+            courses: Vec::new(),
+            fall_credit: 0.0,
+            clearance_m: 0.0,
+            gamma: GAMMA,
+            traverse_bonus: 3.0,
+        };
+        // One obstacle centred at 1 m, 40 mm wide: traversed past 1.02 m.
+        let course: ObstacleCourse = serde_json::from_str(
+            r#"{"obstacles": [{"shape": "rectangular", "x": 1.0, "height": 0.01, "width": 0.04}]}"#,
+        )
+        .unwrap();
+        let mut m = metrics(0.02, 30); // 1.6 m, standing
+        assert_eq!(search.bonus(&m, &course), 3.0);
+        m.distance_m = 1.0;
+        assert_eq!(search.bonus(&m, &course), 0.0, "short of the far edge");
+        m.distance_m = 1.6;
+        m.fell = true;
+        assert_eq!(search.bonus(&m, &course), 0.0, "a fall is no traversal");
+        assert!(search.problem().contains("config"));
+        let plain = WalkFitness {
+            traverse_bonus: 0.0,
+            ..search.clone()
+        };
+        assert_ne!(
+            plain.problem(),
+            search.problem(),
+            "checkpoints tell them apart"
+        );
     }
 }

@@ -38,6 +38,7 @@ pub fn run(args: &EvolveArgs) -> Result<()> {
             max_height_m: args.max_height,
             course_length_m: args.course_length,
             fall_credit: args.fall_credit,
+            traverse_bonus: args.traverse_bonus,
             clearance_m: args.clearance,
             gamma: args.gamma,
             feedback: Feedback {
@@ -57,6 +58,12 @@ pub fn run(args: &EvolveArgs) -> Result<()> {
         bail!(
             "--clearance must be from 0 to 0.1 m, got {}",
             settings.clearance_m
+        );
+    }
+    if !(0.0..=100.0).contains(&settings.traverse_bonus) {
+        bail!(
+            "--traverse-bonus must be from 0 to 100, got {}",
+            settings.traverse_bonus
         );
     }
     if !(0.0..=1.0).contains(&settings.fall_credit) {
@@ -117,6 +124,7 @@ pub fn run(args: &EvolveArgs) -> Result<()> {
         fall_credit: settings.fall_credit,
         clearance_m: settings.clearance_m,
         gamma: settings.gamma,
+        traverse_bonus: settings.traverse_bonus,
     };
     let problem = fitness.problem();
     prepare_folder(&out)?;
@@ -245,6 +253,10 @@ struct Settings {
     /// What a fall keeps of eq. 6 (absent in runs from before the option: 0).
     #[serde(default)]
     fall_credit: f64,
+    /// What a traversed course adds to its score (absent in runs from
+    /// before the option: 0).
+    #[serde(default)]
+    traverse_bonus: f64,
     /// The swing clearance a gait must reach for its whole score, m
     /// (absent in runs from before the option: 0, none).
     #[serde(default)]
@@ -401,6 +413,7 @@ fn finish(
             },
             "clearance_m": fitness.clearance_m,
             "gamma": fitness.gamma,
+            "traverse_bonus": fitness.traverse_bonus,
             "terrain": if fitness.courses.is_empty() {
                 json!("flat")
             } else {
