@@ -215,6 +215,11 @@ fn a_gait_evolved_to_lift_its_feet_falls_on_fewer_low_obstacle_courses_than_a_sl
 /// `reset_method` says) traversal rates of `gait` on 40 short low courses: 3
 /// obstacles up to 4 mm between 0.2 and 0.8 m (seed 1).
 fn short_course_traversals(gait: &str, reset_method: &str) -> (f64, f64) {
+    short_course_traversals_up_to(gait, reset_method, "0.004")
+}
+
+/// [`short_course_traversals`] with obstacles up to `max_height_m`.
+fn short_course_traversals_up_to(gait: &str, reset_method: &str, max_height_m: &str) -> (f64, f64) {
     let dir = tempfile::tempdir().unwrap();
     let v = common::json_with_gait(
         dir.path(),
@@ -228,7 +233,7 @@ fn short_course_traversals(gait: &str, reset_method: &str) -> (f64, f64) {
             "--seed",
             "1",
             "--max-height",
-            "0.004",
+            max_height_m,
             "--obstacles",
             "3",
             "--course-length",
@@ -271,6 +276,21 @@ fn the_jump_gait_traverses_nine_in_ten_short_low_courses_closed_loop() {
     // courses up to 6 mm: 39 and 39 of these 40 (96-99 of 100 on three
     // course seeds).
     let (open, closed) = short_course_traversals("docs/jump-gait.json", "jump");
+    assert!(open >= 0.9 && closed >= 0.9, "open {open}, closed {closed}");
+}
+
+#[test]
+fn the_traverse_gait_gets_across_about_half_the_short_courses_up_to_10_mm() {
+    // docs/traverse-gait.json, evolved with --traverse-bonus on such courses:
+    // 23 of these 40 open loop, 19 with jump resets (50-60 of 100 on three
+    // course seeds, where the jump gait makes 44-48); and still 90% or more
+    // up to 4 mm (100 and 97 of 100, seed 1).
+    let (open, closed) = short_course_traversals_up_to("docs/traverse-gait.json", "jump", "0.01");
+    assert!(
+        open >= 0.5 && closed >= 0.45,
+        "open {open}, closed {closed}"
+    );
+    let (open, closed) = short_course_traversals("docs/traverse-gait.json", "jump");
     assert!(open >= 0.9 && closed >= 0.9, "open {open}, closed {closed}");
 }
 
