@@ -43,6 +43,7 @@ struct Run {
 }
 
 fn run(
+    model: &nao_sim::RobotModel,
     params: CpgParams,
     jump: bool,
     pose: Option<(f32, f32)>,
@@ -67,9 +68,8 @@ fn run(
         pushes: push.into_iter().collect(),
         ..WalkConfig::default()
     };
-    let model = nao_sim::nao::model()?;
     let mut pitch = Vec::new();
-    let out = walk(&model, params, &config, &mut |v| {
+    let out = walk(model, params, &config, &mut |v| {
         pitch.push((v.time_s, v.sensors.trunk_pitch));
     })?;
     let window = (1.0 / f64::from(config.sim.dt)).round() as usize;
@@ -100,9 +100,13 @@ impl Run {
             .filter(move |p| (from..=to).contains(&p.0))
     }
 
-    /// Largest departure of the mean pitch from its 3 s mean before `at`, over `[from, to]`.
-    fn departure(&self, at: f64, from: f64, to: f64) -> f32 {
-        let base = self.mean_over(at - 3.0, at);
+    /// The mean pitch's mean over the 3 s before `at`.
+    fn baseline(&self, at: f64) -> f32 {
+        self.mean_over(at - 3.0, at)
+    }
+
+    /// Largest departure of the mean pitch from `base` over `[from, to]`.
+    fn departure(&self, base: f32, from: f64, to: f64) -> f32 {
         self.between(from, to)
             .map(|p| (p.1 - base).abs())
             .fold(0.0, f32::max)
@@ -121,6 +125,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .map(|g| format!("docs/{g}.json"))
         .into();
     }
+    let model = nao_sim::nao::model()?;
     for path in &paths {
         let value: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path)?)?;
         let params: CpgParams =
@@ -138,14 +143,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let mut line = format!("{name:>12} |");
             for impulse in [0.3_f32, -0.3, 0.6, -0.6] {
                 let push = Push::blow(BLOW_AT_S, [impulse, 0.0, 0.0]);
-                let r = run(params, jump, pose, Some(push), BLOW_AT_S + 6.0)?;
+                let r = run(&model, params, jump, pose, Some(push), BLOW_AT_S + 6.0)?;
                 if r.fell {
                     line += &format!(" {:>14}", "fell");
                     continue;
                 }
                 let end = BLOW_AT_S + 6.0;
-                let base = r.mean_over(BLOW_AT_S - 3.0, BLOW_AT_S);
-                let peak = r.departure(BLOW_AT_S, BLOW_AT_S, end);
+                let base = r.baseline(BLOW_AT_S);
+                let peak = r.departure(base, BLOW_AT_S, end);
                 let last = r
                     .between(BLOW_AT_S, end)
                     .rev()
@@ -169,12 +174,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 for at in ONSETS_S {
                     let push =
                         (force != 0.0).then(|| Push::steady(at, [force, 0.0, 0.0], STEADY_S));
-                    let r = run(params, jump, pose, push, at + STEADY_S + 1.0)?;
+                    let r = run(&model, params, jump, pose, push, at + STEADY_S + 1.0)?;
                     if r.fell {
                         falls += 1;
                         continue;
                     }
-                    let d = r.departure(at, at + SETTLE_S, at + STEADY_S);
+                    let d = r.departure(r.baseline(at), at + SETTLE_S, at + STEADY_S);
                     worst = worst.max(d);
                     within += usize::from(d <= STEADY_BAND_RAD);
                 }

@@ -182,9 +182,7 @@ impl WalkFitness {
         };
         score * clearance_factor(m, self.clearance_m, seconds)
     }
-}
 
-impl WalkFitness {
     /// [`traverse_bonus`](Self::traverse_bonus) if the walk `m` traversed
     /// `course`, else 0.
     pub fn bonus(&self, m: &WalkMetrics, course: &ObstacleCourse) -> f64 {
