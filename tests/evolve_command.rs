@@ -566,22 +566,15 @@ fn a_traversed_course_adds_the_traverse_bonus() {
     // them, so seed 2's gait, put into the first generation, scores eq. 6
     // plus the bonus on each of the two.
     let dir = tempfile::tempdir().unwrap();
+    let walked = common::json_with_gait(
+        dir.path(),
+        "walk",
+        "docs/evolved-seed-2.json",
+        &["--open-loop", "--seconds", "3"],
+    );
+    assert_eq!(walked["fell"], false);
     let gait = common::repo_root().join("docs/evolved-seed-2.json");
     let gait = gait.to_str().unwrap();
-    let walked: serde_json::Value = serde_json::from_str(&ok(
-        dir.path(),
-        &[
-            "walk",
-            "--params",
-            gait,
-            "--open-loop",
-            "--seconds",
-            "3",
-            "--json",
-        ],
-    ))
-    .unwrap();
-    assert_eq!(walked["fell"], false);
     let eq_6 = walked["fitness"].as_f64().unwrap();
     let args = [
         "evolve",
