@@ -43,6 +43,7 @@ fn network_step(c: &mut Criterion) {
         left_foot_n: 25.0,
         right_foot_n: 25.0,
         trunk_pitch_rad: 0.01,
+        trunk_pitch_rate_rad_s: 0.0,
     };
     group.bench_function("controller_rk4", |b| {
         b.iter(|| black_box(ctl.step(dt, black_box(&sensors))))

@@ -1,10 +1,10 @@
 //! The closed loop in one place: sensors → feedback → network → joint targets.
 
 use crate::feedback::{
-    PhaseResetConfig, PhaseResetter, PoseController, PoseCorrection, ResetStep, ResetTrigger,
-    ResetTriggerConfig, SupportChange, SupportDetector,
+    GyroFeedback, PhaseResetConfig, PhaseResetter, PoseController, PoseCorrection, ResetStep,
+    ResetTrigger, ResetTriggerConfig, SupportChange, SupportDetector,
 };
-use crate::network::{Gene, Network, NetworkInputs, NetworkOutput};
+use crate::network::{Gene, Joint, Network, NetworkInputs, NetworkOutput};
 use crate::oscillator::{Coupling, TimeStep};
 use crate::phase::{PhaseSample, PhaseTracker};
 use crate::{CpgError, Real};
@@ -35,6 +35,10 @@ pub struct ControllerConfig {
     pub support: SupportDetector,
     /// Eq. 7's gains and reference.
     pub pose: PoseController,
+    /// Gyro feedback to the ankles (beyond the paper). Default off
+    /// (`K_G` = 0), and off in [`ControllerConfig::open_loop`].
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub gyro: GyroFeedback,
 }
 
 impl Default for ControllerConfig {
@@ -47,13 +51,14 @@ impl Default for ControllerConfig {
             trigger: ResetTriggerConfig::default(),
             support: SupportDetector::default(),
             pose: PoseController::default(),
+            gyro: GyroFeedback::default(),
         }
     }
 }
 
-// By hand, to leave out the reset method when it is the paper's: GA
-// checkpoints name their problem by this text, and runs from before the
-// method could be chosen keep resuming.
+// By hand, to leave out the reset method when it is the paper's and the gyro
+// feedback when it is off: GA checkpoints name their problem by this text,
+// and runs from before either could be chosen keep resuming.
 impl core::fmt::Debug for ControllerConfig {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         let mut d = f.debug_struct("ControllerConfig");
@@ -65,8 +70,11 @@ impl core::fmt::Debug for ControllerConfig {
             .field("reset", &self.reset)
             .field("trigger", &self.trigger)
             .field("support", &self.support)
-            .field("pose", &self.pose)
-            .finish()
+            .field("pose", &self.pose);
+        if self.gyro.is_on() {
+            d.field("gyro", &self.gyro);
+        }
+        d.finish()
     }
 }
 
@@ -112,6 +120,10 @@ pub struct Sensors {
     pub right_foot_n: Real,
     /// Trunk pitch, rad (positive forward).
     pub trunk_pitch_rad: Real,
+    /// Trunk pitch rate, rad/s (positive pitching forward): the
+    /// gyrometer's reading about the trunk's lateral axis. Only the gyro
+    /// feedback reads it.
+    pub trunk_pitch_rate_rad_s: Real,
 }
 
 /// What one controller step did, term by term.
@@ -135,6 +147,9 @@ pub struct ControllerStep<const N: usize> {
     pub reset_started: bool,
     /// Eq. 7's correction, when pose control is on.
     pub pose: Option<PoseCorrection>,
+    /// The gyro feedback's ankle pitch correction, rad, when it is on:
+    /// already added to both ankle pitch targets in `network`.
+    pub gyro: Option<Real>,
 }
 
 /// A CPG network with its feedback controllers.
@@ -157,6 +172,7 @@ impl<const N: usize> CpgController<N> {
         let resetter = PhaseResetter::new(network.oscillator_params(), config.reset)?;
         let trigger = ResetTrigger::new(config.trigger)?;
         PoseController::with_integral(config.pose.k1, config.pose.theta_ref, config.pose.ki)?;
+        GyroFeedback::new(config.gyro.k_g)?;
         let support =
             SupportDetector::new(config.support.min_load_n, config.support.switch_margin_n)?;
         Ok(Self {
@@ -300,13 +316,20 @@ impl<const N: usize> CpgController<N> {
                 }
                 change
             });
-        let (network, phase) = match jump {
+        let (mut network, phase) = match jump {
             Some(shift) => {
                 let out = self.jump(dt, shift * self.period(), inputs.bias1);
                 (out, self.tracker.phase_with(self.period()))
             }
             None => (network, phase),
         };
+        let gyro = self.config.gyro.is_on().then(|| {
+            let delta = self.config.gyro.correct(sensors.trunk_pitch_rate_rad_s);
+            for ankle in [Joint::LAnklePitch, Joint::RAnklePitch] {
+                network.targets.set(ankle, network.targets[ankle] + delta);
+            }
+            delta
+        });
         ControllerStep {
             network,
             pacemaker: sample,
@@ -315,6 +338,7 @@ impl<const N: usize> CpgController<N> {
             support_change,
             reset_started,
             pose,
+            gyro,
         }
     }
 }

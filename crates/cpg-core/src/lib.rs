@@ -7,8 +7,9 @@
 //!   genes with Table 3's bounds and Table 4's values, and the mapping of
 //!   oscillator outputs to the NAO's joint targets (Table 2 for the rest).
 //! - [`phase`]: the pacemaker's phase from its zero crossings.
-//! - [`feedback`]: phase resetting from support-leg changes (§3.1) and the
-//!   pose controller of eq. 7.
+//! - [`feedback`]: phase resetting from support-leg changes (§3.1), the
+//!   pose controller of eq. 7, and (beyond the paper) gyro feedback to the
+//!   ankles.
 //! - [`controller`]: all of it in one closed loop.
 //!
 //! Everything is `f32`, fixed-step and deterministic: the same inputs give

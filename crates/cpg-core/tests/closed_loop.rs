@@ -29,6 +29,7 @@ fn footsteps(phase: Option<f32>, support: &mut Leg) -> Sensors {
         left_foot_n: l,
         right_foot_n: r,
         trunk_pitch_rad: 0.0,
+        trunk_pitch_rate_rad_s: 0.0,
     }
 }
 
@@ -69,6 +70,7 @@ fn steady_steps_trigger_no_reset_and_a_late_one_does() {
                 left_foot_n: 40.0,
                 right_foot_n: 10.0,
                 trunk_pitch_rad: 0.0,
+                trunk_pitch_rate_rad_s: 0.0,
             },
         );
         assert!(step.support_change.is_none());
@@ -81,6 +83,7 @@ fn steady_steps_trigger_no_reset_and_a_late_one_does() {
                 left_foot_n: 10.0,
                 right_foot_n: 40.0,
                 trunk_pitch_rad: 0.0,
+                trunk_pitch_rate_rad_s: 0.0,
             },
         );
         late = late.or(step.support_change.map(|ch| (ch, step.reset_started)));
@@ -130,11 +133,13 @@ fn a_jump_reset_lands_at_the_asked_phase_at_once_and_the_steps_follow() {
         left_foot_n: 40.0,
         right_foot_n: 10.0,
         trunk_pitch_rad: 0.0,
+        trunk_pitch_rate_rad_s: 0.0,
     };
     let right = Sensors {
         left_foot_n: 10.0,
         right_foot_n: 40.0,
         trunk_pitch_rad: 0.0,
+        trunk_pitch_rate_rad_s: 0.0,
     };
     for _ in 0..(0.3 * period / DT) as usize {
         phase = c.step(dt, &left).phase;

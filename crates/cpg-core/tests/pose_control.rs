@@ -41,6 +41,7 @@ fn the_controller_moves_both_hip_pitch_targets_by_the_correction() {
         let pitch = 0.03 * ((i % 50) as f32 / 50.0 - 0.5);
         let sensors = Sensors {
             trunk_pitch_rad: pitch,
+            trunk_pitch_rate_rad_s: 0.0,
             ..Sensors::default()
         };
         let a = open.step(dt, &sensors);

@@ -3,7 +3,8 @@
 //! `SupportDetector`, and `CpgController` with its batch `ControllerRun`.
 
 use cpg_core::feedback::{
-    Leg, PhaseResetConfig, PhaseResetter, PoseController, ResetTriggerConfig, SupportDetector,
+    GyroFeedback, Leg, PhaseResetConfig, PhaseResetter, PoseController, ResetTriggerConfig,
+    SupportDetector,
 };
 use cpg_core::oscillator::OscillatorParams;
 use cpg_core::{
@@ -435,7 +436,7 @@ fn sensor_values(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<f32>> {
 #[pymethods]
 impl PyCpgController {
     #[new]
-    #[pyo3(signature = (params=None, oscillator_params=None, *, phase_reset=true, pose_control=true, pose=None, reset=None, trigger=None, support=None, integrator="rk4", reset_method="hold"))]
+    #[pyo3(signature = (params=None, oscillator_params=None, *, phase_reset=true, pose_control=true, pose=None, reset=None, trigger=None, support=None, integrator="rk4", reset_method="hold", gyro=0.0))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -449,6 +450,7 @@ impl PyCpgController {
         support: Option<PyRef<'_, PySupportDetector>>,
         integrator: &str,
         reset_method: &str,
+        gyro: f32,
     ) -> PyResult<Self> {
         let net = network::paper_network(params, oscillator_params, integrator)?;
         let defaults = ControllerConfig::default();
@@ -464,6 +466,7 @@ impl PyCpgController {
                     .unwrap_or(defaults.support)
             }),
             pose: pose.map_or(defaults.pose, |p| p.inner),
+            gyro: GyroFeedback::new(gyro).map_err(errors::cpg)?,
         };
         let inner = py
             .detach(|| CpgController::new(net, config))
@@ -499,9 +502,10 @@ impl PyCpgController {
     }
 
     /// Steps once per sample of the sensor arrays (forces under the left and
-    /// right foot in N, trunk pitch in rad, all the same length), without
-    /// the GIL, and returns every step's result.
-    #[pyo3(signature = (left_force, right_force, trunk_pitch, dt=0.01))]
+    /// right foot in N, trunk pitch in rad, and optionally the trunk pitch
+    /// rate in rad/s for the gyro feedback, 0 if not given; all the same
+    /// length), without the GIL, and returns every step's result.
+    #[pyo3(signature = (left_force, right_force, trunk_pitch, dt=0.01, pitch_rate=None))]
     fn run(
         &mut self,
         py: Python<'_>,
@@ -509,17 +513,23 @@ impl PyCpgController {
         right_force: &Bound<'_, PyAny>,
         trunk_pitch: &Bound<'_, PyAny>,
         dt: f32,
+        pitch_rate: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<PyControllerRun> {
         let h = oscillator::time_step(dt)?;
         let left = sensor_values("left_force", left_force)?;
         let right = sensor_values("right_force", right_force)?;
         let pitch = sensor_values("trunk_pitch", trunk_pitch)?;
-        if left.len() != right.len() || left.len() != pitch.len() {
+        let rate = match pitch_rate {
+            Some(r) => sensor_values("pitch_rate", r)?,
+            None => vec![0.0; pitch.len()],
+        };
+        if left.len() != right.len() || left.len() != pitch.len() || rate.len() != pitch.len() {
             return Err(errors::invalid(format!(
-                "the sensor arrays must have one length: left_force {}, right_force {}, trunk_pitch {}",
+                "the sensor arrays must have one length: left_force {}, right_force {}, trunk_pitch {}, pitch_rate {}",
                 left.len(),
                 right.len(),
-                pitch.len()
+                pitch.len(),
+                rate.len()
             )));
         }
         let n = left.len();
@@ -542,6 +552,7 @@ impl PyCpgController {
                         left_foot_n: left[i],
                         right_foot_n: right[i],
                         trunk_pitch_rad: pitch[i],
+                        trunk_pitch_rate_rad_s: rate[i],
                     },
                 );
                 rows.push(&s.network, pacemaker);

@@ -58,6 +58,7 @@ fn _nao_cpg(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("JOINT_NAMES", network::joint_names())?;
     m.add("GENE_NAMES", network::gene_names())?;
     m.add("INTEGRAL_LIMIT_RAD", cpg_core::feedback::INTEGRAL_LIMIT_RAD)?;
+    m.add("GYRO_LIMIT_RAD", cpg_core::feedback::GYRO_LIMIT_RAD)?;
     m.add_function(wrap_pyfunction!(ga::ga_run, m)?)?;
     m.add_function(wrap_pyfunction!(ga::ga_resume, m)?)?;
     m.add_function(wrap_pyfunction!(ga::ga_evaluate_population, m)?)?;

@@ -16,6 +16,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
+use cpg_core::feedback::GyroFeedback;
 use cpg_core::{ControllerConfig, CpgError, CpgParams, GENE_COUNT, Topology};
 use ga::{Bounds, Ga};
 use nao_sim::{CourseSpec, ObstacleCourse, RobotModel, Simulation};
@@ -344,8 +345,8 @@ impl PyWalkResult {
 /// trajectories after each control step.
 ///
 /// - `seconds`: the walk's length, in (0, 3600] (default 16, the paper's).
-/// - `open_loop`: no feedback (phase resetting and pose control off), as
-///   the GA's fitness walks; default closed loop.
+/// - `open_loop`: no feedback (phase resetting, pose control and the gyro
+///   feedback off), as the GA's fitness walks; default closed loop.
 /// - `obstacles`, `seed`: a random course of that many obstacles drawn
 ///   from `seed`; or `terrain`: a course file (JSON); flat by default.
 /// - `urdf`: a robot description file instead of the built-in NAO.
@@ -363,8 +364,11 @@ impl PyWalkResult {
 ///   `impulse`, three numbers in N s, world x forward, y left, z up) or
 ///   `(at_s, impulse, duration_s)` (spread over `duration_s` as a steady
 ///   force).
+/// - `gyro`: the gyro feedback's gain K_G, s, from 0 to 1 (beyond the
+///   paper: both ankle pitch targets take K_G times the trunk pitch rate,
+///   bounded to 0.25 rad); default 0, off.
 #[pyfunction]
-#[pyo3(signature = (params=None, *, seconds=16.0, open_loop=false, obstacles=None, seed=0, terrain=None, urdf=None, stop_on_fall=true, dt=None, reset_method="hold", phase_reset=true, pose_control=true, pose=None, pose_reference=0.0, pushes=None))]
+#[pyo3(signature = (params=None, *, seconds=16.0, open_loop=false, obstacles=None, seed=0, terrain=None, urdf=None, stop_on_fall=true, dt=None, reset_method="hold", phase_reset=true, pose_control=true, pose=None, pose_reference=0.0, pushes=None, gyro=0.0))]
 #[allow(clippy::too_many_arguments)]
 pub fn walk(
     py: Python<'_>,
@@ -383,6 +387,7 @@ pub fn walk(
     pose: Option<PyRef<'_, crate::feedback::PyPoseController>>,
     pose_reference: f64,
     pushes: Option<&Bound<'_, PyAny>>,
+    gyro: f32,
 ) -> PyResult<PyWalkResult> {
     let params = params_arg(params)?;
     let mut config = WalkConfig {
@@ -398,6 +403,7 @@ pub fn walk(
     if let Some(pose) = pose {
         config.control.pose = pose.controller();
     }
+    config.control.gyro = GyroFeedback::new(gyro).map_err(errors::cpg)?;
     if open_loop {
         config.control = ControllerConfig::open_loop();
     }

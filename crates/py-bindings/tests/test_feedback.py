@@ -55,6 +55,34 @@ def test_pose_control_moves_bias1_with_the_trunk() -> None:
     assert hips.mean() == pytest.approx(bias1 + 0.1, abs=0.05)
 
 
+def test_gyro_feedback_moves_both_ankles_by_k_g_times_the_rate() -> None:
+    n = 400
+    t = np.arange(n) * 0.01
+    rate = 3.0 * np.sin(2 * np.pi * t)
+    left, right, pitch = np.zeros(n), np.zeros(n), np.zeros(n)
+    on = nao_cpg.CpgController(gyro=0.05).run(left, right, pitch, pitch_rate=rate)
+    off = nao_cpg.CpgController().run(left, right, pitch, pitch_rate=rate)
+    delta = on.targets - off.targets
+    ankles = [nao_cpg.JOINT_NAMES.index(j) for j in ("LAnklePitch", "RAnklePitch")]
+    expected = np.clip(0.05 * rate, -nao_cpg.GYRO_LIMIT_RAD, nao_cpg.GYRO_LIMIT_RAD)
+    for a in ankles:
+        np.testing.assert_allclose(delta[:, a], expected, atol=1e-6)
+    others = [i for i in range(delta.shape[1]) if i not in ankles]
+    np.testing.assert_array_equal(delta[:, others], 0.0)
+    # Without a rate the gyro has nothing to act on.
+    quiet = nao_cpg.CpgController(gyro=0.05).run(left, right, pitch)
+    np.testing.assert_array_equal(quiet.targets, off.targets)
+
+
+def test_gyro_gain_and_rate_are_checked() -> None:
+    with pytest.raises(nao_cpg.InvalidParameterError, match="k_g"):
+        nao_cpg.CpgController(gyro=-0.1)
+    with pytest.raises(nao_cpg.InvalidParameterError, match="pitch_rate"):
+        nao_cpg.CpgController().run(np.zeros(3), np.zeros(3), np.zeros(3), pitch_rate=np.zeros(2))
+    with pytest.raises(nao_cpg.InvalidParameterError, match=r"pitch_rate\[1\]"):
+        nao_cpg.CpgController().run(np.zeros(2), np.zeros(2), np.zeros(2), pitch_rate=[0.0, np.nan])
+
+
 def test_result_arrays_and_phase() -> None:
     n = 1000
     ctl = nao_cpg.CpgController()

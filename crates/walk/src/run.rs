@@ -103,6 +103,7 @@ pub fn walk(
         left_foot_n: 0.0,
         right_foot_n: 0.0,
         trunk_pitch_rad: first.trunk_pitch,
+        trunk_pitch_rate_rad_s: 0.0,
     };
     let mut open = CpgController::new(
         cpg.network().clone(),
@@ -150,6 +151,9 @@ pub fn walk(
             left_foot_n: sensors.foot_total[0],
             right_foot_n: sensors.foot_total[1],
             trunk_pitch_rad,
+            // The gyrometer's y axis is the trunk's lateral axis, about
+            // which it pitches.
+            trunk_pitch_rate_rad_s: sensors.gyro[1],
         };
         let out = cpg.step(dt, &input);
         let blend = ((step + 1) as f32 / ramp_steps as f32).min(1.0);

@@ -8,7 +8,8 @@
 //! gait period, as measured by the controller, so the resetter learns each
 //! leg's touchdown phase; one touchdown then comes late, which must start a
 //! phase reset. The trunk rocks in a slow triangle wave, which pose control
-//! answers through BIAS1. The run is made twice, with each [`ResetMethod`]:
+//! answers through BIAS1 and the gyro feedback, fed the wave's rate, through
+//! the ankle pitch targets. The run is made twice, with each [`ResetMethod`]:
 //! holding the pacemaker, and jumping the network to the asked phase.
 //!
 //! Only `core` and `cpg_core`: this file is compiled into a `no_std`
@@ -19,7 +20,7 @@
 use core::fmt::{self, Write};
 use core::mem::size_of;
 
-use cpg_core::feedback::PoseController;
+use cpg_core::feedback::{GyroFeedback, PoseController};
 use cpg_core::{
     ControllerConfig, CpgController, CpgParams, PAPER_OSCILLATORS, PaperNetwork, ResetMethod,
     Sensors, TimeStep,
@@ -45,6 +46,8 @@ const ROCK_STEPS: u32 = 400;
 /// Eq. 7's gains: K1, and the integral term's K_I, 1/s.
 const K1: f32 = 1.0;
 const KI: f32 = 2.0;
+/// The gyro feedback's gain K_G, s.
+const KG: f32 = 0.05;
 
 /// The trunk pitch at `step`: a triangle wave of [`ROCK_RAD`] (no `sin` in
 /// `core`).
@@ -56,6 +59,16 @@ fn trunk_pitch(step: u32) -> f32 {
         3.0 - 4.0 * x
     };
     ROCK_RAD * tri
+}
+
+/// The trunk pitch rate at `step`, rad/s: the triangle wave's slope.
+fn trunk_pitch_rate(step: u32) -> f32 {
+    let slope = 4.0 * ROCK_RAD / (ROCK_STEPS as f32 * DT_S);
+    if (step % ROCK_STEPS) * 2 < ROCK_STEPS {
+        slope
+    } else {
+        -slope
+    }
 }
 
 /// Runs the scenario with each reset method and writes its report to
@@ -85,9 +98,13 @@ fn run_with(out: &mut dyn Write, method: ResetMethod) -> Result<u32, fmt::Error>
     let Ok(pose) = PoseController::with_integral(K1, 0.0, KI) else {
         return Err(fmt::Error);
     };
+    let Ok(gyro) = GyroFeedback::new(KG) else {
+        return Err(fmt::Error);
+    };
     let config = ControllerConfig {
         reset_method: method,
         pose,
+        gyro,
         ..ControllerConfig::default()
     };
     let Ok(mut controller) = CpgController::new(network, config) else {
@@ -115,6 +132,7 @@ fn run_with(out: &mut dyn Write, method: ResetMethod) -> Result<u32, fmt::Error>
             left_foot_n: support_foot(left_support),
             right_foot_n: support_foot(!left_support),
             trunk_pitch_rad: trunk_pitch(step),
+            trunk_pitch_rate_rad_s: trunk_pitch_rate(step),
         };
         let result = controller.step(dt, &sensors);
 

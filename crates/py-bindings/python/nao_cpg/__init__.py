@@ -29,6 +29,7 @@ a :class:`NaoCpgError`; bad values are also ``ValueError``
 from . import ga
 from ._nao_cpg import (
     GENE_NAMES,
+    GYRO_LIMIT_RAD,
     INTEGRAL_LIMIT_RAD,
     JOINT_NAMES,
     CheckpointError,
@@ -64,6 +65,7 @@ from ._nao_cpg import (
 
 __all__ = [
     "GENE_NAMES",
+    "GYRO_LIMIT_RAD",
     "INTEGRAL_LIMIT_RAD",
     "JOINT_NAMES",
     "CheckpointError",

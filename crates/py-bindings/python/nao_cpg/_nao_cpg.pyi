@@ -19,6 +19,7 @@ __all__ = [
     "CpgParams",
     "FitnessError",
     "GENE_NAMES",
+    "GYRO_LIMIT_RAD",
     "INTEGRAL_LIMIT_RAD",
     "GaResult",
     "GeneError",
@@ -60,6 +61,7 @@ __all__ = [
 JOINT_NAMES: list[str]
 GENE_NAMES: list[str]
 INTEGRAL_LIMIT_RAD: float
+GYRO_LIMIT_RAD: float
 
 class NaoCpgError(Exception): ...
 class InvalidParameterError(NaoCpgError, ValueError): ...
@@ -368,6 +370,7 @@ class CpgController:
         support: SupportDetector | None = None,
         integrator: _Integrator = "rk4",
         reset_method: _ResetMethod = "hold",
+        gyro: float = 0.0,
     ) -> CpgController: ...
     @property
     def resets(self) -> int: ...
@@ -383,6 +386,7 @@ class CpgController:
         right_force: npt.ArrayLike,
         trunk_pitch: npt.ArrayLike,
         dt: float = 0.01,
+        pitch_rate: npt.ArrayLike | None = None,
     ) -> ControllerRun: ...
 
 @final
@@ -538,6 +542,7 @@ def walk(
     pose: PoseController | None = None,
     pose_reference: float = 0.0,
     pushes: Sequence[tuple[float, npt.ArrayLike] | tuple[float, npt.ArrayLike, float]] | None = None,
+    gyro: float = 0.0,
 ) -> WalkResult: ...
 def nao_urdf() -> str: ...
 def walk_fitness(
