@@ -23,6 +23,12 @@ fn invalid_numbers_are_named() {
     );
     fails_with(&["walk", "--k1", "NaN", "--seconds", "1"], &[], "--k1");
     fails_with(&["walk", "--ki", "NaN", "--seconds", "1"], &[], "--ki");
+    fails_with(&["walk", "--gyro", "-0.5", "--seconds", "1"], &[], "--gyro");
+    fails_with(
+        &["robustness", "--gyro", "2", "--courses", "1"],
+        &[],
+        "--gyro",
+    );
     fails_with(
         &[
             "robustness",

@@ -300,6 +300,8 @@ fn a_closed_loop_run_keeps_its_feedback_settings_and_its_best_replays_with_them(
         "1",
         "--reset-method",
         "jump",
+        "--gyro",
+        "0.25",
     ];
     let mut args = vec!["evolve", "--quiet", "--out", "fb"];
     args.extend(TINY_CLOSED_LOOP);
@@ -309,7 +311,7 @@ fn a_closed_loop_run_keeps_its_feedback_settings_and_its_best_replays_with_them(
     let settings = json_file(&run, "evolve.json");
     assert_eq!(
         settings["feedback"],
-        serde_json::json!({"phase_reset": true, "pose_control": false, "k1": 2.0, "ki": 1.0, "pose_reference_s": 1.0, "reset_method": "jump"})
+        serde_json::json!({"phase_reset": true, "pose_control": false, "k1": 2.0, "ki": 1.0, "gyro": 0.25, "pose_reference_s": 1.0, "reset_method": "jump"})
     );
     let best = json_file(&run, "best.json");
     assert_eq!(best["evaluation"]["feedback"], settings["feedback"]);
@@ -333,13 +335,16 @@ fn a_closed_loop_run_from_before_the_reset_method_resumes_holding() {
     args.extend(TINY_CLOSED_LOOP);
     ok(dir.path(), &args);
     let run = dir.path().join("old");
-    // What evolve.json looked like before --reset-method and --ki existed.
+    // What evolve.json looked like before --reset-method, --ki and --gyro
+    // existed.
     let mut settings = json_file(&run, "evolve.json");
     assert_eq!(settings["feedback"]["reset_method"], "hold");
     assert_eq!(settings["feedback"]["ki"], 0.0);
+    assert_eq!(settings["feedback"]["gyro"], 0.0);
     let feedback = settings["feedback"].as_object_mut().unwrap();
     feedback.remove("reset_method");
     feedback.remove("ki");
+    feedback.remove("gyro");
     std::fs::write(run.join("evolve.json"), settings.to_string()).unwrap();
     let best = json_file(&run, "best.json");
     // The method is the run's: a flag cannot change it on resume.
@@ -511,6 +516,10 @@ fn bad_evolve_input_is_named_and_keeps_finished_work() {
         (
             vec!["evolve", "--closed-loop", "--ki", "inf", "--out", "i3"],
             "--ki",
+        ),
+        (
+            vec!["evolve", "--closed-loop", "--gyro", "NaN", "--out", "i4"],
+            "--gyro",
         ),
         (
             vec![

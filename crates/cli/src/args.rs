@@ -83,7 +83,10 @@ pub enum Command {
     /// resets (with 95% intervals) for each controller. Course i is the random course of
     /// seed nao_walk::robustness::course_seed(S, i).
     ///
-    /// Example: nao-cpg robustness --params evolve-out/best.json --courses 100 --seed 1 --json
+    /// Examples:
+    ///   nao-cpg robustness --params evolve-out/best.json --courses 100 --seed 1 --json
+    ///   nao-cpg robustness --params docs/gyro-gait.json --obstacles 3 --course-length 0.8 \
+    ///       --max-height 0.01 --no-phase-reset --no-pose-control --gyro 0.06   # gyro alone
     #[command(verbatim_doc_comment)]
     Robustness(RobustnessArgs),
 }
@@ -148,6 +151,11 @@ pub struct FeedbackArgs {
     /// steady push, which eq. 7 alone only shrinks. 0: eq. 7 as published.
     #[arg(long, value_name = "K", default_value_t = 0.0)]
     pub ki: f32,
+    /// Gyro feedback to the ankles (beyond the paper): its gain K_G, s. Both ankle pitch targets
+    /// take K_G times the trunk's pitch rate (rad/s, positive pitching forward), bounded to
+    /// 0.25 rad, which damps the body's rocking over its feet. 0 to 1; 0: off, the paper's loop.
+    #[arg(long, value_name = "K", default_value_t = 0.0)]
+    pub gyro: f32,
     /// How a phase reset reaches its phase: hold the pacemaker and release it (the paper's), or
     /// jump the whole network there at once.
     #[arg(long, value_enum, default_value_t = ResetMethodArg::Hold, value_name = "HOW")]
@@ -180,18 +188,21 @@ impl FeedbackArgs {
             !self.no_pose_control,
             self.k1,
             self.ki,
+            self.gyro,
             self.reset_method.into(),
         )
     }
 }
 
 /// The paper's controller with each feedback on or off, eq. 7's gain `k1`
-/// (and an integral term's, `ki`) and the way a phase reset reaches its phase.
+/// (and an integral term's, `ki`), the gyro feedback's gain `k_g` (0: off)
+/// and the way a phase reset reaches its phase.
 pub fn closed_loop(
     phase_reset: bool,
     pose_control: bool,
     k1: f32,
     ki: f32,
+    k_g: f32,
     reset_method: cpg_core::ResetMethod,
 ) -> anyhow::Result<cpg_core::ControllerConfig> {
     let defaults = cpg_core::ControllerConfig::default();
@@ -201,6 +212,8 @@ pub fn closed_loop(
         pose_control,
         pose: cpg_core::feedback::PoseController::with_integral(k1, defaults.pose.theta_ref, ki)
             .map_err(|e| anyhow::anyhow!("--k1/--ki: {e}"))?,
+        gyro: cpg_core::feedback::GyroFeedback::new(k_g)
+            .map_err(|e| anyhow::anyhow!("--gyro: {e}"))?,
         ..defaults
     })
 }
@@ -332,7 +345,7 @@ pub struct EvolveArgs {
     #[arg(long, default_value = "evolve-out", value_name = "DIR")]
     pub out: PathBuf,
     /// Continue the run checkpointed in DIR (its settings are the checkpoint's); outputs go to DIR.
-    #[arg(long, value_name = "DIR", conflicts_with_all = ["population", "generations", "seed", "out", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "course_length", "fall_credit", "clearance", "gamma", "traverse_bonus", "no_phase_reset", "no_pose_control", "pose_reference", "k1", "ki", "reset_method", "init"])]
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["population", "generations", "seed", "out", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "course_length", "fall_credit", "clearance", "gamma", "traverse_bonus", "no_phase_reset", "no_pose_control", "pose_reference", "k1", "ki", "gyro", "reset_method", "init"])]
     pub resume: Option<PathBuf>,
     /// Seconds each individual walks (a resumed run keeps its own, from DIR/evolve.json).
     #[arg(long, default_value_t = 16.0, value_name = "T")]

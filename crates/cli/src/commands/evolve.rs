@@ -46,6 +46,7 @@ pub fn run(args: &EvolveArgs) -> Result<()> {
                 pose_control: !args.feedback.no_pose_control,
                 k1: args.feedback.k1,
                 ki: args.feedback.ki,
+                gyro: args.feedback.gyro,
                 pose_reference_s: args.feedback.pose_reference,
                 reset_method: args.feedback.reset_method.into(),
             },
@@ -79,7 +80,14 @@ pub fn run(args: &EvolveArgs) -> Result<()> {
     // evolves the gait with its feedback, --obstacles on seeded courses.
     let (control, pose_reference_s) = if settings.closed_loop {
         let f = settings.feedback;
-        let control = args::closed_loop(f.phase_reset, f.pose_control, f.k1, f.ki, f.reset_method)?;
+        let control = args::closed_loop(
+            f.phase_reset,
+            f.pose_control,
+            f.k1,
+            f.ki,
+            f.gyro,
+            f.reset_method,
+        )?;
         (control, f.pose_reference_s)
     } else {
         (ControllerConfig::open_loop(), 0.0)
@@ -279,6 +287,9 @@ struct Feedback {
     /// Runs from before `--ki` used eq. 7 alone.
     #[serde(default)]
     ki: f32,
+    /// The gyro feedback's K_G, s (runs from before `--gyro`: 0, off).
+    #[serde(default)]
+    gyro: f32,
     pose_reference_s: f64,
     /// Runs from before the flag existed reset by holding.
     #[serde(default)]
@@ -292,6 +303,7 @@ impl Default for Feedback {
             pose_control: true,
             k1: PoseController::default().k1,
             ki: 0.0,
+            gyro: 0.0,
             pose_reference_s: 0.0,
             reset_method: ResetMethod::Hold,
         }
@@ -402,12 +414,13 @@ fn finish(
     let metrics = json!({
         "evaluation": {
             "seconds": fitness.config.seconds,
-            "control": if control.phase_reset || control.pose_control { "closed loop" } else { "open loop" },
+            "control": if control.phase_reset || control.pose_control || control.gyro.is_on() { "closed loop" } else { "open loop" },
             "feedback": {
                 "phase_reset": control.phase_reset,
                 "pose_control": control.pose_control,
                 "k1": control.pose.k1,
                 "ki": control.pose.ki,
+                "gyro": control.gyro.k_g,
                 "pose_reference_s": fitness.config.pose_reference_s,
                 "reset_method": control.reset_method,
             },
