@@ -220,33 +220,36 @@ fn short_course_traversals(gait: &str, reset_method: &str) -> (f64, f64) {
 
 /// [`short_course_traversals`] with obstacles up to `max_height_m`.
 fn short_course_traversals_up_to(gait: &str, reset_method: &str, max_height_m: &str) -> (f64, f64) {
+    let v = short_courses(gait, max_height_m, &["--reset-method", reset_method]);
+    let rate = |side: &str| v[side]["traversal_rate"]["value"].as_f64().unwrap();
+    (rate("open_loop"), rate("closed_loop"))
+}
+
+/// `robustness --json` of `gait` on 40 short courses (3 obstacles up to
+/// `max_height_m` between 0.2 and 0.8 m, seed 1), without pose control and
+/// with the further flags `extra`.
+fn short_courses(gait: &str, max_height_m: &str, extra: &[&str]) -> serde_json::Value {
     let dir = tempfile::tempdir().unwrap();
-    let v = common::json_with_gait(
-        dir.path(),
-        "robustness",
-        gait,
-        &[
-            "--reset-method",
-            reset_method,
-            "--courses",
-            "40",
-            "--seed",
-            "1",
-            "--max-height",
-            max_height_m,
-            "--obstacles",
-            "3",
-            "--course-length",
-            "0.8",
-            "--no-pose-control",
-        ],
-    );
+    let mut args = vec![
+        "--courses",
+        "40",
+        "--seed",
+        "1",
+        "--max-height",
+        max_height_m,
+        "--obstacles",
+        "3",
+        "--course-length",
+        "0.8",
+        "--no-pose-control",
+    ];
+    args.extend_from_slice(extra);
+    let v = common::json_with_gait(dir.path(), "robustness", gait, &args);
     println!(
         "{gait}: open {}, closed {}",
         v["open_loop"], v["closed_loop"]
     );
-    let rate = |side: &str| v[side]["traversal_rate"]["value"].as_f64().unwrap();
-    (rate("open_loop"), rate("closed_loop"))
+    v
 }
 
 #[test]
@@ -329,4 +332,36 @@ fn walk_replays_a_robustness_course_by_its_seed() {
         &["walk", "--obstacles", "2", "--max-height", "1"],
         "--max-height",
     );
+}
+
+#[test]
+fn with_gyro_feedback_the_gyro_gait_falls_far_less_than_open_loop_and_crosses_8_mm_courses() {
+    // docs/gyro-gait.json, evolved with --gyro 0.05 and jump resets on
+    // short courses up to 10 mm. Closed loop here is the gyro feedback alone
+    // at K_G = 0.06 s. Measured on these 40 courses: up to 10 mm 2 falls
+    // and 35 traversals against 23 and 16 open loop (McNemar p 1e-6); up to
+    // 8 mm 0 falls and 40 traversals against 19 and 19 (98-100 of 100 on
+    // three course seeds).
+    let gyro = ["--no-phase-reset", "--gyro", "0.06"];
+    let v = short_courses("docs/gyro-gait.json", "0.01", &gyro);
+    let (open, closed) = (&v["open_loop"]["fall_rate"], &v["closed_loop"]["fall_rate"]);
+    assert!(
+        closed["high"].as_f64().unwrap() < open["low"].as_f64().unwrap(),
+        "the fall-rate intervals overlap: open {open}, closed {closed}"
+    );
+    assert!(
+        v["paired"]["p_value"].as_f64().unwrap() < 1e-3,
+        "{}",
+        v["paired"]
+    );
+    let closed = v["closed_loop"]["traversal_rate"]["value"]
+        .as_f64()
+        .unwrap();
+    assert!(closed >= 0.8, "closed loop traverses {closed} up to 10 mm");
+    let v = short_courses("docs/gyro-gait.json", "0.008", &gyro);
+    let closed = v["closed_loop"]["traversal_rate"]["value"]
+        .as_f64()
+        .unwrap();
+    assert!(closed >= 0.95, "closed loop traverses {closed} up to 8 mm");
+    assert_eq!(v["closed_loop"]["phase_resets"]["value"], 0.0);
 }
