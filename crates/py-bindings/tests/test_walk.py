@@ -205,3 +205,19 @@ def test_a_steady_push_and_the_integral_term_from_python() -> None:
     assert still.distance_m != open_.distance_m
     # No phase reset on flat ground with phase resetting off or on.
     assert nao_cpg.walk(params, phase_reset=False, pose_control=False, seconds=4.0).phase_resets == 0
+
+
+def test_gyro_feedback_reaches_the_walk_and_open_loop_turns_it_off() -> None:
+    gait = json.loads((pathlib.Path(__file__).parents[3] / "docs/gyro-gait.json").read_text())
+    params = nao_cpg.CpgParams.from_dict(gait["params"])
+    plain = nao_cpg.walk(params, seconds=4.0, phase_reset=False, pose_control=False)
+    gyro = nao_cpg.walk(params, seconds=4.0, phase_reset=False, pose_control=False, gyro=0.06)
+    # The ankle targets move with the trunk's pitch rate: the walks part.
+    ankle = plain.joint_names.index("LAnklePitch")
+    assert not np.array_equal(plain.joint_targets[:, ankle], gyro.joint_targets[:, ankle])
+    # Open loop means no feedback at all, the gyro's included.
+    a = nao_cpg.walk(params, seconds=4.0, open_loop=True)
+    b = nao_cpg.walk(params, seconds=4.0, open_loop=True, gyro=0.06)
+    np.testing.assert_array_equal(a.joint_targets, b.joint_targets)
+    with pytest.raises(nao_cpg.InvalidParameterError, match="k_g"):
+        nao_cpg.walk(params, seconds=1.0, gyro=-0.1)
