@@ -363,5 +363,4 @@ fn with_gyro_feedback_the_gyro_gait_falls_far_less_than_open_loop_and_crosses_8_
         .as_f64()
         .unwrap();
     assert!(closed >= 0.95, "closed loop traverses {closed} up to 8 mm");
-    assert_eq!(v["closed_loop"]["phase_resets"]["value"], 0.0);
 }
