@@ -34,8 +34,9 @@ impl GyroFeedback {
 
     /// Gyro feedback of gain `k_g`, s.
     pub fn new(k_g: Real) -> Result<Self, CpgError> {
-        // A negative gain feeds the rocking back in phase: every simulated
-        // gait falls at once with it, so it is refused rather than offered.
+        // A negative gain feeds the rocking back in phase (measured: at
+        // K_G = -0.05 a gait that falls on a third of its courses fell on
+        // all of them), so it is refused rather than offered.
         if !(0.0..=Self::MAX_GAIN_S).contains(&k_g) {
             return Err(CpgError::InvalidControllerParameter {
                 name: "k_g",
