@@ -3,8 +3,8 @@
 
 use crate::{CpgError, Real};
 
-/// The correction's bound, rad of ankle pitch: about a fifth of the NAO's
-/// ankle pitch range (−1.19..0.92 rad). In a fall the rate grows without
+/// The correction's bound, rad of ankle pitch: about an eighth of the
+/// NAO's ankle pitch range (−1.19..0.92 rad). In a fall the rate grows without
 /// bound, and the ankles must not be driven to their stops by it.
 pub const GYRO_LIMIT_RAD: Real = 0.25;
 
@@ -13,8 +13,8 @@ pub const GYRO_LIMIT_RAD: Real = 0.25;
 ///
 /// Why: the paper's feedback acts on the pattern (phase resetting) and on
 /// the posture averaged over a step (eq. 7); neither acts within a step, and
-/// the simulated gaits fall by pitching over a foot that stands on an
-/// obstacle's edge. Pitching forward (ω > 0, NAO convention) presses the
+/// the simulated gaits fall within a step on low obstacles, pitching over
+/// their feet. Pitching forward (ω > 0, NAO convention) presses the
 /// toes down and pitching back lifts them, which damps the body's rocking
 /// over its feet: the ankle strategy of human balance, and the gyro
 /// feedback of the NAO's own walking engines. With `K_G` = 0 (the default)
