@@ -186,8 +186,11 @@ impl WalkFitness {
     /// [`traverse_bonus`](Self::traverse_bonus) if the walk `m` traversed
     /// `course`, else 0.
     pub fn bonus(&self, m: &WalkMetrics, course: &ObstacleCourse) -> f64 {
-        let traversed = !m.fell && m.distance_m >= crate::robustness::course_end_m(course);
-        if traversed { self.traverse_bonus } else { 0.0 }
+        if crate::robustness::traversed(m, course) {
+            self.traverse_bonus
+        } else {
+            0.0
+        }
     }
 }
 

@@ -6,7 +6,7 @@
 //! course with the same gait.
 
 use cpg_core::{ControllerConfig, CpgParams};
-use nao_sim::{CourseSpec, ObstacleCourse, RobotModel};
+use nao_sim::{CourseSpec, ObstacleCourse, RobotModel, WalkMetrics};
 use rand::{RngExt, SeedableRng};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -203,6 +203,12 @@ pub fn course_end_m(course: &ObstacleCourse) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// Whether the walk `m` traversed `course`: it did not fall, and its torso
+/// ended past [`course_end_m`].
+pub fn traversed(m: &WalkMetrics, course: &ObstacleCourse) -> bool {
+    !m.fell && m.distance_m >= course_end_m(course)
+}
+
 /// z for a two-sided 95% interval.
 const Z95: f64 = 1.959_963_984_540_054;
 
@@ -301,7 +307,7 @@ pub fn robustness(
         Ok(CourseRun {
             course_seed: seed,
             fell: out.metrics.fell,
-            traversed: !out.metrics.fell && out.metrics.distance_m >= course_end_m(course),
+            traversed: traversed(&out.metrics, course),
             distance_m: out.metrics.distance_m,
             lateral_deviation_m: out.metrics.lateral_deviation_m,
             phase_resets: out.phase_resets,
