@@ -5,7 +5,8 @@
 //! evaluated population of the last generation: the random numbers that
 //! breed generation `g + 1` come from a generator seeded by `(seed, g)`,
 //! not from one carried through the run. So a checkpoint holds no random
-//! state, and a run resumed from one ends exactly as an uninterrupted run.
+//! state, and a run resumed from one ends exactly as an uninterrupted run. A checkpoint is
+//! also the whole state of an ask/tell [`crate::Search`] between generations.
 
 use std::fs::{self, File};
 use std::io::Write;

@@ -1,15 +1,14 @@
 //! The generational loop.
 
 use std::path::Path;
-use std::time::Instant;
 
 use rand::RngExt;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use crate::checkpoint::{self, Checkpoint};
 use crate::operators::{Roulette, cross, mutate};
+use crate::search::{Ask, Search};
 use crate::{Bounds, GaConfig, GaError};
 
 /// A fitness function over genes: the GA knows nothing else of the problem.
@@ -24,6 +23,13 @@ pub trait Fitness: Sync {
     /// counts as 0. An error stops the run (after the last complete
     /// generation was checkpointed).
     fn evaluate(&self, genes: &[f64], seed: u64) -> Result<f64, String>;
+
+    /// Whether the fitness uses its seed. One that does not is a function of the genes alone,
+    /// and the run then never evaluates the same genes twice in a row of generations (an
+    /// elite, an unchanged child: see [`Search::reuse_evaluations`]).
+    fn depends_on_seed(&self) -> bool {
+        true
+    }
 }
 
 impl<F> Fitness for F
@@ -61,7 +67,8 @@ pub struct GenerationStats {
     pub zero: usize,
     /// The best fitness of the run so far.
     pub best_so_far: f64,
-    /// Evaluations in this generation.
+    /// Genomes evaluated in this generation; the others' fitness was known from the
+    /// generation before (see [`Search::reuse_evaluations`]).
     pub evaluations: usize,
     /// Wall-clock seconds its evaluation took (not part of the result:
     /// it differs between runs).
@@ -110,20 +117,38 @@ pub fn evaluate_population<F: Fitness + ?Sized>(
     run_seed: u64,
     generation: usize,
 ) -> Result<Vec<f64>, GaError> {
-    let one = |(i, g): (usize, &Vec<f64>)| {
-        let f = fitness
-            .evaluate(g, evaluation_seed(run_seed, generation, i))
-            .map_err(GaError::Fitness)?;
+    evaluate_all(fitness, genes.len(), |i| {
+        (&genes[i][..], evaluation_seed(run_seed, generation, i))
+    })
+}
+
+/// Evaluates the candidates of `ask` with their seeds; in parallel with the `parallel`
+/// feature, results in the candidates' order whatever the thread count.
+pub fn evaluate_ask<F: Fitness + ?Sized>(fitness: &F, ask: &Ask) -> Result<Vec<f64>, GaError> {
+    evaluate_all(fitness, ask.candidates.len(), |i| {
+        let c = &ask.candidates[i];
+        (&c.genes[..], c.seed)
+    })
+}
+
+fn evaluate_all<'a, F: Fitness + ?Sized>(
+    fitness: &F,
+    n: usize,
+    item: impl Fn(usize) -> (&'a [f64], u64) + Sync,
+) -> Result<Vec<f64>, GaError> {
+    let one = |i: usize| {
+        let (genes, seed) = item(i);
+        let f = fitness.evaluate(genes, seed).map_err(GaError::Fitness)?;
         Ok(if f.is_finite() { f } else { 0.0 })
     };
     #[cfg(feature = "parallel")]
     {
         use rayon::prelude::*;
-        genes.par_iter().enumerate().map(one).collect()
+        (0..n).into_par_iter().map(one).collect()
     }
     #[cfg(not(feature = "parallel"))]
     {
-        genes.iter().enumerate().map(one).collect()
+        (0..n).map(one).collect()
     }
 }
 
@@ -169,6 +194,16 @@ impl Ga {
         &self.config
     }
 
+    /// The name of the fitness problem, as checkpoints hold it.
+    pub fn problem(&self) -> &str {
+        &self.problem
+    }
+
+    /// The search space.
+    pub fn bounds(&self) -> &Bounds {
+        &self.bounds
+    }
+
     /// Runs from a random initial population. With `checkpoints`, writes a
     /// checkpoint there after every generation.
     pub fn run<F: Fitness + ?Sized>(
@@ -192,6 +227,15 @@ impl Ga {
         checkpoints: Option<&Path>,
         observer: &mut dyn FnMut(&Progress<'_>),
     ) -> Result<Outcome, GaError> {
+        let search = self
+            .start(initial)?
+            .reuse_evaluations(!fitness.depends_on_seed());
+        drive(search, fitness, checkpoints, observer)
+    }
+
+    /// The ask/tell search of [`Self::run_from`], before its first generation: the caller
+    /// evaluates each [`Search::ask`] wherever it likes and [`Search::tell`]s the fitness.
+    pub fn start(&self, initial: &[Vec<f64>]) -> Result<Search, GaError> {
         self.check_initial(initial)?;
         let mut rng = ChaCha8Rng::seed_from_u64(mix(self.config.seed, 0, 0));
         let mut genes: Vec<Vec<f64>> = (0..self.config.population)
@@ -204,7 +248,14 @@ impl Ga {
             })
             .collect();
         genes[..initial.len()].clone_from_slice(initial);
-        self.continue_from(fitness, 0, genes, None, Vec::new(), checkpoints, observer)
+        Ok(Search::new(
+            self.clone(),
+            0,
+            genes,
+            Vec::new(),
+            None,
+            Vec::new(),
+        ))
     }
 
     fn check_initial(&self, initial: &[Vec<f64>]) -> Result<(), GaError> {
@@ -247,115 +298,13 @@ impl Ga {
         dir: &Path,
         observer: &mut dyn FnMut(&Progress<'_>),
     ) -> Result<Outcome, GaError> {
-        let cp = Checkpoint::read(dir)?;
-        if cp.problem != problem {
-            return Err(GaError::ForeignCheckpoint {
-                path: dir.join(checkpoint::FILE_NAME),
-                reason: format!("it is for problem {:?}, not {problem:?}", cp.problem),
-            });
-        }
-        let ga = Ga::new(cp.config, cp.bounds.clone(), problem)?;
-        if cp.finished {
-            return Ok(Outcome {
-                converged: cp.generation + 1 < cp.config.generations,
-                best: cp.best,
-                history: cp.history,
-                population: cp.population,
-            });
-        }
-        let next = ga.breed(&cp.population, cp.generation);
-        ga.continue_from(
-            fitness,
-            cp.generation + 1,
-            next,
-            Some(cp.best),
-            cp.history,
-            Some(dir),
-            observer,
-        )
-    }
-
-    #[allow(clippy::too_many_arguments)]
-    fn continue_from<F: Fitness + ?Sized>(
-        &self,
-        fitness: &F,
-        first: usize,
-        mut genes: Vec<Vec<f64>>,
-        mut best: Option<Individual>,
-        mut history: Vec<GenerationStats>,
-        checkpoints: Option<&Path>,
-        observer: &mut dyn FnMut(&Progress<'_>),
-    ) -> Result<Outcome, GaError> {
-        let c = &self.config;
-        let mut generation = first;
-        loop {
-            let started = Instant::now();
-            let values = evaluate_population(fitness, &genes, c.seed, generation)?;
-            let population: Vec<Individual> = genes
-                .into_iter()
-                .zip(&values)
-                .map(|(genes, &fitness)| Individual {
-                    genes,
-                    fitness,
-                    generation,
-                })
-                .collect();
-            // The first of equals wins, so ties resolve the same way always.
-            let gen_best =
-                population.iter().fold(
-                    &population[0],
-                    |b, i| if i.fitness > b.fitness { i } else { b },
-                );
-            if best.as_ref().is_none_or(|b| gen_best.fitness > b.fitness) {
-                best = Some(gen_best.clone());
-            }
-            let best_ref = best.as_ref().unwrap_or(gen_best);
-            history.push(stats(
-                generation,
-                &values,
-                best_ref.fitness,
-                started.elapsed().as_secs_f64(),
-            ));
-            let converged = self.converged(&history);
-            let finished = converged || generation + 1 >= c.generations;
-            if let Some(dir) = checkpoints {
-                Checkpoint {
-                    format: checkpoint::FORMAT.into(),
-                    version: checkpoint::VERSION,
-                    problem: self.problem.clone(),
-                    config: *c,
-                    bounds: self.bounds.clone(),
-                    generation,
-                    population: population.clone(),
-                    best: best_ref.clone(),
-                    history: history.clone(),
-                    finished,
-                }
-                .write(dir)?;
-            }
-            observer(&Progress {
-                stats: &history[history.len() - 1],
-                best: best_ref,
-                generations: c.generations,
-                population: c.population,
-            });
-            if finished {
-                let best = best_ref.clone();
-                return Ok(Outcome {
-                    best,
-                    history,
-                    population,
-                    converged,
-                });
-            }
-            genes = self.breed(&population, generation);
-            generation += 1;
-        }
+        let search = Search::resume(problem, dir)?.reuse_evaluations(!fitness.depends_on_seed());
+        drive(search, fitness, Some(dir), observer)
     }
 
     /// The next generation: the elites unchanged, the rest bred from
     /// roulette-selected parents by crossover and mutation.
-    fn breed(&self, population: &[Individual], generation: usize) -> Vec<Vec<f64>> {
+    pub(crate) fn breed(&self, population: &[Individual], generation: usize) -> Vec<Vec<f64>> {
         let c = &self.config;
         let mut rng = breeding_rng(c.seed, generation);
         let fitness: Vec<f64> = population.iter().map(|i| i.fitness).collect();
@@ -390,7 +339,7 @@ impl Ga {
         next
     }
 
-    fn converged(&self, history: &[GenerationStats]) -> bool {
+    pub(crate) fn converged(&self, history: &[GenerationStats]) -> bool {
         let conv = self.config.convergence;
         if conv.epsilon <= 0.0 || history.len() < conv.window {
             return false;
@@ -402,18 +351,51 @@ impl Ga {
     }
 }
 
-fn stats(generation: usize, values: &[f64], best_so_far: f64, seconds: f64) -> GenerationStats {
-    let n = values.len() as f64;
-    let mean = values.iter().sum::<f64>() / n;
-    let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n;
-    GenerationStats {
-        generation,
-        best: values.iter().copied().fold(f64::MIN, f64::max),
-        mean,
-        std: var.sqrt(),
-        zero: values.iter().filter(|&&v| v <= 0.0).count(),
-        best_so_far,
-        evaluations: values.len(),
-        seconds,
+impl GenerationStats {
+    /// The statistics of a generation whose fitness values are `values`, `evaluations` of
+    /// them evaluated (the others known from before) in `seconds`.
+    pub(crate) fn of(
+        generation: usize,
+        values: &[f64],
+        best_so_far: f64,
+        evaluations: usize,
+        seconds: f64,
+    ) -> Self {
+        let n = values.len() as f64;
+        let mean = values.iter().sum::<f64>() / n;
+        let var = values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / n;
+        GenerationStats {
+            generation,
+            best: values.iter().copied().fold(f64::MIN, f64::max),
+            mean,
+            std: var.sqrt(),
+            zero: values.iter().filter(|&&v| v <= 0.0).count(),
+            best_so_far,
+            evaluations,
+            seconds,
+        }
     }
+}
+
+/// Runs `search` to its end with the evaluations on rayon, checkpointing into `checkpoints`
+/// after every generation (before the observer sees it).
+fn drive<F: Fitness + ?Sized>(
+    mut search: Search,
+    fitness: &F,
+    checkpoints: Option<&Path>,
+    observer: &mut dyn FnMut(&Progress<'_>),
+) -> Result<Outcome, GaError> {
+    while let Some(ask) = search.ask() {
+        let values = evaluate_ask(fitness, &ask)?;
+        search.tell(ask.generation, &values)?;
+        if let (Some(dir), Some(cp)) = (checkpoints, search.checkpoint()) {
+            cp.write(dir)?;
+        }
+        if let Some(p) = search.progress() {
+            observer(&p);
+        }
+    }
+    search.outcome().ok_or(GaError::Tell(
+        "the search finished before a generation was evaluated".into(),
+    ))
 }

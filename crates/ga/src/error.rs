@@ -77,6 +77,10 @@ pub enum GaError {
         /// What is wrong with it.
         reason: String,
     },
+    /// Fitness told to an ask/tell search that does not fit what it asked (another
+    /// generation, another number of candidates).
+    #[error("cannot tell the search: {0}")]
+    Tell(String),
     /// The fitness function reported an error.
     #[error("fitness evaluation failed: {0}")]
     Fitness(String),

@@ -10,6 +10,12 @@
 //! — the operators, the meaning of "varies", negative fitness under the
 //! roulette — is chosen and documented in [`config`], each an option.
 //!
+//! The generation loop is also exposed as ask and tell ([`Search`]): the genomes of a
+//! generation with their evaluation seeds out, their fitness in, so that the evaluation can
+//! run in other processes or on a cluster; [`Ga::run`] is that loop on rayon's threads. A
+//! fitness of the genes alone ([`Fitness::depends_on_seed`] false) is never evaluated twice
+//! for the same genes in consecutive generations.
+//!
 //! A seed fixes the whole run: the same seed gives the same bits at any
 //! thread count, and a run resumed from its checkpoint ends as an
 //! uninterrupted one ([`checkpoint`] says why).
@@ -38,12 +44,14 @@ pub mod config;
 mod engine;
 mod error;
 mod operators;
+mod search;
 
 pub use checkpoint::Checkpoint;
 pub use config::{Bounds, Convergence, Crossover, GaConfig, Mutation, NegativeFitness};
 pub use engine::{
-    Fitness, Ga, GenerationStats, Individual, Outcome, Progress, evaluate_population,
+    Fitness, Ga, GenerationStats, Individual, Outcome, Progress, evaluate_ask, evaluate_population,
     evaluation_seed,
 };
 pub use error::GaError;
 pub use operators::Roulette;
+pub use search::{Ask, Candidate, Search};

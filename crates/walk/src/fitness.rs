@@ -280,6 +280,11 @@ impl ga::Fitness for WalkFitness {
         let scores = self.per_course(params).map_err(|e| e.to_string())?;
         Ok(scores.iter().sum::<f64>() / scores.len() as f64)
     }
+
+    /// A walk is deterministic and takes no random numbers: the genes alone fix its score.
+    fn depends_on_seed(&self) -> bool {
+        false
+    }
 }
 
 #[cfg(test)]
