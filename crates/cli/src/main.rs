@@ -3,13 +3,7 @@
 use std::process::ExitCode;
 
 use clap::Parser;
-
-mod args;
-mod body;
-mod commands;
-mod course_spec;
-mod params_file;
-mod workers;
+use nao_cpg_cli::{args, commands};
 
 fn main() -> ExitCode {
     let args = args::Cli::parse();

@@ -50,7 +50,8 @@ pub struct Search {
     finished: bool,
     converged: bool,
     reuse: bool,
-    asked_at: Instant,
+    /// When the current generation was first asked for: its evaluation time starts then.
+    asked_at: Option<Instant>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -86,7 +87,7 @@ impl Search {
             finished: false,
             converged: false,
             reuse: false,
-            asked_at: Instant::now(),
+            asked_at: None,
         };
         search.plan();
         search
@@ -122,7 +123,7 @@ impl Search {
                 finished: true,
                 converged,
                 reuse: false,
-                asked_at: Instant::now(),
+                asked_at: None,
             });
         }
         let next = ga.breed(&cp.population, cp.generation);
@@ -187,10 +188,11 @@ impl Search {
 
     /// The genomes of the current generation still to evaluate; `None` once the run has
     /// finished. Asking again gives the same genomes.
-    pub fn ask(&self) -> Option<Ask> {
+    pub fn ask(&mut self) -> Option<Ask> {
         if self.finished {
             return None;
         }
+        self.asked_at.get_or_insert_with(Instant::now);
         let seed = self.ga.config().seed;
         let candidates = self
             .genes
@@ -272,7 +274,7 @@ impl Search {
             &values,
             best_so_far,
             asked,
-            self.asked_at.elapsed().as_secs_f64(),
+            self.asked_at.map_or(0.0, |t| t.elapsed().as_secs_f64()),
         ));
         self.population = population;
         self.converged = self.ga.converged(&self.history);
@@ -282,7 +284,7 @@ impl Search {
             self.generation += 1;
             self.plan();
         }
-        self.asked_at = Instant::now();
+        self.asked_at = None;
         Ok(())
     }
 

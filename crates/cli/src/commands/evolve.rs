@@ -9,12 +9,12 @@ use anyhow::{Context, Result, bail};
 use cpg_core::feedback::PoseController;
 use cpg_core::{ControllerConfig, ResetMethod};
 use ga::{
-    Bounds, Convergence, Crossover, Ga, GaConfig, GenerationStats, Mutation, NegativeFitness,
-    Outcome, Progress,
+    Ask, Bounds, Convergence, Crossover, Ga, GaConfig, GenerationStats, Mutation, NegativeFitness,
+    Outcome, Progress, Search,
 };
 use indicatif::{ProgressBar, ProgressStyle};
 use nao_cpg_plots::{FitnessHistory, Size, fitness_history};
-use nao_sim::ObstacleCourse;
+use nao_sim::{ObstacleCourse, RobotModel};
 use nao_walk::{WalkConfig, WalkFitness, gene_bounds, params_from_genes, walk};
 use serde::{Deserialize, Serialize};
 use serde_json::json;
@@ -22,14 +22,191 @@ use serde_json::json;
 use crate::args::{self, CrossoverArg, EvolveArgs, MutationArg, NegativeArg};
 use crate::{body, course_spec, params_file, workers};
 
+/// A search in its output folder: the evaluation settings beside the checkpoint, the ask/tell
+/// state, the outputs kept current after every generation. `nao-cpg evolve` evaluates its
+/// generations on local threads; the Python bindings hand the same job's generations to Ray.
+#[derive(Debug)]
+pub struct EvolveJob {
+    out: PathBuf,
+    settings: Settings,
+    urdf: Option<String>,
+    fitness: WalkFitness,
+    search: Search,
+    /// When the first generation was asked for (the summary's rate counts from then).
+    started: Option<Instant>,
+    evaluations: usize,
+}
+
+impl EvolveJob {
+    /// The job of `args`: a fresh run in `--out` (its settings written there), or the run
+    /// checkpointed in `--resume`, which evaluates as the run it continues.
+    pub fn new(args: &EvolveArgs) -> Result<Self> {
+        let model = body::model(&args.body)?;
+        let urdf = match &args.body.urdf {
+            Some(path) => Some(
+                fs::read_to_string(path)
+                    .with_context(|| format!("cannot read {}", path.display()))?,
+            ),
+            None => None,
+        };
+        let out = args.resume.clone().unwrap_or_else(|| args.out.clone());
+        // The evaluation's own settings live beside the checkpoint, so that a
+        // resumed run evaluates as the run it continues.
+        let settings = match &args.resume {
+            Some(dir) => read_settings(dir)?,
+            None => Settings::of(args),
+        };
+        let fitness = settings.fitness(model)?;
+        let initial = args
+            .init
+            .iter()
+            .map(|path| {
+                Ok(params_file::load(Some(path))?
+                    .genes()
+                    .map(f64::from)
+                    .to_vec())
+            })
+            .collect::<Result<Vec<_>>>()?;
+        let problem = fitness.problem();
+        prepare_folder(&out)?;
+        let search = match &args.resume {
+            Some(dir) => Search::resume(&problem, dir)?,
+            None => {
+                let ga = Ga::new(ga_config(args)?, Bounds::new(gene_bounds())?, problem)?;
+                let search = ga.start(&initial)?;
+                write_atomic(
+                    &out,
+                    SETTINGS,
+                    serde_json::to_string_pretty(&settings)?.as_bytes(),
+                )?;
+                search
+            }
+        };
+        let search = search.reuse_evaluations(!ga::Fitness::depends_on_seed(&fitness));
+        Ok(Self {
+            out,
+            settings,
+            urdf,
+            fitness,
+            search,
+            started: None,
+            evaluations: 0,
+        })
+    }
+
+    /// The output folder.
+    pub fn out(&self) -> &Path {
+        &self.out
+    }
+
+    /// What each individual's fitness is.
+    pub fn fitness(&self) -> &WalkFitness {
+        &self.fitness
+    }
+
+    /// The evaluation settings as `evolve.json` holds them: with the body, all a remote worker
+    /// needs to rebuild [`Self::fitness`] ([`fitness_of_settings`]).
+    pub fn settings_json(&self) -> Result<String> {
+        Ok(serde_json::to_string(&self.settings)?)
+    }
+
+    /// The text of the `--urdf` body (`None`: the built-in NAO).
+    pub fn urdf(&self) -> Option<&str> {
+        self.urdf.as_deref()
+    }
+
+    /// The search (its settings, the generation asked, the history).
+    pub fn search(&self) -> &Search {
+        &self.search
+    }
+
+    /// The genomes of the current generation to evaluate; `None` once the run has finished.
+    pub fn ask(&mut self) -> Option<Ask> {
+        self.started.get_or_insert_with(Instant::now);
+        self.search.ask()
+    }
+
+    /// Their fitness, in the order asked: completes the generation, writes the checkpoint,
+    /// then history.csv and best.json, so that a killed run leaves them behind.
+    pub fn tell(&mut self, generation: usize, fitness: &[f64]) -> Result<()> {
+        self.search.tell(generation, fitness)?;
+        if let Some(cp) = self.search.checkpoint() {
+            cp.write(&self.out)?;
+        }
+        if let Some(p) = self.search.progress() {
+            self.evaluations += p.stats.evaluations;
+            write_progress(&self.out, &p)?;
+        }
+        Ok(())
+    }
+
+    /// After the last generation: the best gait walked again on every evaluation course,
+    /// best.json with its figures, history.csv and the fitness plots; prints the summary.
+    pub fn finish(&self) -> Result<()> {
+        let outcome = self
+            .search
+            .outcome()
+            .context("the search has not evaluated a generation")?;
+        if !self.search.is_finished() {
+            bail!("the search is not finished");
+        }
+        let seconds = self.started.map_or(0.0, |t| t.elapsed().as_secs_f64());
+        finish(
+            &self.out,
+            &self.fitness,
+            &outcome,
+            self.evaluations,
+            seconds,
+        )
+    }
+}
+
+/// The fitness a run with the settings `settings_json` (as [`EvolveJob::settings_json`] gives
+/// them) evaluates with on `model`.
+pub fn fitness_of_settings(settings_json: &str, model: RobotModel) -> Result<WalkFitness> {
+    let settings: Settings =
+        serde_json::from_str(settings_json).context("invalid evaluation settings")?;
+    settings.fitness(model)
+}
+
 pub fn run(args: &EvolveArgs) -> Result<()> {
-    let model = body::model(&args.body)?;
-    let out = args.resume.clone().unwrap_or_else(|| args.out.clone());
-    // The evaluation's own settings live beside the checkpoint, so that a
-    // resumed run evaluates as the run it continues.
-    let settings = match &args.resume {
-        Some(dir) => read_settings(dir)?,
-        None => Settings {
+    let mut job = EvolveJob::new(args)?;
+    let pool = workers::pool(args.threads)?;
+    let bar = if args.quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(0)
+    };
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{spinner} gen {pos}/{len} [{bar:30}] {msg} (elapsed {elapsed}, left ~{eta})",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> "),
+    );
+    while let Some(ask) = job.ask() {
+        let values = pool
+            .install(|| ga::evaluate_ask(&job.fitness, &ask))
+            .context("the genetic algorithm stopped")?;
+        job.tell(ask.generation, &values)?;
+        if let Some(p) = job.search.progress() {
+            bar.set_length(p.generations as u64);
+            bar.set_position(p.stats.generation as u64 + 1);
+            let rate = p.stats.evaluations as f64 / p.stats.seconds.max(1e-9);
+            bar.set_message(format!(
+                "best {:.3} mean {:.3} | {rate:.1} eval/s",
+                p.best.fitness, p.stats.mean
+            ));
+        }
+    }
+    bar.finish_and_clear();
+    job.finish()
+}
+
+impl Settings {
+    /// The settings of a fresh run's command line.
+    fn of(args: &EvolveArgs) -> Self {
+        Settings {
             seconds: args.seconds,
             closed_loop: args.closed_loop,
             obstacles: args.obstacles,
@@ -52,161 +229,94 @@ pub fn run(args: &EvolveArgs) -> Result<()> {
                 pose_reference_s: args.feedback.pose_reference,
                 reset_method: args.feedback.reset_method.into(),
             },
-        },
-    };
-    if !(1..=50).contains(&settings.perturbed_runs) {
-        bail!(
-            "--perturbed-runs must be from 1 to 50, got {}",
-            settings.perturbed_runs
-        );
-    }
-    if !(0.0..=1000.0).contains(&settings.gamma) {
-        bail!("--gamma must be from 0 to 1000, got {}", settings.gamma);
-    }
-    if !(0.0..=0.1).contains(&settings.clearance_m) {
-        bail!(
-            "--clearance must be from 0 to 0.1 m, got {}",
-            settings.clearance_m
-        );
-    }
-    if !(0.0..=100.0).contains(&settings.traverse_bonus) {
-        bail!(
-            "--traverse-bonus must be from 0 to 100, got {}",
-            settings.traverse_bonus
-        );
-    }
-    if !(0.0..=1.0).contains(&settings.fall_credit) {
-        bail!(
-            "--fall-credit must be from 0 to 1, got {}",
-            settings.fall_credit
-        );
-    }
-    if settings.courses == 0 {
-        bail!("--courses must be at least 1");
-    }
-    // The paper evaluates open loop, on flat ground (§2.3, §4); --closed-loop
-    // evolves the gait with its feedback, --obstacles on seeded courses.
-    let (control, pose_reference_s) = if settings.closed_loop {
-        let f = settings.feedback;
-        let control = args::closed_loop(
-            f.phase_reset,
-            f.pose_control,
-            f.k1,
-            f.ki,
-            f.gyro,
-            f.reset_method,
-        )?;
-        (control, f.pose_reference_s)
-    } else {
-        (ControllerConfig::open_loop(), 0.0)
-    };
-    let walk_config = WalkConfig {
-        seconds: settings.seconds,
-        control,
-        pose_reference_s,
-        ..WalkConfig::default()
-    };
-    walk_config
-        .validate()
-        .context("invalid --seconds or --pose-reference")?;
-    let initial = args
-        .init
-        .iter()
-        .map(|path| {
-            Ok(params_file::load(Some(path))?
-                .genes()
-                .map(f64::from)
-                .to_vec())
-        })
-        .collect::<Result<Vec<_>>>()?;
-    let courses = if settings.obstacles == 0 {
-        Vec::new()
-    } else {
-        let spec = course_spec::ranges(settings.max_height_m, settings.course_length_m)?;
-        (0..settings.courses as u64)
-            .map(|i| {
-                ObstacleCourse::random(
-                    settings.course_seed.wrapping_add(i),
-                    settings.obstacles,
-                    &spec,
-                )
-            })
-            .collect()
-    };
-    let fitness = WalkFitness {
-        model,
-        config: walk_config,
-        courses,
-        fall_credit: settings.fall_credit,
-        clearance_m: settings.clearance_m,
-        gamma: settings.gamma,
-        traverse_bonus: settings.traverse_bonus,
-        perturbed_runs: settings.perturbed_runs,
-        robust: settings.robust,
-    };
-    let problem = fitness.problem();
-    prepare_folder(&out)?;
-    if args.resume.is_none() {
-        write_atomic(
-            &out,
-            SETTINGS,
-            serde_json::to_string_pretty(&settings)?.as_bytes(),
-        )?;
-    }
-
-    let pool = workers::pool(args.threads)?;
-
-    let fresh = match args.resume {
-        Some(_) => None,
-        None => Some(Ga::new(
-            ga_config(args)?,
-            Bounds::new(gene_bounds())?,
-            problem.clone(),
-        )?),
-    };
-    let bar = if args.quiet {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::new(0)
-    };
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{spinner} gen {pos}/{len} [{bar:30}] {msg} (elapsed {elapsed}, left ~{eta})",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar())
-        .progress_chars("=> "),
-    );
-    let started = Instant::now();
-    let mut evaluations = 0usize;
-    let mut failure: Option<anyhow::Error> = None;
-    let mut observer = |p: &Progress<'_>| {
-        evaluations += p.stats.evaluations;
-        bar.set_length(p.generations as u64);
-        bar.set_position(p.stats.generation as u64 + 1);
-        let rate = p.stats.evaluations as f64 / p.stats.seconds.max(1e-9);
-        bar.set_message(format!(
-            "best {:.3} mean {:.3} | {rate:.1} eval/s",
-            p.best.fitness, p.stats.mean
-        ));
-        // Keep the outputs current, so a killed run leaves them behind too.
-        if failure.is_none()
-            && let Err(e) = write_progress(&out, p)
-        {
-            failure = Some(e);
         }
-    };
-    let outcome = pool.install(|| match (&fresh, &args.resume) {
-        (Some(ga), _) => ga.run_from(&fitness, &initial, Some(&out), &mut observer),
-        (None, Some(dir)) => Ga::resume(&problem, &fitness, dir, &mut observer),
-        (None, None) => unreachable!("a run is either fresh or resumed"),
-    });
-    bar.finish_and_clear();
-    if let Some(e) = failure {
-        return Err(e);
     }
-    let outcome = outcome.context("the genetic algorithm stopped")?;
-    let seconds = started.elapsed().as_secs_f64();
-    finish(&out, &fitness, &outcome, evaluations, seconds)
+
+    /// What each individual's fitness is under these settings, on `model`.
+    fn fitness(&self, model: RobotModel) -> Result<WalkFitness> {
+        let settings = self;
+        if !(1..=50).contains(&settings.perturbed_runs) {
+            bail!(
+                "--perturbed-runs must be from 1 to 50, got {}",
+                settings.perturbed_runs
+            );
+        }
+        if !(0.0..=1000.0).contains(&settings.gamma) {
+            bail!("--gamma must be from 0 to 1000, got {}", settings.gamma);
+        }
+        if !(0.0..=0.1).contains(&settings.clearance_m) {
+            bail!(
+                "--clearance must be from 0 to 0.1 m, got {}",
+                settings.clearance_m
+            );
+        }
+        if !(0.0..=100.0).contains(&settings.traverse_bonus) {
+            bail!(
+                "--traverse-bonus must be from 0 to 100, got {}",
+                settings.traverse_bonus
+            );
+        }
+        if !(0.0..=1.0).contains(&settings.fall_credit) {
+            bail!(
+                "--fall-credit must be from 0 to 1, got {}",
+                settings.fall_credit
+            );
+        }
+        if settings.courses == 0 {
+            bail!("--courses must be at least 1");
+        }
+        // The paper evaluates open loop, on flat ground (§2.3, §4); --closed-loop
+        // evolves the gait with its feedback, --obstacles on seeded courses.
+        let (control, pose_reference_s) = if settings.closed_loop {
+            let f = settings.feedback;
+            let control = args::closed_loop(
+                f.phase_reset,
+                f.pose_control,
+                f.k1,
+                f.ki,
+                f.gyro,
+                f.reset_method,
+            )?;
+            (control, f.pose_reference_s)
+        } else {
+            (ControllerConfig::open_loop(), 0.0)
+        };
+        let walk_config = WalkConfig {
+            seconds: settings.seconds,
+            control,
+            pose_reference_s,
+            ..WalkConfig::default()
+        };
+        walk_config
+            .validate()
+            .context("invalid --seconds or --pose-reference")?;
+        let courses = if settings.obstacles == 0 {
+            Vec::new()
+        } else {
+            let spec = course_spec::ranges(settings.max_height_m, settings.course_length_m)?;
+            (0..settings.courses as u64)
+                .map(|i| {
+                    ObstacleCourse::random(
+                        settings.course_seed.wrapping_add(i),
+                        settings.obstacles,
+                        &spec,
+                    )
+                })
+                .collect()
+        };
+        let fitness = WalkFitness {
+            model,
+            config: walk_config,
+            courses,
+            fall_credit: settings.fall_credit,
+            clearance_m: settings.clearance_m,
+            gamma: settings.gamma,
+            traverse_bonus: settings.traverse_bonus,
+            perturbed_runs: settings.perturbed_runs,
+            robust: settings.robust,
+        };
+        Ok(fitness)
+    }
 }
 
 fn ga_config(args: &EvolveArgs) -> Result<GaConfig> {

@@ -7,7 +7,7 @@ use anyhow::Result;
 use crate::args::{Cli, Command};
 
 mod csv;
-mod evolve;
+pub mod evolve;
 mod network;
 mod oscillator;
 mod robustness;

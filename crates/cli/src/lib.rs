@@ -1,0 +1,9 @@
+//! The `nao-cpg` command as a library: its arguments and subcommands, so that the Python
+//! bindings run `evolve` with exactly the command's options and outputs.
+
+pub mod args;
+mod body;
+pub mod commands;
+mod course_spec;
+mod params_file;
+mod workers;
