@@ -26,6 +26,7 @@
 
 mod arrays;
 mod errors;
+mod evolve;
 mod feedback;
 mod ga;
 mod network;
@@ -76,6 +77,9 @@ fn _nao_cpg(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(pilot::perturbations, m)?)?;
     m.add_function(wrap_pyfunction!(walk::ga_run_walk, m)?)?;
     m.add_function(wrap_pyfunction!(walk::ga_resume_walk, m)?)?;
+    m.add_class::<evolve::PyEvolveJob>()?;
+    m.add_class::<evolve::PyEvolveFitness>()?;
+    m.add_function(wrap_pyfunction!(evolve::evolve_help, m)?)?;
     m.add_function(wrap_pyfunction!(network::_bench_rust_loop, m)?)?;
     Ok(())
 }

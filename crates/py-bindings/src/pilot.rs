@@ -153,10 +153,16 @@ impl PyPilot {
 pub fn servo_model(py: Python<'_>, urdf: Option<PathBuf>) -> PyResult<Bound<'_, PyList>> {
     let body = Body::load(py, urdf)?;
     let options = SimOptions::default();
-    let locked: Vec<&str> = options.locked_joints.iter().map(|(n, _)| n.as_str()).collect();
+    let locked: Vec<&str> = options
+        .locked_joints
+        .iter()
+        .map(|(n, _)| n.as_str())
+        .collect();
     let out = PyList::empty(py);
     for joint in body.model.joints.iter().filter(|j| {
-        j.kind != nao_sim::JointKind::Fixed && j.mimic.is_none() && !locked.contains(&j.name.as_str())
+        j.kind != nao_sim::JointKind::Fixed
+            && j.mimic.is_none()
+            && !locked.contains(&j.name.as_str())
     }) {
         let stall = options
             .stall_torques
@@ -207,7 +213,9 @@ fn angles<'py>(py: Python<'py>, table: &[(&str, f32)]) -> PyResult<Bound<'py, Py
 #[pyfunction]
 pub fn perturbations(n: usize) -> PyResult<Vec<Vec<(f64, (f32, f32, f32))>>> {
     if n > 10_000 {
-        return Err(errors::invalid(format!("{n} perturbed runs is more than 10000")));
+        return Err(errors::invalid(format!(
+            "{n} perturbed runs is more than 10000"
+        )));
     }
     Ok(nao_walk::ensemble::perturbations(n)
         .into_iter()

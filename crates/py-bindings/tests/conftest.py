@@ -1,6 +1,8 @@
 """Shared helpers for the nao_cpg tests."""
 
+import importlib
 import importlib.util
+import os
 import pathlib
 import signal
 from collections.abc import Iterator
@@ -22,8 +24,12 @@ def upward_crossings(t: npt.NDArray[np.float64], x: npt.NDArray[np.floating]) ->
 @pytest.fixture(scope="session")
 def ray_cluster() -> Iterator[ModuleType]:
     """Ray, with a local two-CPU cluster started once for the session (the
-    test is skipped where ray is not installed)."""
-    ray = pytest.importorskip("ray")
+    test is skipped where ray is not installed, and fails then with
+    NAO_CPG_REQUIRE_TOOLS=1)."""
+    if os.environ.get("NAO_CPG_REQUIRE_TOOLS") == "1":
+        ray = importlib.import_module("ray")
+    else:
+        ray = pytest.importorskip("ray")
     ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False, configure_logging=False)
     try:
         yield ray

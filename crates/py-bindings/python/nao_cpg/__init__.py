@@ -20,6 +20,10 @@
   :func:`perturbations`: what that engine needs to build the same robot.
 - :mod:`nao_cpg.ga`: the paper's genetic algorithm with a Python fitness, or
   with the built-in walk fitness (:func:`nao_cpg.ga.run_walk`).
+- :class:`EvolveJob`: ``nao-cpg evolve`` itself (its options, its output
+  folder) as ask and tell; :mod:`nao_cpg.evolve` runs it on this machine or
+  on a Ray cluster (``python -m nao_cpg.evolve --ray auto ...``), where each
+  task rebuilds the job's fitness as an :class:`EvolveFitness`.
 
 Signals are ``float32`` arrays (the values the Rust core computes), times
 ``float64``; batch runs release the GIL. Every error of the package's own is
@@ -40,6 +44,8 @@ from ._nao_cpg import (
     ControllerRun,
     CpgController,
     CpgParams,
+    EvolveFitness,
+    EvolveJob,
     FitnessError,
     GeneError,
     InputFileError,
@@ -81,6 +87,8 @@ __all__ = [
     "ControllerRun",
     "CpgController",
     "CpgParams",
+    "EvolveFitness",
+    "EvolveJob",
     "FitnessError",
     "GeneError",
     "InputFileError",

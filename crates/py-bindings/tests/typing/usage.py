@@ -84,6 +84,15 @@ def main() -> None:
     except nao_cpg.NaoCpgError:
         raise
 
+    job = nao_cpg.EvolveJob(["--population", "4", "--generations", "1", "--seconds", "1", "--out", "/tmp/typing-evolve"])
+    asked = job.ask()
+    if asked is not None:
+        generation, candidates = asked
+        genomes: list[list[float]] = [genes for _, genes, _ in candidates]
+        scores: list[float] = nao_cpg.EvolveFitness(job.settings, job.urdf).evaluate(genomes)
+        job.tell(generation, scores)
+    job.finish()
+
     print(output, t, state, targets, names, correction, resets, phase, best, history, values, seed)
     print(torso, fsr, fell, fall_time, walk_values, evolved, len(urdf))
 

@@ -1,0 +1,211 @@
+//! `nao-cpg evolve` from Python as ask and tell: [`PyEvolveJob`] is the command's own job
+//! (parsed by the command's own options, writing the command's output folder), whose
+//! generations Python evaluates where it likes — on this process's threads, or as Ray tasks
+//! that rebuild the fitness from [`PyEvolveFitness`].
+
+use std::sync::Arc;
+
+use clap::Parser;
+use nao_cpg_cli::args::EvolveArgs;
+use nao_cpg_cli::commands::evolve::{EvolveJob, fitness_of_settings};
+use nao_sim::RobotModel;
+use nao_walk::{WalkFitness, params_from_genes};
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+
+use crate::errors::{self, Kind};
+use crate::parallel::{self, Stop, Stoppable};
+
+/// The command line of `evolve` as the Python module takes it.
+#[derive(Debug, Parser)]
+#[command(name = "python -m nao_cpg.evolve", no_binary_name = true)]
+struct Command {
+    #[command(flatten)]
+    args: EvolveArgs,
+}
+
+/// An error of the job, with its causes: a `CheckpointError` for a checkpoint or output that
+/// cannot be read or written, a `FitnessError` for a failed walk, an `InvalidParameterError`
+/// for bad options or settings.
+fn job_error(py: Python<'_>, err: &anyhow::Error) -> PyErr {
+    let message = err
+        .chain()
+        .map(ToString::to_string)
+        .collect::<Vec<_>>()
+        .join(": ");
+    let kind = match err.chain().find_map(|c| c.downcast_ref::<ga::GaError>()) {
+        Some(
+            ga::GaError::Io { .. }
+            | ga::GaError::CorruptCheckpoint { .. }
+            | ga::GaError::ForeignCheckpoint { .. },
+        ) => Kind::Checkpoint,
+        Some(ga::GaError::Fitness(_)) => Kind::Fitness,
+        _ if err
+            .chain()
+            .any(|c| c.downcast_ref::<std::io::Error>().is_some()) =>
+        {
+            Kind::Checkpoint
+        }
+        _ => Kind::Invalid,
+    };
+    errors::raise(py, kind, message, None)
+}
+
+/// The help of `python -m nao_cpg.evolve`'s options: those of `nao-cpg evolve`.
+#[pyfunction]
+pub fn evolve_help() -> String {
+    use clap::CommandFactory;
+    Command::command().render_help().to_string()
+}
+
+/// A search in its output folder, built from `nao-cpg evolve`'s options (`argv`, without the
+/// program name): a fresh run in `--out`, or `--resume DIR`. Each generation: `ask()`, evaluate
+/// its genomes, `tell()` their fitness; then `finish()`.
+#[pyclass(name = "EvolveJob", module = "nao_cpg")]
+#[derive(Debug)]
+pub struct PyEvolveJob {
+    job: EvolveJob,
+    fitness: Arc<WalkFitness>,
+}
+
+#[pymethods]
+impl PyEvolveJob {
+    #[new]
+    fn new(py: Python<'_>, argv: Vec<String>) -> PyResult<Self> {
+        let command = Command::try_parse_from(&argv)
+            .map_err(|e| PyValueError::new_err(e.render().to_string()))?;
+        let job = py
+            .detach(|| EvolveJob::new(&command.args))
+            .map_err(|e| job_error(py, &e))?;
+        let fitness = Arc::new(job.fitness().clone());
+        Ok(Self { job, fitness })
+    }
+
+    /// The output folder.
+    #[getter]
+    fn out(&self) -> String {
+        self.job.out().display().to_string()
+    }
+
+    /// The generation asked next (after the end: the last one).
+    #[getter]
+    fn generation(&self) -> usize {
+        self.job.search().generation()
+    }
+
+    /// Whether the search has ended.
+    #[getter]
+    fn finished(&self) -> bool {
+        self.job.search().is_finished()
+    }
+
+    /// The evaluation settings as JSON (`evolve.json`): with `urdf`, what a worker needs to
+    /// build the same fitness (`EvolveFitness(settings, urdf)`).
+    #[getter]
+    fn settings(&self, py: Python<'_>) -> PyResult<String> {
+        self.job.settings_json().map_err(|e| job_error(py, &e))
+    }
+
+    /// The URDF text of the body (None: the built-in NAO).
+    #[getter]
+    fn urdf(&self) -> Option<String> {
+        self.job.urdf().map(str::to_string)
+    }
+
+    /// The genomes of the current generation still to evaluate, as `(generation,
+    /// [(index, genes, seed), ...])`; None once the search has finished.
+    fn ask(&mut self) -> Option<(usize, Vec<(usize, Vec<f64>, u64)>)> {
+        let ask = self.job.ask()?;
+        Some((
+            ask.generation,
+            ask.candidates
+                .into_iter()
+                .map(|c| (c.index, c.genes, c.seed))
+                .collect(),
+        ))
+    }
+
+    /// The fitness of the genomes asked for `generation`, in their order: completes the
+    /// generation and writes the checkpoint, history.csv and best.json.
+    fn tell(&mut self, py: Python<'_>, generation: usize, fitness: Vec<f64>) -> PyResult<()> {
+        self.job
+            .tell(generation, &fitness)
+            .map_err(|e| job_error(py, &e))
+    }
+
+    /// Evaluates `genes` (a list of genomes) on this process's threads (`threads`, default one
+    /// per CPU), the GIL released; the values the command computes.
+    #[pyo3(signature = (genes, *, threads=None))]
+    fn evaluate(
+        &self,
+        py: Python<'_>,
+        genes: Vec<Vec<f64>>,
+        threads: Option<usize>,
+    ) -> PyResult<Vec<f64>> {
+        evaluate_rows(py, &self.fitness, &genes, threads)
+    }
+
+    /// After the last generation: replays the best gait and writes best.json with its figures,
+    /// history.csv and the fitness plots; prints the command's summary.
+    fn finish(&self, py: Python<'_>) -> PyResult<()> {
+        py.detach(|| self.job.finish())
+            .map_err(|e| job_error(py, &e))
+    }
+}
+
+fn evaluate_rows(
+    py: Python<'_>,
+    fitness: &WalkFitness,
+    genes: &[Vec<f64>],
+    threads: Option<usize>,
+) -> PyResult<Vec<f64>> {
+    for (i, g) in genes.iter().enumerate() {
+        params_from_genes(g)
+            .map_err(|e| errors::raise(py, Kind::Gene, format!("genome {i}: {e}"), None))?;
+    }
+    let pool = parallel::pool(threads)?;
+    let stop = Stop::default();
+    let stoppable = Stoppable {
+        inner: fitness,
+        stop: &stop,
+    };
+    // The walk fitness ignores the evaluation seed.
+    let values = parallel::supervise(py, &pool, &stop, None, |_| {
+        ga::evaluate_population(&stoppable, genes, 0, 0)
+    })?;
+    if let Some(e) = stop.take() {
+        return Err(e);
+    }
+    values.map_err(errors::ga)
+}
+
+/// The fitness of an `EvolveJob`, rebuilt from its `settings` and `urdf` (None: the built-in
+/// NAO) in another process: what a Ray task evaluates.
+#[pyclass(name = "EvolveFitness", module = "nao_cpg", frozen)]
+#[derive(Debug)]
+pub struct PyEvolveFitness {
+    fitness: WalkFitness,
+}
+
+#[pymethods]
+impl PyEvolveFitness {
+    #[new]
+    #[pyo3(signature = (settings, urdf=None))]
+    fn new(py: Python<'_>, settings: &str, urdf: Option<&str>) -> PyResult<Self> {
+        let model = match urdf {
+            Some(text) => RobotModel::from_str(text)
+                .map_err(|e| errors::raise(py, Kind::RobotModel, e.to_string(), None))?,
+            None => nao_sim::nao::model()
+                .map_err(|e| errors::raise(py, Kind::RobotModel, e.to_string(), None))?,
+        };
+        let fitness = fitness_of_settings(settings, model).map_err(|e| job_error(py, &e))?;
+        Ok(Self { fitness })
+    }
+
+    /// The fitness of each genome in `genes` (a list of genomes), on `threads` threads
+    /// (default one: a Ray task holds one CPU), the GIL released.
+    #[pyo3(signature = (genes, *, threads=1))]
+    fn evaluate(&self, py: Python<'_>, genes: Vec<Vec<f64>>, threads: usize) -> PyResult<Vec<f64>> {
+        evaluate_rows(py, &self.fitness, &genes, Some(threads))
+    }
+}

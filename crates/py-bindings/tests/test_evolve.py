@@ -1,0 +1,175 @@
+"""`python -m nao_cpg.evolve` is `nao-cpg evolve`: the same search as the in-process GA, the same
+bits on a Ray cluster, a killed driver resumed to the same end, a killed Ray worker retried with
+no change to the result; bad options and misuse are named errors."""
+
+from __future__ import annotations
+
+import json
+import os
+import pathlib
+import signal
+import subprocess
+import sys
+import time
+from types import ModuleType
+
+import pytest
+
+import nao_cpg
+from nao_cpg import ga
+
+# A small search: 8 genomes, a few generations of short walks.
+SMALL = ["--population", "8", "--seed", "3", "--quiet"]
+
+
+def evolve(out: pathlib.Path, *args: str, ray: str | None = None, wait: bool = True) -> subprocess.Popen[str]:
+    """`python -m nao_cpg.evolve ... --out OUT` (or `--resume OUT` among `args`) in a subprocess."""
+    cmd = [sys.executable, "-m", "nao_cpg.evolve", *args]
+    if "--resume" not in args:
+        cmd += ["--out", str(out)]
+    if ray is not None:
+        cmd += ["--ray", ray]
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    if wait:
+        stdout, stderr = p.communicate(timeout=600)
+        assert p.returncode == 0, stderr
+    return p
+
+
+def result(out: pathlib.Path) -> tuple[str, list[list[str]], list[object]]:
+    """What a run's folder says of its result: best.json, history.csv without its wall-clock
+    column, and the last generation of the checkpoint (genes and fitness)."""
+    rows = [line.split(",")[:-1] for line in (out / "history.csv").read_text().splitlines()]
+    cp = json.loads((out / "checkpoint.json").read_text())
+    return (out / "best.json").read_text(), rows, [cp["generation"], cp["population"], cp["best"]]
+
+
+def ray_address(ray: ModuleType) -> str:
+    return str(ray.get_runtime_context().gcs_address)
+
+
+def test_the_module_runs_the_search_of_the_in_process_ga(tmp_path: pathlib.Path) -> None:
+    evolve(tmp_path, *SMALL, "--generations", "3", "--seconds", "2")
+    for name in ["best.json", "history.csv", "fitness.png", "fitness.svg", "checkpoint.json", "evolve.json"]:
+        assert (tmp_path / name).is_file(), name
+    reference = ga.run_walk(population=8, generations=3, seed=3, seconds=2.0, threads=2)
+    best = json.loads((tmp_path / "best.json").read_text())
+    assert best["fitness"] == reference.best_fitness
+    assert [best["params"][name] for name in nao_cpg.GENE_NAMES] == pytest.approx(
+        list(reference.best_genes), rel=1e-6
+    )
+    history = [line.split(",") for line in (tmp_path / "history.csv").read_text().splitlines()[1:]]
+    assert [float(r[1]) for r in history] == [s.best for s in reference.history]
+    assert [float(r[2]) for r in history] == [s.mean for s in reference.history]
+    # Genomes known from the generation before (the elite at least) are not walked again.
+    assert all(int(r[6]) < 8 for r in history[1:]), history
+
+
+def test_ray_gives_the_in_process_result_bit_for_bit(tmp_path: pathlib.Path, ray_cluster: ModuleType) -> None:
+    local, remote = tmp_path / "local", tmp_path / "ray"
+    evolve(local, *SMALL, "--generations", "3", "--seconds", "2")
+    evolve(remote, *SMALL, "--generations", "3", "--seconds", "2", ray=ray_address(ray_cluster))
+    assert result(remote) == result(local)
+    # Chunks of genomes per task change nothing either.
+    chunked = tmp_path / "chunked"
+    evolve(chunked, *SMALL, "--generations", "3", "--seconds", "2", "--ray-chunk", "3", ray=ray_address(ray_cluster))
+    assert result(chunked) == result(local)
+
+
+def test_a_killed_driver_resumes_to_the_uninterrupted_result(tmp_path: pathlib.Path, ray_cluster: ModuleType) -> None:
+    args = [*SMALL, "--generations", "6", "--seconds", "3"]
+    whole = tmp_path / "whole"
+    evolve(whole, *args)
+    killed = tmp_path / "killed"
+    p = evolve(killed, *args, ray=ray_address(ray_cluster), wait=False)
+    checkpoint = killed / "checkpoint.json"
+    deadline = time.monotonic() + 300
+    while time.monotonic() < deadline and p.poll() is None:
+        if checkpoint.is_file() and json.loads(checkpoint.read_text())["generation"] >= 1:
+            p.send_signal(signal.SIGKILL)
+            break
+        time.sleep(0.02)
+    p.wait(timeout=60)
+    assert p.returncode == -signal.SIGKILL, "the driver ended before it could be killed"
+    cut = json.loads(checkpoint.read_text())["generation"]
+    assert 1 <= cut < 5, cut
+    evolve(killed, "--resume", str(killed), "--quiet", ray=ray_address(ray_cluster))
+    assert result(killed) == result(whole)
+
+
+def test_a_killed_worker_is_retried_with_no_change_to_the_result(tmp_path: pathlib.Path, ray_cluster: ModuleType) -> None:
+    args = [*SMALL, "--generations", "3", "--seconds", "6"]
+    reference = tmp_path / "reference"
+    evolve(reference, *args)
+    out = tmp_path / "ray"
+    p = evolve(out, *args, ray=ray_address(ray_cluster), wait=False)
+    killed = 0
+    deadline = time.monotonic() + 300
+    while p.poll() is None and time.monotonic() < deadline:
+        if killed == 0:
+            # A Ray worker running a walk is titled after the task.
+            ps = subprocess.run(["pgrep", "-f", "ray::_evaluate_chunk"], capture_output=True, text=True)
+            pids = [int(pid) for pid in ps.stdout.split()]
+            if pids:
+                os.kill(pids[0], signal.SIGKILL)
+                killed += 1
+        time.sleep(0.01)
+    _, stderr = p.communicate(timeout=300)
+    assert p.returncode == 0, stderr
+    assert killed == 1, "no worker was caught running a walk"
+    assert result(out) == result(reference)
+
+
+def test_bad_options_are_named_and_exit_2(tmp_path: pathlib.Path) -> None:
+    cases = [
+        (["--population", "1"], "population"),
+        (["--seconds", "nan"], "seconds"),
+        (["--no-such-option"], "--no-such-option"),
+        (["--resume", str(tmp_path / "missing")], "missing"),
+        (["--ray-chunk", "0"], "--ray-chunk"),
+    ]
+    for args, named in cases:
+        p = subprocess.run(
+            [sys.executable, "-m", "nao_cpg.evolve", *args, "--out", str(tmp_path / "o")]
+            if "--resume" not in args
+            else [sys.executable, "-m", "nao_cpg.evolve", *args],
+            capture_output=True,
+            text=True,
+            timeout=60,
+        )
+        assert p.returncode == 2, (args, p.stdout, p.stderr)
+        assert named in p.stderr and "Traceback" not in p.stderr, (args, p.stderr)
+    helped = subprocess.run([sys.executable, "-m", "nao_cpg.evolve", "--help"], capture_output=True, text=True)
+    assert helped.returncode == 0 and "--ray ADDRESS" in helped.stdout and "--perturbed-runs" in helped.stdout
+
+
+def test_the_job_refuses_misuse_with_named_errors(tmp_path: pathlib.Path) -> None:
+    with pytest.raises(nao_cpg.InvalidParameterError, match="population"):
+        nao_cpg.EvolveJob(["--population", "0", "--out", str(tmp_path / "a")])
+    job = nao_cpg.EvolveJob(["--population", "4", "--generations", "2", "--seconds", "1", "--out", str(tmp_path / "b")])
+    asked = job.ask()
+    assert asked is not None
+    generation, candidates = asked
+    assert generation == 0 and len(candidates) == 4
+    with pytest.raises(nao_cpg.InvalidParameterError, match="3 fitness values for the 4"):
+        job.tell(0, [1.0, 2.0, 3.0])
+    with pytest.raises(nao_cpg.InvalidParameterError, match="generation 1"):
+        job.tell(1, [1.0] * 4)
+    with pytest.raises(TypeError):
+        job.tell(0, ["fast"] * 4)  # type: ignore[list-item]
+    with pytest.raises(nao_cpg.GeneError):
+        job.evaluate([[float("nan")] * 11])
+    with pytest.raises(nao_cpg.InvalidParameterError, match="not evaluated a generation"):
+        job.finish()
+    # The worker side: the job's own fitness, rebuilt from its settings, gives its values.
+    values = job.evaluate([g for _, g, _ in candidates])
+    remote = nao_cpg.EvolveFitness(job.settings, job.urdf)
+    assert remote.evaluate([g for _, g, _ in candidates]) == values
+    with pytest.raises(nao_cpg.InvalidParameterError, match="settings"):
+        nao_cpg.EvolveFitness("{not json")
+    with pytest.raises(nao_cpg.RobotModelError):
+        nao_cpg.EvolveFitness(job.settings, "<robot>")
+    job.tell(0, values)
+    assert job.generation == 1 and not job.finished
+    with pytest.raises(nao_cpg.InvalidParameterError, match="not finished"):
+        job.finish()
