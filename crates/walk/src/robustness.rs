@@ -9,7 +9,7 @@ use cpg_core::{ControllerConfig, CpgParams};
 use nao_sim::{CourseSpec, ObstacleCourse, RobotModel, WalkMetrics};
 use rand::{RngExt, SeedableRng};
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::{Push, WalkConfig, WalkError, walk};
 
@@ -74,7 +74,7 @@ pub fn course_seed(seed: u64, index: usize) -> u64 {
 }
 
 /// One walk on one course.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct CourseRun {
     /// The course's seed.
     pub course_seed: u64,
@@ -282,6 +282,21 @@ pub fn robustness(
     params: CpgParams,
     config: &RobustnessConfig,
 ) -> Result<Robustness, WalkError> {
+    let runs = (0..config.courses)
+        .into_par_iter()
+        .map(|i| course_pair(model, params, config, i))
+        .collect::<Result<Vec<_>, WalkError>>()?;
+    Ok(Robustness::of(runs))
+}
+
+/// Course `index` of `config` walked open loop, then closed loop, with `params`: a pure
+/// function of its arguments, so the courses can be walked anywhere and in any order.
+pub fn course_pair(
+    model: &RobotModel,
+    params: CpgParams,
+    config: &RobustnessConfig,
+    index: usize,
+) -> Result<(CourseRun, CourseRun), WalkError> {
     config.walk.validate()?;
     if let Some(j) = config.push_n_s
         && !(j.is_finite() && j >= 0.0)
@@ -292,10 +307,9 @@ pub fn robustness(
             requirement: "must be a finite impulse >= 0 N s",
         });
     }
-    let run = |course: &ObstacleCourse,
-               seed: u64,
-               control: ControllerConfig|
-     -> Result<CourseRun, WalkError> {
+    let seed = course_seed(config.seed, index);
+    let course = ObstacleCourse::random(seed, config.obstacles, &config.spec);
+    let run = |control: ControllerConfig| -> Result<CourseRun, WalkError> {
         let mut walk_config = config.walk.clone();
         walk_config.control = control;
         walk_config.sim.terrain = course.clone();
@@ -307,31 +321,30 @@ pub fn robustness(
         Ok(CourseRun {
             course_seed: seed,
             fell: out.metrics.fell,
-            traversed: traversed(&out.metrics, course),
+            traversed: traversed(&out.metrics, &course),
             distance_m: out.metrics.distance_m,
             lateral_deviation_m: out.metrics.lateral_deviation_m,
             phase_resets: out.phase_resets,
             push,
         })
     };
-    let runs = (0..config.courses)
-        .into_par_iter()
-        .map(|i| {
-            let seed = course_seed(config.seed, i);
-            let course = ObstacleCourse::random(seed, config.obstacles, &config.spec);
-            Ok((
-                run(&course, seed, ControllerConfig::open_loop())?,
-                run(&course, seed, config.closed_loop)?,
-            ))
-        })
-        .collect::<Result<Vec<_>, WalkError>>()?;
-    let (open, closed): (Vec<_>, Vec<_>) = runs.iter().cloned().unzip();
-    Ok(Robustness {
-        open_loop: summarise(&open),
-        closed_loop: summarise(&closed),
-        paired: PairedFalls::of(&runs),
-        runs,
-    })
+    Ok((
+        run(ControllerConfig::open_loop())?,
+        run(config.closed_loop)?,
+    ))
+}
+
+impl Robustness {
+    /// The summary of every course's (open loop, closed loop) pair, in course order.
+    pub fn of(runs: Vec<(CourseRun, CourseRun)>) -> Self {
+        let (open, closed): (Vec<_>, Vec<_>) = runs.iter().cloned().unzip();
+        Robustness {
+            open_loop: summarise(&open),
+            closed_loop: summarise(&closed),
+            paired: PairedFalls::of(&runs),
+            runs,
+        }
+    }
 }
 
 #[cfg(test)]

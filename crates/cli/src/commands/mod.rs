@@ -10,7 +10,7 @@ mod csv;
 pub mod evolve;
 mod network;
 mod oscillator;
-mod robustness;
+pub mod robustness;
 mod walk;
 
 /// Runs the parsed command line.
@@ -24,7 +24,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         }
         Command::Walk(args) => walk::run(&args),
         Command::Evolve(args) => evolve::run(&args),
-        Command::Robustness(args) => robustness::run(&args),
+        Command::Robustness(args) => robustness::run(args),
     }?;
     Ok(ExitCode::SUCCESS)
 }

@@ -1,48 +1,129 @@
 //! `nao-cpg robustness`: open against closed loop on seeded obstacle courses.
 
 use anyhow::{Context, Result, bail};
+use cpg_core::CpgParams;
+use nao_sim::RobotModel;
 use nao_walk::WalkConfig;
-use nao_walk::robustness::{Estimate, RobustnessConfig, Summary, robustness};
+use nao_walk::robustness::{
+    CourseRun, Estimate, Robustness, RobustnessConfig, Summary, course_pair,
+};
+use rayon::prelude::*;
 
 use crate::args::RobustnessArgs;
 use crate::{body, course_spec, params_file, workers};
 
-pub fn run(args: &RobustnessArgs) -> Result<()> {
-    let params = params_file::load(args.params.as_deref())?;
-    let model = body::model(&args.body)?;
-    let spec = course_spec::ranges(args.max_height, args.course_length)?;
-    if args.courses == 0 {
-        bail!("--courses must be at least 1");
+/// The courses of a `robustness` run as a job: each course (walked open and closed loop) is
+/// a pure function of the options, the gait and the body, so the courses can be walked on
+/// local threads or, from the Python bindings, as Ray tasks, and reported as the command does.
+#[derive(Debug)]
+pub struct RobustnessJob {
+    args: RobustnessArgs,
+    params: CpgParams,
+    model: RobotModel,
+    config: RobustnessConfig,
+}
+
+impl RobustnessJob {
+    /// The job of `args`, the gait and the body read from their files.
+    pub fn new(args: RobustnessArgs) -> Result<Self> {
+        let params = params_file::load(args.params.as_deref())?;
+        let model = body::model(&args.body)?;
+        Self::with(args, params, model)
     }
-    if !(args.push.is_finite() && args.push >= 0.0) {
-        bail!("--push must be an impulse >= 0 N s, got {}", args.push);
+
+    /// The job of `args` with this gait and body (a worker's: the driver read the files).
+    pub fn with(args: RobustnessArgs, params: CpgParams, model: RobotModel) -> Result<Self> {
+        let spec = course_spec::ranges(args.max_height, args.course_length)?;
+        if args.courses == 0 {
+            bail!("--courses must be at least 1");
+        }
+        if !(args.push.is_finite() && args.push >= 0.0) {
+            bail!("--push must be an impulse >= 0 N s, got {}", args.push);
+        }
+        if !(args.push_duration.is_finite() && args.push_duration >= 0.0) {
+            bail!(
+                "--push-duration must be a time >= 0 s, got {}",
+                args.push_duration
+            );
+        }
+        let config = RobustnessConfig {
+            courses: args.courses,
+            obstacles: args.obstacles,
+            spec,
+            seed: args.seed,
+            walk: WalkConfig {
+                seconds: args.seconds,
+                pose_reference_s: args.feedback.pose_reference,
+                ..WalkConfig::default()
+            },
+            closed_loop: args.feedback.control()?,
+            push_n_s: (args.push > 0.0).then_some(args.push),
+            push_duration_s: args.push_duration,
+        };
+        config.walk.validate().context("invalid --seconds")?;
+        Ok(Self {
+            args,
+            params,
+            model,
+            config,
+        })
     }
-    if !(args.push_duration.is_finite() && args.push_duration >= 0.0) {
-        bail!(
-            "--push-duration must be a time >= 0 s, got {}",
-            args.push_duration
-        );
+
+    /// How many courses.
+    pub fn courses(&self) -> usize {
+        self.config.courses
     }
-    let config = RobustnessConfig {
-        courses: args.courses,
-        obstacles: args.obstacles,
-        spec,
-        seed: args.seed,
-        walk: WalkConfig {
-            seconds: args.seconds,
-            pose_reference_s: args.feedback.pose_reference,
-            ..WalkConfig::default()
-        },
-        closed_loop: args.feedback.control()?,
-        push_n_s: (args.push > 0.0).then_some(args.push),
-        push_duration_s: args.push_duration,
-    };
+
+    /// The gait walked.
+    pub fn params(&self) -> CpgParams {
+        self.params
+    }
+
+    /// Course `index` walked open loop, then closed loop.
+    pub fn course(&self, index: usize) -> Result<(CourseRun, CourseRun)> {
+        if index >= self.config.courses {
+            bail!(
+                "course {index} does not exist: the run has {}",
+                self.config.courses
+            );
+        }
+        course_pair(&self.model, self.params, &self.config, index)
+            .with_context(|| format!("a walk on course {index} failed"))
+    }
+
+    /// Prints the result of every course's pair, in course order, as the command does: a
+    /// table, or one JSON object with `--json`.
+    pub fn report(&self, runs: Vec<(CourseRun, CourseRun)>) -> Result<()> {
+        if runs.len() != self.config.courses {
+            bail!(
+                "{} courses' results for a run of {}",
+                runs.len(),
+                self.config.courses
+            );
+        }
+        print_report(&self.args, &self.config, &Robustness::of(runs))
+    }
+}
+
+pub fn run(args: RobustnessArgs) -> Result<()> {
     let pool = workers::pool(args.threads)?;
-    let result = pool
-        .install(|| robustness(&model, params, &config))
-        .context("a walk failed")?;
+    let job = RobustnessJob::new(args)?;
+    let runs = pool.install(|| {
+        (0..job.courses())
+            .into_par_iter()
+            .map(|i| job.course(i))
+            .collect::<Result<Vec<_>>>()
+    })?;
+    job.report(runs)
+}
+
+fn print_report(
+    args: &RobustnessArgs,
+    config: &RobustnessConfig,
+    result: &Robustness,
+) -> Result<()> {
     if args.json {
-        println!("{}", serde_json::to_string(&result)?);
+        println!("{}", serde_json::to_string(result)?);
         return Ok(());
     }
     let (o, c) = (&result.open_loop, &result.closed_loop);
