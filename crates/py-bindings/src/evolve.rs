@@ -27,7 +27,7 @@ struct Command {
 /// An error of the job, with its causes: a `CheckpointError` for a checkpoint or output that
 /// cannot be read or written, a `FitnessError` for a failed walk, an `InvalidParameterError`
 /// for bad options or settings.
-fn job_error(py: Python<'_>, err: &anyhow::Error) -> PyErr {
+pub(crate) fn job_error(py: Python<'_>, err: &anyhow::Error) -> PyErr {
     let message = err
         .chain()
         .map(ToString::to_string)

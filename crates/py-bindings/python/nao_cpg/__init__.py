@@ -23,7 +23,9 @@
 - :class:`EvolveJob`: ``nao-cpg evolve`` itself (its options, its output
   folder) as ask and tell; :mod:`nao_cpg.evolve` runs it on this machine or
   on a Ray cluster (``python -m nao_cpg.evolve --ray auto ...``), where each
-  task rebuilds the job's fitness as an :class:`EvolveFitness`.
+  task rebuilds the job's fitness as an :class:`EvolveFitness`;
+  :class:`RobustnessJob` and :mod:`nao_cpg.robustness` do the same for
+  ``nao-cpg robustness``'s courses.
 
 Signals are ``float32`` arrays (the values the Rust core computes), times
 ``float64``; batch runs release the GIL. Every error of the package's own is
@@ -66,6 +68,7 @@ from ._nao_cpg import (
     ResetStep,
     ResetTriggerConfig,
     RobotModelError,
+    RobustnessJob,
     SupportDetector,
     TerrainError,
     WalkResult,
@@ -109,6 +112,7 @@ __all__ = [
     "ResetStep",
     "ResetTriggerConfig",
     "RobotModelError",
+    "RobustnessJob",
     "SupportDetector",
     "TerrainError",
     "WalkResult",

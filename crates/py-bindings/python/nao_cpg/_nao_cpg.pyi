@@ -45,6 +45,7 @@ __all__ = [
     "ResetStep",
     "ResetTriggerConfig",
     "RobotModelError",
+    "RobustnessJob",
     "SupportDetector",
     "TerrainError",
     "WalkResult",
@@ -60,6 +61,7 @@ __all__ = [
     "locked_joints",
     "nao_urdf",
     "perturbations",
+    "robustness_help",
     "servo_model",
     "stand_pose",
     "walk",
@@ -647,6 +649,23 @@ class EvolveFitness:
     def evaluate(self, genes: Sequence[Sequence[float]], *, threads: int = 1) -> list[float]: ...
 
 def evolve_help() -> str: ...
+@final
+class RobustnessJob:
+    def __new__(cls, argv: Sequence[str]) -> RobustnessJob: ...
+    @staticmethod
+    def worker(argv: Sequence[str], params: str, urdf: str | None = None) -> RobustnessJob: ...
+    @property
+    def courses(self) -> int: ...
+    @property
+    def argv(self) -> list[str]: ...
+    @property
+    def params(self) -> str: ...
+    @property
+    def urdf(self) -> str | None: ...
+    def run(self, indices: Sequence[int], *, threads: int | None = None) -> list[str]: ...
+    def report(self, runs: Sequence[str]) -> None: ...
+
+def robustness_help() -> str: ...
 def _bench_rust_loop(
     steps: int, dt: float = 0.01, mode: Literal["rows", "rows-touched", "bare"] = "rows"
 ) -> float: ...

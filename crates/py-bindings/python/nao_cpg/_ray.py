@@ -1,0 +1,77 @@
+"""What ``nao_cpg.evolve`` and ``nao_cpg.robustness`` share: their ``--ray`` options, the
+connection to the cluster, and a map of chunks of work over Ray tasks."""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import sys
+from collections.abc import Callable
+from typing import Any, TypeVar
+
+T = TypeVar("T")
+R = TypeVar("R")
+
+USAGE = """Options of this module:
+  --ray ADDRESS      run as Ray tasks on the cluster at ADDRESS ('auto': the one this
+                     machine belongs to or RAY_ADDRESS; 'local': start one here); default:
+                     this process's threads
+  --ray-chunk N      items per Ray task (default 1)
+  --ray-retries N    retries of a task whose worker died (default 3)
+"""
+
+
+def parser() -> argparse.ArgumentParser:
+    """The module's own options; the rest are the command's."""
+    p = argparse.ArgumentParser(add_help=False, allow_abbrev=False)
+    p.add_argument("--ray", metavar="ADDRESS")
+    p.add_argument("--ray-chunk", type=int, default=1, metavar="N")
+    p.add_argument("--ray-retries", type=int, default=3, metavar="N")
+    return p
+
+
+def check(own: argparse.Namespace) -> str | None:
+    """What is wrong with the module's options, if anything."""
+    if own.ray_chunk < 1:
+        return f"--ray-chunk must be at least 1, got {own.ray_chunk}"
+    if own.ray_retries < 0:
+        return f"--ray-retries must be at least 0, got {own.ray_retries}"
+    return None
+
+
+def threads(rest: list[str]) -> int | None:
+    """The command's --threads, for the in-process run."""
+    p = argparse.ArgumentParser(add_help=False, allow_abbrev=False)
+    p.add_argument("--threads", type=int)
+    value: int | None = p.parse_known_args(rest)[0].threads
+    return value
+
+
+def stdout_to_stderr() -> contextlib.AbstractContextManager[object]:
+    """Python's stdout sent to stderr: Ray prints its cluster's messages (a worker that died,
+    a task retried) on the driver's stdout, which is the command's output (its JSON). The
+    command's own output is printed by Rust, on the process's stdout, unaffected."""
+    return contextlib.redirect_stdout(sys.stderr)
+
+
+def mapper(address: str, retries: int, chunk: int, spec: Any,
+           work: Callable[[Any, list[T]], list[R]]) -> Callable[[list[T]], list[R]]:
+    """A function that maps `work(spec, items)` over chunks of `chunk` items as Ray tasks on the
+    cluster at `address` (each task retried `retries` times if its worker dies) and returns the
+    results in the items' order. `spec` is put in the object store once."""
+    import ray  # imported here: Ray is needed only with --ray
+
+    if not ray.is_initialized():
+        if address == "local":
+            ray.init(include_dashboard=False, log_to_driver=False)
+        else:
+            ray.init(address=address, log_to_driver=False)
+    spec_ref = ray.put(spec)
+    # A Python exception in the work is the run's error, not a crash to retry.
+    task: Any = ray.remote(num_cpus=1, max_retries=retries, retry_exceptions=False)(work)
+
+    def run(items: list[T]) -> list[R]:
+        refs = [task.remote(spec_ref, items[i : i + chunk]) for i in range(0, len(items), chunk)]
+        return [r for part in ray.get(refs) for r in part]
+
+    return run
