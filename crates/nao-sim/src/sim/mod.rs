@@ -400,6 +400,15 @@ impl Simulation {
             .collect()
     }
 
+    /// The Rapier multibody of the robot and the rigid bodies, for tests of the physics engine
+    /// itself (crates/nao-sim/tests/patched_rapier.rs checks the vendored rapier3d's mass
+    /// matrix). Changing them behind the simulation's back voids its invariants: not an API.
+    #[doc(hidden)]
+    pub fn rapier_multibody_mut(&mut self) -> Option<(&mut Multibody, &mut RigidBodySet)> {
+        let mb = self.multibody_joints.get_multibody_mut(self.multibody)?;
+        Some((mb, &mut self.bodies))
+    }
+
     /// Total mass of the simulated bodies, kg.
     pub fn total_mass(&self) -> f32 {
         self.bodies.iter().map(|(_, b)| b.mass()).sum()
