@@ -14,7 +14,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 use crate::errors::{self, Kind};
-use crate::parallel::{self, Stop, Stoppable};
+use crate::parallel;
 
 /// The command line of `evolve` as the Python module takes it.
 #[derive(Debug, Parser)]
@@ -163,20 +163,7 @@ fn evaluate_rows(
         params_from_genes(g)
             .map_err(|e| errors::raise(py, Kind::Gene, format!("genome {i}: {e}"), None))?;
     }
-    let pool = parallel::pool(threads)?;
-    let stop = Stop::default();
-    let stoppable = Stoppable {
-        inner: fitness,
-        stop: &stop,
-    };
-    // The walk fitness ignores the evaluation seed.
-    let values = parallel::supervise(py, &pool, &stop, None, |_| {
-        ga::evaluate_population(&stoppable, genes, 0, 0)
-    })?;
-    if let Some(e) = stop.take() {
-        return Err(e);
-    }
-    values.map_err(errors::ga)
+    parallel::evaluate_walks(py, fitness, genes, threads)
 }
 
 /// The fitness of an `EvolveJob`, rebuilt from its `settings` and `urdf` (None: the built-in

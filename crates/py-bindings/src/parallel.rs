@@ -64,6 +64,30 @@ impl<F: Fitness> Fitness for Stoppable<'_, F> {
     }
 }
 
+/// The walk fitness of each of `genes` on a pool of `threads` threads (one per CPU when
+/// `None`), the GIL released and Ctrl-C honoured; in `genes`' order.
+pub fn evaluate_walks(
+    py: Python<'_>,
+    fitness: &nao_walk::WalkFitness,
+    genes: &[Vec<f64>],
+    threads: Option<usize>,
+) -> PyResult<Vec<f64>> {
+    let pool = pool(threads)?;
+    let stop = Stop::default();
+    let stoppable = Stoppable {
+        inner: fitness,
+        stop: &stop,
+    };
+    // The walk fitness ignores the evaluation seed.
+    let values = supervise(py, &pool, &stop, None, |_| {
+        ga::evaluate_population(&stoppable, genes, 0, 0)
+    })?;
+    if let Some(e) = stop.take() {
+        return Err(e);
+    }
+    values.map_err(errors::ga)
+}
+
 /// The most worker threads a call may ask for.
 const MAX_THREADS: usize = 1024;
 

@@ -631,20 +631,8 @@ pub fn walk_fitness<'py>(
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let rows = population_rows(py, &arrays::float_matrix(genes, "genes")?)?;
     let fitness = walk_fitness_of(py, seconds, urdf)?;
-    let pool = parallel::pool(threads)?;
-    let stop = Stop::default();
-    let stoppable = Stoppable {
-        inner: &fitness,
-        stop: &stop,
-    };
-    // The walk fitness ignores the evaluation seed.
-    let values = parallel::supervise(py, &pool, &stop, None, |_| {
-        ga::evaluate_population(&stoppable, &rows, 0, 0)
-    })?;
-    if let Some(e) = stop.take() {
-        return Err(e);
-    }
-    Ok(PyArray1::from_vec(py, values.map_err(errors::ga)?))
+    let values = parallel::evaluate_walks(py, &fitness, &rows, threads)?;
+    Ok(PyArray1::from_vec(py, values))
 }
 
 /// The walk fitness of the GA: the built-in NAO or the URDF's robot,

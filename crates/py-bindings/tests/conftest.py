@@ -5,6 +5,8 @@ import importlib.util
 import os
 import pathlib
 import signal
+import subprocess
+import time
 from collections.abc import Iterator
 from types import ModuleType
 
@@ -35,6 +37,20 @@ def ray_cluster() -> Iterator[ModuleType]:
         yield ray
     finally:
         ray.shutdown()
+
+
+def kill_one_ray_worker(driver: "subprocess.Popen[str]", task: str, timeout_s: float = 300.0) -> int:
+    """SIGKILLs the first Ray worker seen running `task` (a worker is titled ``ray::<task>``
+    while it runs one) while `driver` runs; returns how many were killed (0 or 1)."""
+    deadline = time.monotonic() + timeout_s
+    while driver.poll() is None and time.monotonic() < deadline:
+        ps = subprocess.run(["pgrep", "-f", f"ray::{task}"], capture_output=True, text=True)
+        pids = [int(pid) for pid in ps.stdout.split()]
+        if pids:
+            os.kill(pids[0], signal.SIGKILL)
+            return 1
+        time.sleep(0.01)
+    return 0
 
 
 def load_example(name: str) -> ModuleType:

@@ -5,7 +5,6 @@ no change to the result; bad options and misuse are named errors."""
 from __future__ import annotations
 
 import json
-import os
 import pathlib
 import signal
 import subprocess
@@ -14,6 +13,7 @@ import time
 from types import ModuleType
 
 import pytest
+from conftest import kill_one_ray_worker
 
 import nao_cpg
 from nao_cpg import ga
@@ -103,17 +103,7 @@ def test_a_killed_worker_is_retried_with_no_change_to_the_result(tmp_path: pathl
     evolve(reference, *args)
     out = tmp_path / "ray"
     p = evolve(out, *args, ray=ray_address(ray_cluster), wait=False)
-    killed = 0
-    deadline = time.monotonic() + 300
-    while p.poll() is None and time.monotonic() < deadline:
-        if killed == 0:
-            # A Ray worker running a walk is titled after the task.
-            ps = subprocess.run(["pgrep", "-f", "ray::_evaluate_chunk"], capture_output=True, text=True)
-            pids = [int(pid) for pid in ps.stdout.split()]
-            if pids:
-                os.kill(pids[0], signal.SIGKILL)
-                killed += 1
-        time.sleep(0.01)
+    killed = kill_one_ray_worker(p, "_evaluate_chunk")
     _, stderr = p.communicate(timeout=300)
     assert p.returncode == 0, stderr
     assert killed == 1, "no worker was caught running a walk"

@@ -5,14 +5,12 @@ misuse are named errors."""
 from __future__ import annotations
 
 import json
-import os
-import signal
 import subprocess
 import sys
-import time
 from types import ModuleType
 
 import pytest
+from conftest import kill_one_ray_worker
 
 import nao_cpg
 
@@ -68,15 +66,7 @@ def test_a_killed_worker_is_retried_with_no_change_to_the_report(ray_cluster: Mo
     args = [*SMALL[:-5], "--seconds", "8", "--seed", "4", "--json"]
     reference = report(robustness(*args))
     p = robustness(*args, "--ray", address(ray_cluster), wait=False)
-    killed = 0
-    deadline = time.monotonic() + 300
-    while p.poll() is None and time.monotonic() < deadline and killed == 0:
-        ps = subprocess.run(["pgrep", "-f", "ray::_run_chunk"], capture_output=True, text=True)
-        pids = [int(pid) for pid in ps.stdout.split()]
-        if pids:
-            os.kill(pids[0], signal.SIGKILL)
-            killed += 1
-        time.sleep(0.01)
+    killed = kill_one_ray_worker(p, "_run_chunk")
     assert report(p) == reference
     assert killed == 1, "no worker was caught walking a course"
 

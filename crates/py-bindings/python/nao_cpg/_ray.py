@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any, TypeVar
 
 T = TypeVar("T")
@@ -28,6 +28,30 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--ray-chunk", type=int, default=1, metavar="N")
     p.add_argument("--ray-retries", type=int, default=3, metavar="N")
     return p
+
+
+def command(name: str, argv: Sequence[str] | None, help_text: Callable[[], str],
+            run: Callable[[argparse.Namespace, list[str]], None]) -> int:
+    """The command line of ``python -m nao_cpg.<name>``: ``run(own options, the command's
+    options)``; returns the exit status (2 for bad options or a failed run, named on stderr)."""
+    from ._nao_cpg import NaoCpgError
+
+    args = list(sys.argv[1:] if argv is None else argv)
+    if "-h" in args or "--help" in args:
+        print(f"usage: python -m nao_cpg.{name} [--ray ADDRESS] [--ray-chunk N] "
+              f"[--ray-retries N] [nao-cpg {name} options]\n\n{USAGE}\n"
+              f"The options of nao-cpg {name}:\n{help_text()}")
+        return 0
+    own, rest = parser().parse_known_args(args)
+    if (problem := check(own)) is not None:
+        print(f"error: {problem}", file=sys.stderr)
+        return 2
+    try:
+        run(own, rest)
+    except (ValueError, NaoCpgError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    return 0
 
 
 def check(own: argparse.Namespace) -> str | None:

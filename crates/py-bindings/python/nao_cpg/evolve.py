@@ -11,6 +11,7 @@ result. ``--ray-chunk N`` sends N genomes per task (default 1).
 
 from __future__ import annotations
 
+import argparse
 import sys
 import time
 from collections.abc import Callable, Sequence
@@ -54,32 +55,20 @@ def run(job: EvolveJob, evaluate: Evaluator, *, quiet: bool = True) -> None:
     job.finish()
 
 
+def _run(own: argparse.Namespace, rest: list[str]) -> None:
+    job = EvolveJob(rest)
+    if own.ray is None:
+        threads = _ray.threads(rest)
+        run(job, lambda genes: job.evaluate(genes, threads=threads), quiet="--quiet" in rest)
+    else:
+        with _ray.stdout_to_stderr():
+            evaluate = ray_evaluator(job, own.ray, own.ray_chunk, own.ray_retries)
+            run(job, evaluate, quiet="--quiet" in rest)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """The command line; returns the exit status (2 for bad options or a failed run)."""
-    args = list(sys.argv[1:] if argv is None else argv)
-    if "-h" in args or "--help" in args:
-        print("usage: python -m nao_cpg.evolve [--ray ADDRESS] [--ray-chunk N] [--ray-retries N] "
-              "[nao-cpg evolve options]\n\n" + _ray.USAGE + "\nThe options of nao-cpg evolve:\n"
-              + _nao_cpg.evolve_help())
-        return 0
-    own, rest = _ray.parser().parse_known_args(args)
-    if (problem := _ray.check(own)) is not None:
-        print(f"error: {problem}", file=sys.stderr)
-        return 2
-    try:
-        job = EvolveJob(rest)
-        if own.ray is None:
-            threads = _ray.threads(rest)
-            evaluate: Evaluator = lambda genes: job.evaluate(genes, threads=threads)  # noqa: E731
-            run(job, evaluate, quiet="--quiet" in rest)
-        else:
-            with _ray.stdout_to_stderr():
-                evaluate = ray_evaluator(job, own.ray, own.ray_chunk, own.ray_retries)
-                run(job, evaluate, quiet="--quiet" in rest)
-    except (ValueError, _nao_cpg.NaoCpgError) as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 2
-    return 0
+    return _ray.command("evolve", argv, _nao_cpg.evolve_help, _run)
 
 
 if __name__ == "__main__":

@@ -9,6 +9,7 @@ retried. ``--ray-chunk N`` sends N courses per task (default 1).
 
 from __future__ import annotations
 
+import argparse
 import sys
 from collections.abc import Sequence
 
@@ -28,32 +29,21 @@ def _run_chunk(spec: tuple[tuple[str, ...], str, str | None], indices: list[int]
     return job.run(indices, threads=1)
 
 
+def _run(own: argparse.Namespace, rest: list[str]) -> None:
+    job = RobustnessJob(rest)
+    indices = list(range(job.courses))
+    if own.ray is None:
+        runs = job.run(indices, threads=_ray.threads(rest))
+    else:
+        spec = (tuple(job.argv), job.params, job.urdf)
+        with _ray.stdout_to_stderr():
+            runs = _ray.mapper(own.ray, own.ray_retries, own.ray_chunk, spec, _run_chunk)(indices)
+    job.report(runs)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """The command line; returns the exit status (2 for bad options or a failed run)."""
-    args = list(sys.argv[1:] if argv is None else argv)
-    if "-h" in args or "--help" in args:
-        print("usage: python -m nao_cpg.robustness [--ray ADDRESS] [--ray-chunk N] [--ray-retries N] "
-              "[nao-cpg robustness options]\n\n" + _ray.USAGE
-              + "\nThe options of nao-cpg robustness:\n" + _nao_cpg.robustness_help())
-        return 0
-    own, rest = _ray.parser().parse_known_args(args)
-    if (problem := _ray.check(own)) is not None:
-        print(f"error: {problem}", file=sys.stderr)
-        return 2
-    try:
-        job = RobustnessJob(rest)
-        indices = list(range(job.courses))
-        if own.ray is None:
-            runs = job.run(indices, threads=_ray.threads(rest))
-        else:
-            spec = (tuple(job.argv), job.params, job.urdf)
-            with _ray.stdout_to_stderr():
-                runs = _ray.mapper(own.ray, own.ray_retries, own.ray_chunk, spec, _run_chunk)(indices)
-        job.report(runs)
-    except (ValueError, _nao_cpg.NaoCpgError) as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 2
-    return 0
+    return _ray.command("robustness", argv, _nao_cpg.robustness_help, _run)
 
 
 if __name__ == "__main__":
