@@ -117,6 +117,8 @@ def test_bad_options_are_named_and_exit_2(tmp_path: pathlib.Path) -> None:
         (["--no-such-option"], "--no-such-option"),
         (["--resume", str(tmp_path / "missing")], "missing"),
         (["--ray-chunk", "0"], "--ray-chunk"),
+        # Nothing listens there: named at once, not after Ray's minutes of retries.
+        (["--ray", "127.0.0.1:1", "--population", "4", "--seconds", "1"], "no Ray cluster at 127.0.0.1:1"),
     ]
     for args, named in cases:
         p = subprocess.run(

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import socket
 import sys
 from collections.abc import Callable, Sequence
 from typing import Any, TypeVar
@@ -48,7 +49,7 @@ def command(name: str, argv: Sequence[str] | None, help_text: Callable[[], str],
         return 2
     try:
         run(own, rest)
-    except (ValueError, NaoCpgError) as e:
+    except (ValueError, NaoCpgError, ClusterError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
     return 0
@@ -78,18 +79,41 @@ def stdout_to_stderr() -> contextlib.AbstractContextManager[object]:
     return contextlib.redirect_stdout(sys.stderr)
 
 
+class ClusterError(Exception):
+    """Ray is missing, or its cluster cannot be reached."""
+
+
+def reachable(address: str, timeout_s: float = 5.0) -> None:
+    """Fails fast if `address` is HOST:PORT and nothing listens there: Ray itself would retry
+    for minutes before giving up."""
+    host, sep, port = address.rpartition(":")
+    if not sep or not port.isdigit():
+        return  # "auto", or a form Ray resolves itself
+    try:
+        socket.create_connection((host, int(port)), timeout=timeout_s).close()
+    except OSError as e:
+        raise ClusterError(f"no Ray cluster at {address}: {e}") from e
+
+
 def mapper(address: str, retries: int, chunk: int, spec: Any,
            work: Callable[[Any, list[T]], list[R]]) -> Callable[[list[T]], list[R]]:
     """A function that maps `work(spec, items)` over chunks of `chunk` items as Ray tasks on the
     cluster at `address` (each task retried `retries` times if its worker dies) and returns the
     results in the items' order. `spec` is put in the object store once."""
-    import ray  # imported here: Ray is needed only with --ray
+    try:
+        import ray  # imported here: Ray is needed only with --ray
+    except ImportError as e:
+        raise ClusterError(f"--ray needs the ray package ({e}): pip install ray") from e
 
     if not ray.is_initialized():
         if address == "local":
             ray.init(include_dashboard=False, log_to_driver=False)
         else:
-            ray.init(address=address, log_to_driver=False)
+            reachable(address)
+            try:
+                ray.init(address=address, log_to_driver=False)
+            except (ConnectionError, RuntimeError) as e:
+                raise ClusterError(f"cannot connect to the Ray cluster at {address}: {e}") from e
     spec_ref = ray.put(spec)
     # A Python exception in the work is the run's error, not a crash to retry.
     task: Any = ray.remote(num_cpus=1, max_retries=retries, retry_exceptions=False)(work)
