@@ -6,6 +6,9 @@
 //!
 //! The walk that shows the whole step unchanged is crates/walk/tests/patched_rapier_walk.rs.
 
+// Matrix entries by row and column read as the formula does.
+#![allow(clippy::needless_range_loop)]
+
 mod common;
 
 use nao_sim::SimOptions;

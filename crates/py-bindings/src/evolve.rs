@@ -16,6 +16,9 @@ use pyo3::prelude::*;
 use crate::errors::{self, Kind};
 use crate::parallel;
 
+/// A genome to walk as Python sees it: its index in the generation, its genes, its seed.
+type Candidate = (usize, Vec<f64>, u64);
+
 /// The command line of `evolve` as the Python module takes it.
 #[derive(Debug, Parser)]
 #[command(name = "python -m nao_cpg.evolve", no_binary_name = true)]
@@ -114,7 +117,7 @@ impl PyEvolveJob {
 
     /// The genomes of the current generation still to evaluate, as `(generation,
     /// [(index, genes, seed), ...])`; None once the search has finished.
-    fn ask(&mut self) -> Option<(usize, Vec<(usize, Vec<f64>, u64)>)> {
+    fn ask(&mut self) -> Option<(usize, Vec<Candidate>)> {
         let ask = self.job.ask()?;
         Some((
             ask.generation,
