@@ -7,9 +7,9 @@ use std::collections::HashMap;
 use std::path::Path;
 use std::time::Instant;
 
+use crate::GaError;
 use crate::checkpoint::{self, Checkpoint};
 use crate::engine::{Ga, GenerationStats, Individual, Outcome, Progress, evaluation_seed};
-use crate::{Bounds, GaError};
 
 /// One genome to evaluate.
 #[derive(Debug, Clone, PartialEq)]
@@ -79,7 +79,8 @@ impl Search {
         let mut search = Self {
             ga,
             generation,
-            known: vec![Known::Ask; genes.len()],
+            // Set by `plan`.
+            known: Vec::new(),
             genes,
             population,
             best,
@@ -326,10 +327,5 @@ impl Search {
             population: self.population.clone(),
             converged: self.converged,
         })
-    }
-
-    /// The search space.
-    pub fn bounds(&self) -> &Bounds {
-        self.ga.bounds()
     }
 }

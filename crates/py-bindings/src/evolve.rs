@@ -3,18 +3,17 @@
 //! generations Python evaluates where it likes — on this process's threads, or as Ray tasks
 //! that rebuild the fitness from [`PyEvolveFitness`].
 
-use std::sync::Arc;
-
 use clap::Parser;
 use nao_cpg_cli::args::EvolveArgs;
 use nao_cpg_cli::commands::evolve::{EvolveJob, fitness_of_settings};
 use nao_sim::RobotModel;
-use nao_walk::{WalkFitness, params_from_genes};
+use nao_walk::WalkFitness;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 use crate::errors::{self, Kind};
 use crate::parallel;
+use crate::walk::genome_rows;
 
 /// A genome to walk as Python sees it: its index in the generation, its genes, its seed.
 type Candidate = (usize, Vec<f64>, u64);
@@ -68,7 +67,6 @@ pub fn evolve_help() -> String {
 #[derive(Debug)]
 pub struct PyEvolveJob {
     job: EvolveJob,
-    fitness: Arc<WalkFitness>,
 }
 
 #[pymethods]
@@ -80,8 +78,7 @@ impl PyEvolveJob {
         let job = py
             .detach(|| EvolveJob::new(&command.args))
             .map_err(|e| job_error(py, &e))?;
-        let fitness = Arc::new(job.fitness().clone());
-        Ok(Self { job, fitness })
+        Ok(Self { job })
     }
 
     /// The output folder.
@@ -94,6 +91,12 @@ impl PyEvolveJob {
     #[getter]
     fn generation(&self) -> usize {
         self.job.search().generation()
+    }
+
+    /// `--quiet`: whether to show no progress.
+    #[getter]
+    fn quiet(&self) -> bool {
+        self.job.quiet()
     }
 
     /// Whether the search has ended.
@@ -136,16 +139,23 @@ impl PyEvolveJob {
             .map_err(|e| job_error(py, &e))
     }
 
-    /// Evaluates `genes` (a list of genomes) on this process's threads (`threads`, default one
-    /// per CPU), the GIL released; the values the command computes.
+    /// Evaluates `genes` (an (n, 11) array-like of genomes) on this process's threads
+    /// (`threads`, default the job's `--threads`, else one per CPU), the GIL released; the
+    /// values the command computes.
     #[pyo3(signature = (genes, *, threads=None))]
     fn evaluate(
         &self,
         py: Python<'_>,
-        genes: Vec<Vec<f64>>,
+        genes: &Bound<'_, PyAny>,
         threads: Option<usize>,
     ) -> PyResult<Vec<f64>> {
-        evaluate_rows(py, &self.fitness, &genes, threads)
+        let rows = genome_rows(py, genes)?;
+        parallel::evaluate_walks(
+            py,
+            self.job.fitness(),
+            &rows,
+            threads.or(self.job.threads()),
+        )
     }
 
     /// After the last generation: replays the best gait and writes best.json with its figures,
@@ -154,19 +164,6 @@ impl PyEvolveJob {
         py.detach(|| self.job.finish())
             .map_err(|e| job_error(py, &e))
     }
-}
-
-fn evaluate_rows(
-    py: Python<'_>,
-    fitness: &WalkFitness,
-    genes: &[Vec<f64>],
-    threads: Option<usize>,
-) -> PyResult<Vec<f64>> {
-    for (i, g) in genes.iter().enumerate() {
-        params_from_genes(g)
-            .map_err(|e| errors::raise(py, Kind::Gene, format!("genome {i}: {e}"), None))?;
-    }
-    parallel::evaluate_walks(py, fitness, genes, threads)
 }
 
 /// The fitness of an `EvolveJob`, rebuilt from its `settings` and `urdf` (None: the built-in
@@ -195,7 +192,13 @@ impl PyEvolveFitness {
     /// The fitness of each genome in `genes` (a list of genomes), on `threads` threads
     /// (default one: a Ray task holds one CPU), the GIL released.
     #[pyo3(signature = (genes, *, threads=1))]
-    fn evaluate(&self, py: Python<'_>, genes: Vec<Vec<f64>>, threads: usize) -> PyResult<Vec<f64>> {
-        evaluate_rows(py, &self.fitness, &genes, Some(threads))
+    fn evaluate(
+        &self,
+        py: Python<'_>,
+        genes: &Bound<'_, PyAny>,
+        threads: usize,
+    ) -> PyResult<Vec<f64>> {
+        let rows = genome_rows(py, genes)?;
+        parallel::evaluate_walks(py, &self.fitness, &rows, Some(threads))
     }
 }

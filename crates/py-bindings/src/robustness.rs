@@ -10,7 +10,6 @@ use nao_sim::RobotModel;
 use nao_walk::robustness::CourseRun;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use rayon::prelude::*;
 
 use crate::errors::{self, Kind};
 use crate::evolve::job_error;
@@ -46,7 +45,6 @@ pub fn robustness_help() -> String {
 pub struct PyRobustnessJob {
     job: RobustnessJob,
     argv: Vec<String>,
-    urdf: Option<String>,
 }
 
 #[pymethods]
@@ -54,17 +52,10 @@ impl PyRobustnessJob {
     #[new]
     fn new(py: Python<'_>, argv: Vec<String>) -> PyResult<Self> {
         let args = parse(&argv)?;
-        let urdf = match &args.body.urdf {
-            Some(path) => Some(
-                std::fs::read_to_string(path)
-                    .map_err(|e| errors::input_file(py, "URDF", path, &e))?,
-            ),
-            None => None,
-        };
         let job = py
             .detach(|| RobustnessJob::new(args))
             .map_err(|e| job_error(py, &e))?;
-        Ok(Self { job, argv, urdf })
+        Ok(Self { job, argv })
     }
 
     /// The job in a worker: the driver's `argv`, and the gait (`params`, JSON) and body
@@ -91,8 +82,8 @@ impl PyRobustnessJob {
             None => nao_sim::nao::model(),
         }
         .map_err(|e| errors::raise(py, Kind::RobotModel, e.to_string(), None))?;
-        let job = RobustnessJob::with(args, params, model).map_err(|e| job_error(py, &e))?;
-        Ok(Self { job, argv, urdf })
+        let job = RobustnessJob::with(args, params, model, urdf).map_err(|e| job_error(py, &e))?;
+        Ok(Self { job, argv })
     }
 
     /// How many courses.
@@ -117,11 +108,12 @@ impl PyRobustnessJob {
     /// The URDF text of the body (None: the built-in NAO).
     #[getter]
     fn urdf(&self) -> Option<String> {
-        self.urdf.clone()
+        self.job.urdf().map(str::to_string)
     }
 
     /// Walks the courses `indices`, each open then closed loop, on `threads` threads (default
-    /// one per CPU), the GIL released: one JSON text per course, for `report`.
+    /// the job's `--threads`, else one per CPU), the GIL released: one JSON text per course,
+    /// for `report`.
     #[pyo3(signature = (indices, *, threads=None))]
     fn run(
         &self,
@@ -135,21 +127,17 @@ impl PyRobustnessJob {
                 self.job.courses()
             )));
         }
-        let pool = parallel::pool(threads)?;
-        let runs = py
-            .detach(|| {
-                pool.install(|| {
-                    indices
-                        .par_iter()
-                        .map(|&i| {
-                            let pair = self.job.course(i)?;
-                            Ok(serde_json::to_string(&pair)?)
-                        })
-                        .collect::<anyhow::Result<Vec<_>>>()
-                })
-            })
+        let pool = parallel::pool(threads.or(self.job.threads()))?;
+        let pairs = py
+            .detach(|| pool.install(|| self.job.walk(&indices)))
             .map_err(|e| errors::raise(py, Kind::Fitness, format!("{e:#}"), None))?;
-        Ok(runs)
+        pairs
+            .iter()
+            .map(|pair| {
+                serde_json::to_string(pair)
+                    .map_err(|e| errors::raise(py, Kind::Invalid, e.to_string(), None))
+            })
+            .collect()
     }
 
     /// Prints the report of the courses' results (`runs`: what `run` returned for courses

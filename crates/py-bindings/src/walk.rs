@@ -579,6 +579,12 @@ fn rows(py: Python<'_>, v: Vec<f32>, n: usize, cols: usize) -> PyResult<Py<PyArr
     Ok(v.into_pyarray(py).reshape([n, cols])?.unbind())
 }
 
+/// The rows of `genes`, an (n, 11) array-like, each checked as CPG genes (a `GeneError`
+/// naming the individual and the gene).
+pub(crate) fn genome_rows(py: Python<'_>, genes: &Bound<'_, PyAny>) -> PyResult<Vec<Vec<f64>>> {
+    population_rows(py, &arrays::float_matrix(genes, "genes")?)
+}
+
 /// The rows of a 2-D genes array, each checked as CPG genes (a `GeneError`
 /// naming the individual and the gene).
 fn population_rows(
@@ -629,7 +635,7 @@ pub fn walk_fitness<'py>(
     threads: Option<usize>,
     urdf: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-    let rows = population_rows(py, &arrays::float_matrix(genes, "genes")?)?;
+    let rows = genome_rows(py, genes)?;
     let fitness = walk_fitness_of(py, seconds, urdf)?;
     let values = parallel::evaluate_walks(py, &fitness, &rows, threads)?;
     Ok(PyArray1::from_vec(py, values))

@@ -32,6 +32,10 @@ pub struct EvolveJob {
     urdf: Option<String>,
     fitness: WalkFitness,
     search: Search,
+    /// `--threads`: how many threads evaluate here (`None`: one per core).
+    threads: Option<usize>,
+    /// `--quiet`: no progress shown.
+    quiet: bool,
     /// When the first generation was asked for (the summary's rate counts from then).
     started: Option<Instant>,
     evaluations: usize,
@@ -41,14 +45,7 @@ impl EvolveJob {
     /// The job of `args`: a fresh run in `--out` (its settings written there), or the run
     /// checkpointed in `--resume`, which evaluates as the run it continues.
     pub fn new(args: &EvolveArgs) -> Result<Self> {
-        let model = body::model(&args.body)?;
-        let urdf = match &args.body.urdf {
-            Some(path) => Some(
-                fs::read_to_string(path)
-                    .with_context(|| format!("cannot read {}", path.display()))?,
-            ),
-            None => None,
-        };
+        let (model, urdf) = body::model_and_urdf(&args.body)?;
         let out = args.resume.clone().unwrap_or_else(|| args.out.clone());
         // The evaluation's own settings live beside the checkpoint, so that a
         // resumed run evaluates as the run it continues.
@@ -89,6 +86,8 @@ impl EvolveJob {
             urdf,
             fitness,
             search,
+            threads: args.threads,
+            quiet: args.quiet,
             started: None,
             evaluations: 0,
         })
@@ -108,6 +107,16 @@ impl EvolveJob {
     /// needs to rebuild [`Self::fitness`] ([`fitness_of_settings`]).
     pub fn settings_json(&self) -> Result<String> {
         Ok(serde_json::to_string(&self.settings)?)
+    }
+
+    /// `--threads`: how many threads evaluate on this machine (`None`: one per core).
+    pub fn threads(&self) -> Option<usize> {
+        self.threads
+    }
+
+    /// `--quiet`: whether to show no progress.
+    pub fn quiet(&self) -> bool {
+        self.quiet
     }
 
     /// The text of the `--urdf` body (`None`: the built-in NAO).
@@ -171,8 +180,8 @@ pub fn fitness_of_settings(settings_json: &str, model: RobotModel) -> Result<Wal
 
 pub fn run(args: &EvolveArgs) -> Result<()> {
     let mut job = EvolveJob::new(args)?;
-    let pool = workers::pool(args.threads)?;
-    let bar = if args.quiet {
+    let pool = workers::pool(job.threads)?;
+    let bar = if job.quiet {
         ProgressBar::hidden()
     } else {
         ProgressBar::new(0)

@@ -20,6 +20,7 @@ pub struct RobustnessJob {
     args: RobustnessArgs,
     params: CpgParams,
     model: RobotModel,
+    urdf: Option<String>,
     config: RobustnessConfig,
 }
 
@@ -27,12 +28,18 @@ impl RobustnessJob {
     /// The job of `args`, the gait and the body read from their files.
     pub fn new(args: RobustnessArgs) -> Result<Self> {
         let params = params_file::load(args.params.as_deref())?;
-        let model = body::model(&args.body)?;
-        Self::with(args, params, model)
+        let (model, urdf) = body::model_and_urdf(&args.body)?;
+        Self::with(args, params, model, urdf)
     }
 
-    /// The job of `args` with this gait and body (a worker's: the driver read the files).
-    pub fn with(args: RobustnessArgs, params: CpgParams, model: RobotModel) -> Result<Self> {
+    /// The job of `args` with this gait and body (`urdf`: its text, `None` for the built-in
+    /// NAO); a worker's, the driver having read the files.
+    pub fn with(
+        args: RobustnessArgs,
+        params: CpgParams,
+        model: RobotModel,
+        urdf: Option<String>,
+    ) -> Result<Self> {
         let spec = course_spec::ranges(args.max_height, args.course_length)?;
         if args.courses == 0 {
             bail!("--courses must be at least 1");
@@ -65,6 +72,7 @@ impl RobustnessJob {
             args,
             params,
             model,
+            urdf,
             config,
         })
     }
@@ -77,6 +85,22 @@ impl RobustnessJob {
     /// The gait walked.
     pub fn params(&self) -> CpgParams {
         self.params
+    }
+
+    /// The text of the `--urdf` body (`None`: the built-in NAO).
+    pub fn urdf(&self) -> Option<&str> {
+        self.urdf.as_deref()
+    }
+
+    /// `--threads`: how many threads walk here (`None`: one per core).
+    pub fn threads(&self) -> Option<usize> {
+        self.args.threads
+    }
+
+    /// The courses `indices`, each walked open loop then closed loop, in parallel on the
+    /// current rayon pool; in `indices`' order.
+    pub fn walk(&self, indices: &[usize]) -> Result<Vec<(CourseRun, CourseRun)>> {
+        indices.par_iter().map(|&i| self.course(i)).collect()
     }
 
     /// Course `index` walked open loop, then closed loop.
@@ -108,12 +132,8 @@ impl RobustnessJob {
 pub fn run(args: RobustnessArgs) -> Result<()> {
     let pool = workers::pool(args.threads)?;
     let job = RobustnessJob::new(args)?;
-    let runs = pool.install(|| {
-        (0..job.courses())
-            .into_par_iter()
-            .map(|i| job.course(i))
-            .collect::<Result<Vec<_>>>()
-    })?;
+    let all: Vec<usize> = (0..job.courses()).collect();
+    let runs = pool.install(|| job.walk(&all))?;
     job.report(runs)
 }
 

@@ -64,14 +64,6 @@ def check(own: argparse.Namespace) -> str | None:
     return None
 
 
-def threads(rest: list[str]) -> int | None:
-    """The command's --threads, for the in-process run."""
-    p = argparse.ArgumentParser(add_help=False, allow_abbrev=False)
-    p.add_argument("--threads", type=int)
-    value: int | None = p.parse_known_args(rest)[0].threads
-    return value
-
-
 def stdout_to_stderr() -> contextlib.AbstractContextManager[object]:
     """Python's stdout sent to stderr: Ray prints its cluster's messages (a worker that died,
     a task retried) on the driver's stdout, which is the command's output (its JSON). The

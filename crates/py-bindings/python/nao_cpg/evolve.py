@@ -58,12 +58,10 @@ def run(job: EvolveJob, evaluate: Evaluator, *, quiet: bool = True) -> None:
 def _run(own: argparse.Namespace, rest: list[str]) -> None:
     job = EvolveJob(rest)
     if own.ray is None:
-        threads = _ray.threads(rest)
-        run(job, lambda genes: job.evaluate(genes, threads=threads), quiet="--quiet" in rest)
+        run(job, job.evaluate, quiet=job.quiet)
     else:
         with _ray.stdout_to_stderr():
-            evaluate = ray_evaluator(job, own.ray, own.ray_chunk, own.ray_retries)
-            run(job, evaluate, quiet="--quiet" in rest)
+            run(job, ray_evaluator(job, own.ray, own.ray_chunk, own.ray_retries), quiet=job.quiet)
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -33,7 +33,7 @@ def _run(own: argparse.Namespace, rest: list[str]) -> None:
     job = RobustnessJob(rest)
     indices = list(range(job.courses))
     if own.ray is None:
-        runs = job.run(indices, threads=_ray.threads(rest))
+        runs = job.run(indices)
     else:
         spec = (tuple(job.argv), job.params, job.urdf)
         with _ray.stdout_to_stderr():
