@@ -113,6 +113,7 @@ pub enum ResetMethod {
 
 /// The sensor readings the feedback uses.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Sensors {
     /// Total normal force under the left foot, N.
     pub left_foot_n: Real,
@@ -128,6 +129,7 @@ pub struct Sensors {
 
 /// What one controller step did, term by term.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ControllerStep<const N: usize> {
     /// The network's outputs and joint targets.
     pub network: NetworkOutput<N>,

@@ -105,6 +105,24 @@ pub enum CpgError {
     /// A gene name that the chromosome does not have.
     #[error("unknown gene name")]
     UnknownGene,
+    /// A pilot was given no driven joints, or more than the robot has.
+    #[error("a pilot drives 1 to 24 joints, {count} were given")]
+    InvalidDrivenJoints {
+        /// How many were given.
+        count: usize,
+    },
+    /// A joint is listed twice among a pilot's driven joints.
+    #[error("joint {joint} is listed twice among the driven joints")]
+    JointListedTwice {
+        /// The joint.
+        joint: Joint,
+    },
+    /// A driven joint's stand angle is NaN or infinite.
+    #[error("the stand angle of joint {joint} is not a finite number")]
+    StandAngleNotFinite {
+        /// The joint.
+        joint: Joint,
+    },
     /// A phase reset was asked for too soon to be carried out.
     #[error("a phase reset needs at least {min_s} s of lead time, {requested_s} s was asked")]
     ResetTooSoon {

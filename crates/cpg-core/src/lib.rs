@@ -11,6 +11,8 @@
 //!   pose controller of eq. 7, and (beyond the paper) gyro feedback to the
 //!   ankles.
 //! - [`controller`]: all of it in one closed loop.
+//! - [`pilot`]: the controller with a walk's start-up: warm-up, ramp from
+//!   the stand pose, the pitch filter and eq. 7's reference.
 //!
 //! Everything is `f32`, fixed-step and deterministic: the same inputs give
 //! the same bits on a PC and on a Cortex-M4F. Nothing allocates; state lives
@@ -20,7 +22,8 @@
 //! - `std` (default): implements `std::error::Error` for [`CpgError`].
 //!   Without it the crate is `#![no_std]` and needs neither an allocator
 //!   nor libm.
-//! - `serde`: `Serialize`/`Deserialize` for parameters and configuration;
+//! - `serde`: `Serialize`/`Deserialize` for parameters, configuration and
+//!   each step's output;
 //!   deserialised [`CpgParams`] are validated like [`CpgParams::new`].
 //!
 //! # Limitations
@@ -57,6 +60,9 @@ mod math;
 pub mod network;
 pub mod oscillator;
 pub mod phase;
+pub mod pilot;
+#[cfg(feature = "serde")]
+mod serde_array;
 
 /// The scalar type: `f32`, which the Cortex-M4F computes in hardware.
 pub type Real = f32;
@@ -72,3 +78,4 @@ pub use oscillator::{
     TimeStep,
 };
 pub use phase::PhaseTracker;
+pub use pilot::{Pilot, PilotConfig};

@@ -19,6 +19,7 @@ pub struct PhaseTracker {
 
 /// What one sample told the tracker.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PhaseSample {
     /// If the signal crossed zero upwards since the last sample: how long
     /// before this sample it did, in seconds (`0 <= ago < dt`).

@@ -104,6 +104,7 @@ pub struct PhaseResetter {
 
 /// What the resetter did in one control step, term by term.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ResetStep {
     /// The feedback to apply to the pacemaker over this step.
     pub feedback: Feedback,

@@ -34,6 +34,7 @@ pub struct PoseController {
 
 /// One application of eq. 7, term by term.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PoseCorrection {
     /// `θ_trunk − θ̂_trunk`, rad.
     pub error: Real,

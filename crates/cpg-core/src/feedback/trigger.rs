@@ -85,6 +85,7 @@ pub enum Verdict {
 
 /// The judgement of one support change, term by term.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SupportChange {
     /// The new support leg.
     pub leg: Leg,

@@ -78,6 +78,7 @@ impl fmt::Display for Joint {
 
 /// One angle per [`Joint`], in radians, in the NAO's sign conventions.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct JointAngles(pub [Real; JOINT_COUNT]);
 
 impl JointAngles {

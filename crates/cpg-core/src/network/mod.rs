@@ -103,8 +103,10 @@ impl<const N: usize> Default for NetworkInputs<N> {
 
 /// What one network step produced, term by term.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct NetworkOutput<const N: usize> {
     /// Every oscillator's output `o` (eq. 4), in topology order.
+    #[cfg_attr(feature = "serde", serde(with = "crate::serde_array"))]
     pub outputs: [Real; N],
     /// The joint targets: `bias + gain · o` for driven joints, the fixed
     /// pose (Table 2) for the others. Radians.

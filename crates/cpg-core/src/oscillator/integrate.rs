@@ -4,8 +4,17 @@ use crate::{CpgError, Real};
 
 /// A validated, positive and finite time step in seconds.
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "Real"))]
 pub struct TimeStep(Real);
+
+impl TryFrom<Real> for TimeStep {
+    type Error = CpgError;
+
+    fn try_from(dt: Real) -> Result<Self, CpgError> {
+        Self::new(dt)
+    }
+}
 
 impl TimeStep {
     /// A time step of `dt` seconds; fails unless `dt` is positive and finite.

@@ -1,0 +1,233 @@
+//! The controller as a robot runs it: the CPG's warm-up before the walk, the ramp from the
+//! stand pose into the CPG's targets, the trunk-pitch filter and eq. 7's reference. One control
+//! period in: the raw sensor readings; out: the targets of the driven joints.
+//!
+//! The host's simulated walks and the firmware run this same type, so that the image that is
+//! flashed computes what the simulation was tuned with, bit for bit.
+
+use crate::{
+    ControllerConfig, ControllerStep, CpgController, CpgError, CpgParams, JOINT_COUNT, Joint,
+    JointAngles, PAPER_OSCILLATORS, PaperNetwork, Real, Sensors, TimeStep,
+};
+
+/// How the pilot starts a walk and conditions the pitch. Step counts are in control periods.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct PilotConfig {
+    /// The feedback (its pose reference θ_ref is replaced by the first reading's pitch).
+    pub control: ControllerConfig,
+    /// The control period.
+    pub dt: TimeStep,
+    /// Periods the CPG runs open loop on a robot standing still before the walk, so that the
+    /// walk starts on its limit cycle rather than in its start-up transient.
+    pub warmup_steps: u32,
+    /// Periods over which the targets blend from the stand pose into the CPG's; at least 1.
+    pub ramp_steps: u32,
+    /// Periods after the ramp over which the gait's own mean pitch is measured to become
+    /// eq. 7's reference; 0: the stand pose's pitch, as in the paper.
+    pub pose_reference_steps: u32,
+    /// Time constant of the low-pass filter on the pitch that pose control sees, s; 0: none.
+    /// In `f64` so that every target computes the filter's factor with the same bits.
+    pub pitch_filter_s: f64,
+}
+
+/// A first-order low-pass filter.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct LowPass {
+    alpha: Real,
+    value: Option<Real>,
+}
+
+impl LowPass {
+    fn new(dt_s: f64, time_constant_s: f64) -> Self {
+        let alpha = if time_constant_s > 0.0 {
+            (dt_s / (dt_s + time_constant_s)) as Real
+        } else {
+            1.0
+        };
+        Self { alpha, value: None }
+    }
+
+    /// Starts over from `value`, as if it had been the input all along.
+    fn restart(&mut self, value: Real) {
+        self.value = Some(value);
+    }
+
+    fn update(&mut self, x: Real) -> Real {
+        let v = match self.value {
+            Some(v) => v + self.alpha * (x - v),
+            None => x,
+        };
+        self.value = Some(v);
+        v
+    }
+}
+
+/// The CPG controller of a walk with its start-up (see the module's documentation).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pilot {
+    cpg: CpgController<PAPER_OSCILLATORS>,
+    dt: TimeStep,
+    /// The driven joints in the order of the targets; the first `joint_count` are used.
+    joints: [Joint; JOINT_COUNT],
+    joint_count: u8,
+    /// Their stand angles, rad.
+    stand: JointAngles,
+    theta_ref: Real,
+    pitch: LowPass,
+    step: u32,
+    ramp_steps: u32,
+    reference_from: u32,
+    reference_to: u32,
+    pitch_sum: f64,
+    gait_pitch: Option<Real>,
+}
+
+impl Pilot {
+    /// A pilot for the genes `params`, driving `joints` (each once, at most [`JOINT_COUNT`])
+    /// from their stand angles (rad). `first` is the reading of the robot standing before the
+    /// walk: its trunk pitch is eq. 7's reference, as the paper's stand pose is.
+    pub fn new(
+        params: CpgParams,
+        config: &PilotConfig,
+        joints: &[(Joint, Real)],
+        first: &Sensors,
+    ) -> Result<Self, CpgError> {
+        if joints.is_empty() || joints.len() > JOINT_COUNT {
+            return Err(CpgError::InvalidDrivenJoints {
+                count: joints.len(),
+            });
+        }
+        if let Some(i) = (1..joints.len()).find(|&i| joints[..i].iter().any(|j| j.0 == joints[i].0))
+        {
+            return Err(CpgError::JointListedTwice { joint: joints[i].0 });
+        }
+        if let Some(&(joint, _)) = joints.iter().find(|j| !j.1.is_finite()) {
+            return Err(CpgError::StandAngleNotFinite { joint });
+        }
+        if !first.trunk_pitch_rad.is_finite() {
+            return Err(CpgError::InvalidControllerParameter {
+                name: "first trunk_pitch_rad",
+                value: first.trunk_pitch_rad,
+                requirement: "eq. 7's reference must be finite",
+            });
+        }
+        if config.ramp_steps == 0 {
+            return Err(CpgError::InvalidControllerParameter {
+                name: "ramp_steps",
+                value: 0.0,
+                requirement: "must be at least 1",
+            });
+        }
+        if !(config.pitch_filter_s.is_finite() && config.pitch_filter_s >= 0.0) {
+            return Err(CpgError::InvalidControllerParameter {
+                name: "pitch_filter_s",
+                value: config.pitch_filter_s as Real,
+                requirement: "must be a finite time >= 0 s",
+            });
+        }
+        let dt = config.dt;
+        let mut control = config.control;
+        control.pose.theta_ref = first.trunk_pitch_rad;
+        let mut cpg = CpgController::new(PaperNetwork::paper(params), control)?;
+        // Open loop on a robot standing still: the walk starts on the CPG's limit cycle.
+        let idle = Sensors {
+            left_foot_n: 0.0,
+            right_foot_n: 0.0,
+            trunk_pitch_rad: first.trunk_pitch_rad,
+            trunk_pitch_rate_rad_s: 0.0,
+        };
+        let mut open = CpgController::new(cpg.network().clone(), ControllerConfig::open_loop())?;
+        for _ in 0..config.warmup_steps {
+            open.step(dt, &idle);
+        }
+        cpg.network_mut().set_states(open.network().states())?;
+        let mut driven = Joint::ALL;
+        let mut stand = JointAngles([0.0; JOINT_COUNT]);
+        for (slot, &(joint, angle)) in driven.iter_mut().zip(joints) {
+            *slot = joint;
+            stand.0[joint.index()] = angle;
+        }
+        let reference_from = config.ramp_steps;
+        Ok(Self {
+            cpg,
+            dt,
+            joints: driven,
+            stand,
+            joint_count: joints.len() as u8,
+            theta_ref: first.trunk_pitch_rad,
+            pitch: LowPass::new(f64::from(dt.seconds()), config.pitch_filter_s),
+            step: 0,
+            ramp_steps: config.ramp_steps,
+            reference_from,
+            reference_to: reference_from.saturating_add(config.pose_reference_steps),
+            pitch_sum: 0.0,
+            gait_pitch: None,
+        })
+    }
+
+    /// The driven joints, in the order of the targets.
+    pub fn joints(&self) -> &[Joint] {
+        &self.joints[..usize::from(self.joint_count)]
+    }
+
+    /// The stand angle of `joint`, rad (0 for joints not driven).
+    pub fn stand_angle(&self, joint: Joint) -> Real {
+        self.stand[joint]
+    }
+
+    /// The control period, s.
+    pub fn period_s(&self) -> Real {
+        self.dt.seconds()
+    }
+
+    /// The CPG controller (its network, its resets).
+    pub fn controller(&self) -> &CpgController<PAPER_OSCILLATORS> {
+        &self.cpg
+    }
+
+    /// One control period: `sensors` are the raw readings at its start (the trunk pitch
+    /// unfiltered); writes the targets to hold until the next one into `targets`, rad, in
+    /// [`Self::joints`] order (extra entries are left alone), and returns what the controller
+    /// did.
+    pub fn step(
+        &mut self,
+        sensors: &Sensors,
+        targets: &mut [Real],
+    ) -> ControllerStep<PAPER_OSCILLATORS> {
+        let step = self.step;
+        // Until the reference window closes the controller sees no pitch error, afterwards the
+        // filtered pitch relative to the gait's own mean over the window.
+        if step == self.reference_to && self.reference_to != self.reference_from {
+            let mean =
+                (self.pitch_sum / f64::from(self.reference_to - self.reference_from)) as Real;
+            self.gait_pitch = Some(mean);
+            // Otherwise the stand pose's pitch, still in a slow filter, would be an error that
+            // pose control corrects for seconds after it starts.
+            self.pitch.restart(mean);
+        }
+        let filtered = self.pitch.update(sensors.trunk_pitch_rad);
+        let trunk_pitch_rad = match self.gait_pitch {
+            Some(mean) => self.theta_ref + (filtered - mean),
+            None if self.reference_to == self.reference_from => filtered,
+            None => {
+                if step >= self.reference_from {
+                    self.pitch_sum += f64::from(sensors.trunk_pitch_rad);
+                }
+                self.theta_ref
+            }
+        };
+        let input = Sensors {
+            trunk_pitch_rad,
+            ..*sensors
+        };
+        let out = self.cpg.step(self.dt, &input);
+        let blend = ((step as Real + 1.0) / self.ramp_steps as Real).min(1.0);
+        for (target, &joint) in targets.iter_mut().zip(self.joints()) {
+            let stand = self.stand[joint];
+            *target = stand + blend * (out.network.targets[joint] - stand);
+        }
+        self.step = self.step.saturating_add(1);
+        out
+    }
+}
