@@ -130,6 +130,62 @@ pub struct NetworkArgs {
     pub out: CsvOut,
 }
 
+/// Who computes the joint targets.
+#[derive(Debug, Clone, Args)]
+pub struct ControllerArgs {
+    /// Who computes the joint targets: `host` (this process) or `firmware[=ELF]`, the same
+    /// controller as a Cortex-M4F image on QEMU's mps2-an386, spoken to over its UART each
+    /// control period (bit for bit the same walk). ELF defaults to $NAO_CPG_FIRMWARE or the
+    /// image scripts/build-firmware builds in this checkout.
+    #[arg(long, value_name = "host|firmware[=ELF]", default_value = "host", value_parser = parse_controller)]
+    pub controller: ControllerArg,
+    /// The longest wait for each of the firmware's replies, ms (a hung emulator is an error
+    /// after it).
+    #[arg(long, value_name = "MS", default_value_t = 2000,
+          value_parser = clap::value_parser!(u64).range(1..=600_000))]
+    pub firmware_timeout: u64,
+}
+
+/// `--controller`'s value.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ControllerArg {
+    /// This process.
+    Host,
+    /// The firmware image, or the default one.
+    Firmware(Option<PathBuf>),
+}
+
+fn parse_controller(text: &str) -> Result<ControllerArg, String> {
+    match text.split_once('=') {
+        None if text == "host" => Ok(ControllerArg::Host),
+        None if text == "firmware" => Ok(ControllerArg::Firmware(None)),
+        Some(("firmware", elf)) if !elf.is_empty() => {
+            Ok(ControllerArg::Firmware(Some(PathBuf::from(elf))))
+        }
+        _ => Err(format!(
+            "`{text}` is neither `host`, `firmware` nor `firmware=ELF`"
+        )),
+    }
+}
+
+impl ControllerArgs {
+    /// The walk's controller.
+    pub fn controller(&self) -> nao_walk::Controller {
+        match &self.controller {
+            ControllerArg::Host => nao_walk::Controller::Host,
+            ControllerArg::Firmware(elf) => {
+                let elf = elf
+                    .clone()
+                    .unwrap_or_else(nao_walk::firmware::default_image);
+                nao_walk::Controller::Firmware(nao_walk::firmware::FirmwareOptions {
+                    reply_timeout: std::time::Duration::from_millis(self.firmware_timeout),
+                    ..nao_walk::firmware::FirmwareOptions::new(elf)
+                })
+            }
+        }
+    }
+}
+
 /// Which feedback a closed-loop walk uses.
 #[derive(Debug, Args)]
 pub struct FeedbackArgs {
@@ -242,6 +298,8 @@ pub struct WalkArgs {
     pub open_loop: bool,
     #[command(flatten)]
     pub feedback: FeedbackArgs,
+    #[command(flatten)]
+    pub controller: ControllerArgs,
     /// Obstacles from a JSON file (see nao_sim::terrain).
     #[arg(long, value_name = "FILE", conflicts_with = "obstacles")]
     pub terrain: Option<PathBuf>,
@@ -512,6 +570,8 @@ pub struct RobustnessArgs {
     pub push_duration: f64,
     #[command(flatten)]
     pub feedback: FeedbackArgs,
+    #[command(flatten)]
+    pub controller: ControllerArgs,
     /// Worker threads; default: one per core.
     #[arg(long, value_name = "T")]
     pub threads: Option<usize>,

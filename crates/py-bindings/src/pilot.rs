@@ -122,8 +122,14 @@ impl PyPilot {
                      must be finite"
                 )));
             }
-            let pilot = Pilot::new(self.params, &self.config, &self.stand, &sensors)
-                .map_err(|e| errors::invalid(e.to_string()))?;
+            let pilot = self
+                .config
+                .pilot_config()
+                .map_err(|e| errors::invalid(e.to_string()))
+                .and_then(|config| {
+                    Pilot::new(self.params, &config, &self.stand, &sensors)
+                        .map_err(|e| errors::invalid(e.to_string()))
+                })?;
             self.pilot = Some(pilot);
         }
         let mut targets = vec![0.0; self.stand.len()];

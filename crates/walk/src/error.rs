@@ -20,6 +20,9 @@ pub enum WalkError {
         /// What it must satisfy.
         requirement: &'static str,
     },
+    /// The controller firmware failed.
+    #[error(transparent)]
+    Firmware(#[from] crate::firmware::FirmwareError),
     /// The CPG drives none of the simulated joints.
     #[error("the model has none of the joints the CPG drives")]
     NoDrivenJoints,

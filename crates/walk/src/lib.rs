@@ -20,6 +20,7 @@
 mod config;
 pub mod ensemble;
 mod error;
+pub mod firmware;
 mod fitness;
 mod pilot;
 pub mod robustness;
@@ -31,4 +32,4 @@ pub use fitness::{
     ALPHA, GAMMA, Robust, WalkFitness, clearance_factor, fitness, gene_bounds, params_from_genes,
 };
 pub use pilot::Pilot;
-pub use run::{StepView, WalkOutcome, walk};
+pub use run::{Controller, StepView, WalkOutcome, walk, walk_with};

@@ -11,7 +11,7 @@ use rand::{RngExt, SeedableRng};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::{Push, WalkConfig, WalkError, walk};
+use crate::{Controller, Push, WalkConfig, WalkError, walk_with};
 
 /// What to run.
 #[derive(Debug, Clone)]
@@ -36,6 +36,8 @@ pub struct RobustnessConfig {
     /// How long each push lasts, s ([`Push::duration_s`]): 0 (the default) a
     /// blow, longer a steady force of `J / push_duration_s` N.
     pub push_duration_s: f64,
+    /// Who computes the joint targets. Default this process.
+    pub controller: Controller,
 }
 
 impl Default for RobustnessConfig {
@@ -49,6 +51,7 @@ impl Default for RobustnessConfig {
             walk: WalkConfig::default(),
             push_n_s: None,
             push_duration_s: 0.0,
+            controller: Controller::Host,
         }
     }
 }
@@ -317,7 +320,7 @@ pub fn course_pair(
             .push_n_s
             .map(|j| course_push(seed, j, config.push_duration_s, walk_config.seconds));
         walk_config.pushes.extend(push);
-        let out = walk(model, params, &walk_config, &mut |_| {})?;
+        let out = walk_with(model, params, &walk_config, &config.controller, &mut |_| {})?;
         Ok(CourseRun {
             course_seed: seed,
             fell: out.metrics.fell,

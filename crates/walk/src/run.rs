@@ -3,7 +3,44 @@
 use cpg_core::{ControllerStep, CpgParams, Joint, PAPER_OSCILLATORS, Sensors as CpgSensors};
 use nao_sim::{JointId, RobotModel, Sensors, Simulation, WalkMetrics, WalkRecorder};
 
+use crate::firmware::{FirmwareOptions, FirmwarePilot, FirmwareReport};
 use crate::{Pilot, WalkConfig, WalkError, fitness};
+
+/// Who computes a walk's joint targets.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub enum Controller {
+    /// cpg-core's pilot in this process.
+    #[default]
+    Host,
+    /// The same pilot in the controller firmware, on an emulated Cortex-M4F.
+    Firmware(FirmwareOptions),
+}
+
+/// A started controller.
+enum Driver {
+    Host(Box<Pilot>),
+    Firmware(Box<FirmwarePilot>),
+}
+
+impl Driver {
+    fn step(
+        &mut self,
+        sensors: &CpgSensors,
+        targets: &mut [f32],
+    ) -> Result<ControllerStep<PAPER_OSCILLATORS>, WalkError> {
+        match self {
+            Self::Host(pilot) => Ok(pilot.step(sensors, targets)),
+            Self::Firmware(pilot) => Ok(pilot.step(sensors, targets)?),
+        }
+    }
+
+    fn resets(&self) -> u32 {
+        match self {
+            Self::Host(pilot) => pilot.controller().resets(),
+            Self::Firmware(pilot) => pilot.resets(),
+        }
+    }
+}
 
 /// What the controller reads of the simulated sensors.
 fn cpg_input(sensors: &Sensors) -> CpgSensors {
@@ -41,6 +78,8 @@ pub struct WalkOutcome {
     pub phase_resets: u32,
     /// The paper's fitness of this walk ([`fitness`]).
     pub fitness: f64,
+    /// What the firmware reported, when it was the controller.
+    pub firmware: Option<FirmwareReport>,
 }
 
 /// Walks the robot described by `model` with the CPG's genes `params`.
@@ -50,6 +89,17 @@ pub fn walk(
     model: &RobotModel,
     params: CpgParams,
     config: &WalkConfig,
+    observer: &mut dyn FnMut(&StepView<'_>),
+) -> Result<WalkOutcome, WalkError> {
+    walk_with(model, params, config, &Controller::Host, observer)
+}
+
+/// [`walk`] with the joint targets computed by `controller`.
+pub fn walk_with(
+    model: &RobotModel,
+    params: CpgParams,
+    config: &WalkConfig,
+    controller: &Controller,
     observer: &mut dyn FnMut(&StepView<'_>),
 ) -> Result<WalkOutcome, WalkError> {
     config.validate()?;
@@ -66,14 +116,27 @@ pub fn walk(
         .collect();
     let stand: Vec<(Joint, f32)> = driven.iter().map(|&(_, j, q)| (j, q)).collect();
     let mut sensors = sim.sensors();
-    let mut pilot = Pilot::new(params, config, &stand, &cpg_input(&sensors))?;
+    let first = cpg_input(&sensors);
+    let pilot_config = config.pilot_config()?;
+    let mut pilot = match controller {
+        Controller::Host => {
+            Driver::Host(Box::new(Pilot::new(params, &pilot_config, &stand, &first)?))
+        }
+        Controller::Firmware(options) => Driver::Firmware(Box::new(FirmwarePilot::start(
+            options,
+            params,
+            &pilot_config,
+            &stand,
+            &first,
+        )?)),
+    };
     let mut targets = vec![0.0; driven.len()];
     let mut recorder = WalkRecorder::new();
     recorder.record(&sim, &sensors);
     let periods = (config.seconds / f64::from(config.sim.control_period_s)).round() as usize;
     let per_period = sim.steps_per_control();
     for _ in 0..periods {
-        let out = pilot.step(&cpg_input(&sensors), &mut targets);
+        let out = pilot.step(&cpg_input(&sensors), &mut targets)?;
         for (&(id, _, _), &q) in driven.iter().zip(&targets) {
             sim.set_target_clamped(id, q);
         }
@@ -105,7 +168,11 @@ pub fn walk(
     let metrics = recorder.metrics();
     Ok(WalkOutcome {
         fitness: fitness(&metrics),
-        phase_resets: pilot.controller().resets(),
+        phase_resets: pilot.resets(),
         metrics,
+        firmware: match pilot {
+            Driver::Host(_) => None,
+            Driver::Firmware(f) => Some(f.report().clone()),
+        },
     })
 }

@@ -66,6 +66,7 @@ impl RobustnessJob {
             closed_loop: args.feedback.control()?,
             push_n_s: (args.push > 0.0).then_some(args.push),
             push_duration_s: args.push_duration,
+            controller: args.controller.controller(),
         };
         config.walk.validate().context("invalid --seconds")?;
         Ok(Self {

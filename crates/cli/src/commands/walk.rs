@@ -7,7 +7,8 @@ use cpg_core::{ControllerConfig, Topology};
 use nao_cpg_plots::{Obstacle, PhaseReset, Size, TorsoPath, phase_reset, torso_path};
 use nao_record::{RecordError, Recorder, RecordingStats};
 use nao_sim::{ObstacleCourse, ObstacleShape};
-use nao_walk::{StepView, WalkConfig, walk};
+use nao_walk::firmware::FirmwareReport;
+use nao_walk::{StepView, WalkConfig, walk_with};
 use serde_json::{Value, json};
 
 use crate::args::WalkArgs;
@@ -94,7 +95,8 @@ pub fn run(args: &WalkArgs) -> Result<()> {
     let mut trace = args.plot.as_ref().map(|_| PhaseTrace::new());
     let mut simulated_s = 0.0;
 
-    let out = walk(&model, params, &config, &mut |step| {
+    let controller = args.controller.controller();
+    let out = walk_with(&model, params, &config, &controller, &mut |step| {
         simulated_s = step.time_s;
         if let Some(r) = recording.as_mut().filter(|r| r.error.is_none()) {
             r.error = r.recorder.record(step).err();
@@ -144,6 +146,9 @@ pub fn run(args: &WalkArgs) -> Result<()> {
         if !plots.is_empty() {
             value["plots"] = json!(plots);
         }
+        if let Some(f) = &out.firmware {
+            value["firmware"] = firmware_json(f);
+        }
         println!("{value}");
     } else {
         println!(
@@ -170,6 +175,9 @@ pub fn run(args: &WalkArgs) -> Result<()> {
                 "closed loop"
             }
         );
+        if let Some(f) = &out.firmware {
+            println!("{}", firmware_text(f));
+        }
         if let Some(r) = &recorded {
             eprintln!("{}", r.text());
         }
@@ -179,6 +187,46 @@ pub fn run(args: &WalkArgs) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// The Cortex-M4's clock the time estimates are for, MHz (an STM32F4's).
+const M4_MHZ: f64 = 168.0;
+
+fn firmware_text(f: &FirmwareReport) -> String {
+    let h = &f.hello;
+    let mut text = format!(
+        "controller: firmware (emulated Cortex-M4F), {} steps; state: Pilot {} B, CpgController<{}> {} B",
+        f.ticks.len(),
+        h.pilot_bytes,
+        h.oscillators,
+        h.controller_bytes
+    );
+    if let Some([min, median, max]) = f.instructions_per_step() {
+        text += &format!(
+            "\ninstructions per control step: median {median}, min {min}, max {max} \
+             (~{:.0} us median, {:.0} us max at {M4_MHZ} MHz and 1 cycle per instruction)",
+            median as f64 / M4_MHZ,
+            max as f64 / M4_MHZ
+        );
+    }
+    text
+}
+
+fn firmware_json(f: &FirmwareReport) -> Value {
+    let h = &f.hello;
+    let instructions = f.instructions_per_step().map(|[min, median, max]| {
+        json!({"min": min, "median": median, "max": max,
+               "median_us_at_168_mhz": median as f64 / M4_MHZ,
+               "max_us_at_168_mhz": max as f64 / M4_MHZ})
+    });
+    json!({
+        "steps": f.ticks.len(),
+        "protocol_version": h.version,
+        "pilot_bytes": h.pilot_bytes,
+        "controller_bytes": h.controller_bytes,
+        "instructions_per_tick": h.instructions_per_tick,
+        "instructions_per_step": instructions,
+    })
 }
 
 /// A finished recording, for the report.

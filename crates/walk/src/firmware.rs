@@ -1,0 +1,516 @@
+//! The controller firmware as a walk's controller: cpg-core's `Pilot` on an emulated
+//! Cortex-M4F (QEMU's mps2-an386), spoken to over its UART with cpg-link's frames.
+//!
+//! QEMU connects the board's UART to a TCP socket this side listens on; every control period
+//! one request goes out and one reply must come back within [`FirmwareOptions::reply_timeout`].
+//! Whatever goes wrong — QEMU missing or dying, a damaged or late frame, an image of another
+//! protocol version — ends the walk with a [`FirmwareError`] that names it, and QEMU is killed
+//! when the controller is dropped.
+
+use std::collections::VecDeque;
+use std::io::{ErrorKind, Read, Write};
+use std::net::{TcpListener, TcpStream};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::sync::{Arc, Mutex};
+use std::thread;
+use std::time::{Duration, Instant};
+
+use cpg_core::{
+    ControllerStep, CpgParams, JOINT_COUNT, Joint, PAPER_OSCILLATORS, Pilot, PilotConfig, Sensors,
+};
+use cpg_link::{Accumulator, Hello, LinkError, MAX_FRAME, Refusal, Reply, Request, Start, VERSION};
+
+/// How to run the controller firmware.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FirmwareOptions {
+    /// The controller image (an ELF of `cpg-core-controller`).
+    pub elf: PathBuf,
+    /// The emulator. Default `qemu-system-arm` on `PATH`.
+    pub qemu: PathBuf,
+    /// Longest wait for each reply. Default 2 s: a control step takes well under a millisecond
+    /// of the emulator's time, so only a hung or overloaded emulator comes near it.
+    pub reply_timeout: Duration,
+    /// Longest wait for QEMU to start and connect. Default 20 s.
+    pub start_timeout: Duration,
+    /// More arguments for QEMU (tracing, `-S` to freeze the CPU, ...).
+    pub qemu_args: Vec<String>,
+    /// The protocol version the host announces: [`cpg_link::VERSION`] unless a test wants the
+    /// image to refuse it.
+    #[doc(hidden)]
+    pub announce_version: u16,
+    /// Flips a byte of the request of this control step (numbered from 0), for tests.
+    #[doc(hidden)]
+    pub corrupt_step: Option<u64>,
+}
+
+impl FirmwareOptions {
+    /// The defaults for `elf`.
+    pub fn new(elf: impl Into<PathBuf>) -> Self {
+        Self {
+            elf: elf.into(),
+            qemu: PathBuf::from("qemu-system-arm"),
+            reply_timeout: Duration::from_secs(2),
+            start_timeout: Duration::from_secs(20),
+            qemu_args: Vec::new(),
+            announce_version: VERSION,
+            corrupt_step: None,
+        }
+    }
+}
+
+/// What can go wrong with the firmware controller.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum FirmwareError {
+    /// The image is not there.
+    #[error("no controller image at {0}: build it with scripts/build-firmware")]
+    MissingImage(PathBuf),
+    /// QEMU could not be started.
+    #[error("cannot start {qemu}: {source}")]
+    Spawn {
+        /// The emulator.
+        qemu: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// A socket operation failed.
+    #[error("the serial link to QEMU: {0}")]
+    Io(#[from] std::io::Error),
+    /// QEMU ended.
+    #[error("QEMU exited ({status}) {when}{output}")]
+    Exited {
+        /// Its exit status.
+        status: String,
+        /// During what.
+        when: String,
+        /// The end of what it printed.
+        output: String,
+    },
+    /// No reply in time.
+    #[error("no reply from the controller {when} within {timeout_ms} ms")]
+    Timeout {
+        /// During what.
+        when: String,
+        /// The limit.
+        timeout_ms: u128,
+    },
+    /// A reply frame was damaged.
+    #[error("damaged reply {when}: {source}")]
+    BadReply {
+        /// During what.
+        when: String,
+        /// How.
+        source: LinkError,
+    },
+    /// A reply answered another request.
+    #[error("reply {got} {when} answers another request than {expected}: a late or lost frame")]
+    OutOfSequence {
+        /// During what.
+        when: String,
+        /// The request's sequence number.
+        expected: u32,
+        /// The reply's.
+        got: u32,
+    },
+    /// The controller refused a request.
+    #[error("the controller refused the request {when}: {why}")]
+    Refused {
+        /// During what.
+        when: String,
+        /// Its reason.
+        why: String,
+    },
+    /// A reply of the wrong kind.
+    #[error("unexpected reply {when}: {reply}")]
+    Unexpected {
+        /// During what.
+        when: String,
+        /// What came.
+        reply: String,
+    },
+}
+
+/// What the firmware said of itself and measured in a walk.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FirmwareReport {
+    /// Its answer to the handshake (version, state sizes, timer calibration).
+    pub hello: Hello,
+    /// Each control step's duration in ticks of its timer.
+    pub ticks: Vec<u32>,
+}
+
+impl FirmwareReport {
+    /// Instructions per control step (fewest, median, most), from the timer's ticks and its
+    /// calibration; `None` without either. The resolution is one tick.
+    pub fn instructions_per_step(&self) -> Option<[u64; 3]> {
+        let per_tick = u64::from(self.hello.instructions_per_tick);
+        let mut ticks = self.ticks.clone();
+        ticks.sort_unstable();
+        let (first, last) = (ticks.first()?, ticks.last()?);
+        (per_tick > 0)
+            .then(|| [*first, ticks[ticks.len() / 2], *last].map(|t| u64::from(t) * per_tick))
+    }
+}
+
+/// A QEMU process, killed on drop, and the tail of what it printed.
+#[derive(Debug)]
+struct Qemu {
+    child: Child,
+    output: Arc<Mutex<Vec<u8>>>,
+}
+
+/// Keeps at most this much of QEMU's output for error messages.
+const OUTPUT_TAIL: usize = 2048;
+
+impl Qemu {
+    fn spawn(options: &FirmwareOptions, port: u16) -> Result<Self, FirmwareError> {
+        let mut child = Command::new(&options.qemu)
+            .args(["-cpu", "cortex-m4", "-machine", "mps2-an386"])
+            .args(["-display", "none", "-monitor", "none"])
+            // Each instruction advances the emulated clock 1 ns: the firmware's timer counts
+            // instructions, and runs are deterministic.
+            .args(["-icount", "shift=0"])
+            .args(["-semihosting-config", "enable=on,target=native"])
+            .arg("-serial")
+            .arg(format!("tcp:127.0.0.1:{port},nodelay=on"))
+            .args(&options.qemu_args)
+            .arg("-kernel")
+            .arg(&options.elf)
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .map_err(|source| FirmwareError::Spawn {
+                qemu: options.qemu.clone(),
+                source,
+            })?;
+        let output = Arc::new(Mutex::new(Vec::new()));
+        for pipe in [
+            child
+                .stdout
+                .take()
+                .map(|p| Box::new(p) as Box<dyn Read + Send>),
+            child
+                .stderr
+                .take()
+                .map(|p| Box::new(p) as Box<dyn Read + Send>),
+        ]
+        .into_iter()
+        .flatten()
+        {
+            let output = Arc::clone(&output);
+            thread::spawn(move || collect(pipe, &output));
+        }
+        Ok(Self { child, output })
+    }
+
+    /// QEMU's exit, if it has exited (waiting up to `grace` for it).
+    fn exited(&mut self, when: &str, grace: Duration) -> Option<FirmwareError> {
+        let deadline = Instant::now() + grace;
+        loop {
+            if let Ok(Some(status)) = self.child.try_wait() {
+                // The pipes' readers may still be copying its last words.
+                thread::sleep(Duration::from_millis(20));
+                let output = self.output.lock().map(|o| o.clone()).unwrap_or_default();
+                let output = String::from_utf8_lossy(&output).trim().to_string();
+                return Some(FirmwareError::Exited {
+                    status: status.to_string(),
+                    when: when.to_string(),
+                    output: if output.is_empty() {
+                        String::new()
+                    } else {
+                        format!(": {output}")
+                    },
+                });
+            }
+            if Instant::now() >= deadline {
+                return None;
+            }
+            thread::sleep(Duration::from_millis(10));
+        }
+    }
+}
+
+impl Drop for Qemu {
+    fn drop(&mut self) {
+        let _ = self.child.kill();
+        let _ = self.child.wait();
+    }
+}
+
+fn collect(mut pipe: Box<dyn Read + Send>, output: &Mutex<Vec<u8>>) {
+    let mut buf = [0u8; 512];
+    while let Ok(n) = pipe.read(&mut buf) {
+        if n == 0 {
+            break;
+        }
+        if let Ok(mut out) = output.lock() {
+            out.extend_from_slice(&buf[..n]);
+            let excess = out.len().saturating_sub(OUTPUT_TAIL);
+            out.drain(..excess);
+        }
+    }
+}
+
+/// The firmware as a controller: started, handshaken and holding a walk's pilot.
+#[derive(Debug)]
+pub struct FirmwarePilot {
+    qemu: Qemu,
+    link: TcpStream,
+    frames: Accumulator,
+    pending: VecDeque<u8>,
+    seq: u32,
+    step: u64,
+    options: FirmwareOptions,
+    joint_count: usize,
+    resets: u32,
+    report: FirmwareReport,
+}
+
+impl FirmwarePilot {
+    /// Starts QEMU with the image, checks its protocol version and builds the pilot of a walk
+    /// there (the arguments are [`Pilot::new`]'s, checked on this side first).
+    pub fn start(
+        options: &FirmwareOptions,
+        params: CpgParams,
+        config: &PilotConfig,
+        joints: &[(Joint, f32)],
+        first: &Sensors,
+    ) -> Result<Self, crate::WalkError> {
+        Pilot::new(params, config, joints, first)?;
+        if !options.elf.is_file() {
+            return Err(FirmwareError::MissingImage(options.elf.clone()).into());
+        }
+        let listener = TcpListener::bind("127.0.0.1:0").map_err(FirmwareError::Io)?;
+        let port = listener.local_addr().map_err(FirmwareError::Io)?.port();
+        let mut qemu = Qemu::spawn(options, port)?;
+        let link = accept(&listener, &mut qemu, options.start_timeout)?;
+        link.set_nodelay(true).map_err(FirmwareError::Io)?;
+        link.set_read_timeout(Some(options.reply_timeout))
+            .map_err(FirmwareError::Io)?;
+        let mut pilot = Self {
+            qemu,
+            link,
+            frames: Accumulator::new(),
+            pending: VecDeque::new(),
+            seq: 0,
+            step: 0,
+            options: options.clone(),
+            joint_count: joints.len(),
+            resets: 0,
+            report: FirmwareReport {
+                hello: Hello {
+                    version: 0,
+                    oscillators: 0,
+                    pilot_bytes: 0,
+                    controller_bytes: 0,
+                    instructions_per_tick: 0,
+                },
+                ticks: Vec::new(),
+            },
+        };
+        let hello = Request::Hello {
+            version: options.announce_version,
+        };
+        match pilot.ask(&hello, "in the handshake")? {
+            Reply::Hello(h)
+                if h.version == VERSION && usize::from(h.oscillators) == PAPER_OSCILLATORS =>
+            {
+                pilot.report.hello = h;
+            }
+            Reply::Hello(h) => {
+                return Err(FirmwareError::Refused {
+                    when: "in the handshake".into(),
+                    why: format!(
+                        "the image speaks protocol {} with {} oscillators, this host {VERSION} with {PAPER_OSCILLATORS}",
+                        h.version, h.oscillators
+                    ),
+                }
+                .into());
+            }
+            other => return Err(unexpected(other, "in the handshake").into()),
+        }
+        let start = Request::Start(Start::new(params, *config, joints, *first));
+        match pilot.ask(&start, "starting the walk")? {
+            Reply::Started => Ok(pilot),
+            other => Err(unexpected(other, "starting the walk").into()),
+        }
+    }
+
+    /// One control period, as [`Pilot::step`] does it, on the firmware.
+    pub fn step(
+        &mut self,
+        sensors: &Sensors,
+        targets: &mut [f32],
+    ) -> Result<ControllerStep<PAPER_OSCILLATORS>, FirmwareError> {
+        let when = format!("at control step {}", self.step);
+        let reply = self.ask(&Request::Step(*sensors), &when)?;
+        self.step += 1;
+        match reply {
+            Reply::Stepped(s) => {
+                let n = self.joint_count.min(JOINT_COUNT).min(targets.len());
+                targets[..n].copy_from_slice(&s.targets[..n]);
+                self.resets = s.resets;
+                self.report.ticks.push(s.ticks);
+                Ok(s.step)
+            }
+            other => Err(unexpected(other, &when)),
+        }
+    }
+
+    /// Phase resets the firmware's controller started.
+    pub fn resets(&self) -> u32 {
+        self.resets
+    }
+
+    /// What the firmware said of itself, and each step's duration so far.
+    pub fn report(&self) -> &FirmwareReport {
+        &self.report
+    }
+
+    /// Sends `request` and waits for its reply.
+    fn ask(&mut self, request: &Request, when: &str) -> Result<Reply, FirmwareError> {
+        let seq = self.seq;
+        self.seq = self.seq.wrapping_add(1);
+        let mut frame = [0u8; MAX_FRAME + 1];
+        let n = cpg_link::encode(seq, request, &mut frame).map_err(|source| {
+            FirmwareError::BadReply {
+                when: format!("{when} (encoding the request)"),
+                source,
+            }
+        })?;
+        if matches!(request, Request::Step(_)) && self.options.corrupt_step == Some(self.step) {
+            frame[n / 2] ^= 0x10;
+        }
+        if let Err(e) = self.link.write_all(&frame[..n]) {
+            return Err(self
+                .qemu
+                .exited(when, Duration::from_secs(1))
+                .unwrap_or(e.into()));
+        }
+        let (got, reply) = self.receive(when)?;
+        if let Reply::Refused(why) = reply {
+            return Err(FirmwareError::Refused {
+                when: when.to_string(),
+                why: refusal(why),
+            });
+        }
+        if got != seq {
+            return Err(FirmwareError::OutOfSequence {
+                when: when.to_string(),
+                expected: seq,
+                got,
+            });
+        }
+        Ok(reply)
+    }
+
+    fn receive(&mut self, when: &str) -> Result<(u32, Reply), FirmwareError> {
+        let deadline = Instant::now() + self.options.reply_timeout;
+        loop {
+            while let Some(byte) = self.pending.pop_front() {
+                if let Some(frame) = self.frames.push(byte) {
+                    return frame.and_then(cpg_link::decode::<Reply>).map_err(|source| {
+                        FirmwareError::BadReply {
+                            when: when.to_string(),
+                            source,
+                        }
+                    });
+                }
+            }
+            let mut buf = [0u8; 1024];
+            match self.link.read(&mut buf) {
+                Ok(0) => {
+                    return Err(self
+                        .qemu
+                        .exited(when, Duration::from_secs(2))
+                        .unwrap_or_else(|| FirmwareError::Io(ErrorKind::UnexpectedEof.into())));
+                }
+                Ok(n) => self.pending.extend(&buf[..n]),
+                Err(e) if matches!(e.kind(), ErrorKind::WouldBlock | ErrorKind::TimedOut) => {}
+                Err(e) if e.kind() == ErrorKind::Interrupted => {}
+                Err(e) => {
+                    return Err(self
+                        .qemu
+                        .exited(when, Duration::from_secs(1))
+                        .unwrap_or(e.into()));
+                }
+            }
+            if Instant::now() >= deadline {
+                return Err(self.qemu.exited(when, Duration::ZERO).unwrap_or(
+                    FirmwareError::Timeout {
+                        when: when.to_string(),
+                        timeout_ms: self.options.reply_timeout.as_millis(),
+                    },
+                ));
+            }
+        }
+    }
+}
+
+/// Waits for QEMU to connect to the board's UART.
+fn accept(
+    listener: &TcpListener,
+    qemu: &mut Qemu,
+    timeout: Duration,
+) -> Result<TcpStream, FirmwareError> {
+    listener.set_nonblocking(true)?;
+    let deadline = Instant::now() + timeout;
+    loop {
+        match listener.accept() {
+            Ok((stream, _)) => {
+                stream.set_nonblocking(false)?;
+                return Ok(stream);
+            }
+            Err(e) if e.kind() == ErrorKind::WouldBlock => {}
+            Err(e) => return Err(e.into()),
+        }
+        if let Some(exit) = qemu.exited("before connecting to the serial link", Duration::ZERO) {
+            return Err(exit);
+        }
+        if Instant::now() >= deadline {
+            return Err(FirmwareError::Timeout {
+                when: "connecting to the serial link".into(),
+                timeout_ms: timeout.as_millis(),
+            });
+        }
+        thread::sleep(Duration::from_millis(5));
+    }
+}
+
+fn refusal(why: Refusal) -> String {
+    match why {
+        Refusal::Version { controller, host } => {
+            format!("the image speaks protocol version {controller}, the host announced {host}")
+        }
+        Refusal::BadFrame => "the request's frame arrived damaged".into(),
+        Refusal::NotStarted => "a step before the walk was started".into(),
+        Refusal::InvalidStart => "the pilot's settings are invalid".into(),
+    }
+}
+
+fn unexpected(reply: Reply, when: &str) -> FirmwareError {
+    let reply = match reply {
+        Reply::Hello(_) => "a handshake",
+        Reply::Started => "a start",
+        Reply::Stepped(_) => "a step",
+        Reply::Refused(_) => "a refusal",
+    };
+    FirmwareError::Unexpected {
+        when: when.to_string(),
+        reply: reply.to_string(),
+    }
+}
+
+/// The image `scripts/build-firmware` builds in this checkout, unless `NAO_CPG_FIRMWARE` names
+/// another.
+pub fn default_image() -> PathBuf {
+    std::env::var_os("NAO_CPG_FIRMWARE")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| {
+            Path::new(env!("CARGO_MANIFEST_DIR")).join(
+                "../cpg-core/firmware/target/thumbv7em-none-eabihf/release/cpg-core-controller",
+            )
+        })
+}
