@@ -68,6 +68,7 @@ fn walk_with_the_firmware_is_the_host_walk_and_reports_the_mcu() {
     let median = f["instructions_per_step"]["median"].as_u64().unwrap();
     let max = f["instructions_per_step"]["max"].as_u64().unwrap();
     assert!((1_000..1_000_000).contains(&median) && max >= median, "{f}");
+    assert!(f["stack_bytes"].as_u64().is_some_and(|b| b > 1024), "{f}");
 
     let mut text = walk[..walk.len() - 1].to_vec();
     text.extend(["--controller", &controller]);

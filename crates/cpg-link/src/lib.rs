@@ -9,6 +9,7 @@
 //!    angles and the first reading; the controller builds its [`cpg_core::Pilot`].
 //! 3. [`Request::Step`] every control period with the raw sensor readings; the controller
 //!    answers with the joint targets and everything its controller step did ([`Stepped`]).
+//! 4. [`Request::Report`], at any time: its stack's high-water mark and static RAM.
 //!
 //! A frame ([`frame`]) is COBS-delimited by a zero byte and carries a sequence number, the
 //! message's length and a CRC-32: a lost, merged, truncated or corrupted frame is detected, and
@@ -25,7 +26,7 @@ mod message;
 
 pub use error::LinkError;
 pub use frame::{Accumulator, MAX_FRAME, decode, encode};
-pub use message::{Hello, Refusal, Reply, Request, Start, Stepped};
+pub use message::{Hello, Refusal, Reply, Report, Request, Start, Stepped};
 
 /// The protocol's version: a controller answers only a host of the same one.
 pub const VERSION: u16 = 1;

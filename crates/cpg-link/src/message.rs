@@ -19,6 +19,8 @@ pub enum Request {
     Start(Start),
     /// One control period's raw readings.
     Step(Sensors),
+    /// What the controller has measured of itself so far.
+    Report,
 }
 
 /// What a walk's pilot is built from (see [`cpg_core::Pilot::new`]).
@@ -73,6 +75,8 @@ pub enum Reply {
     Started,
     /// The answer to [`Request::Step`].
     Stepped(Stepped),
+    /// The answer to [`Request::Report`].
+    Report(Report),
     /// The request was not carried out.
     Refused(Refusal),
 }
@@ -103,6 +107,15 @@ pub struct Stepped {
     pub resets: u32,
     /// The step's duration in ticks of the controller's timer (see [`Hello`]).
     pub ticks: u32,
+}
+
+/// What the controller measured of itself.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Report {
+    /// The deepest the stack has been since boot, bytes (from a painted stack; 0 if unknown).
+    pub stack_bytes: u32,
+    /// Static RAM (`.data` and `.bss`), bytes.
+    pub static_bytes: u32,
 }
 
 /// Why a request was not carried out.

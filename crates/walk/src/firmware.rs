@@ -19,7 +19,9 @@ use std::time::{Duration, Instant};
 use cpg_core::{
     ControllerStep, CpgParams, JOINT_COUNT, Joint, PAPER_OSCILLATORS, Pilot, PilotConfig, Sensors,
 };
-use cpg_link::{Accumulator, Hello, LinkError, MAX_FRAME, Refusal, Reply, Request, Start, VERSION};
+use cpg_link::{
+    Accumulator, Hello, LinkError, MAX_FRAME, Refusal, Reply, Report, Request, Start, VERSION,
+};
 
 /// How to run the controller firmware.
 #[derive(Debug, Clone, PartialEq)]
@@ -138,6 +140,8 @@ pub struct FirmwareReport {
     pub hello: Hello,
     /// Each control step's duration in ticks of its timer.
     pub ticks: Vec<u32>,
+    /// Its stack's high-water mark and static RAM at the end of the walk.
+    pub memory: Option<Report>,
 }
 
 impl FirmwareReport {
@@ -308,6 +312,7 @@ impl FirmwarePilot {
                     instructions_per_tick: 0,
                 },
                 ticks: Vec::new(),
+                memory: None,
             },
         };
         let hello = Request::Hello {
@@ -356,6 +361,17 @@ impl FirmwarePilot {
                 Ok(s.step)
             }
             other => Err(unexpected(other, &when)),
+        }
+    }
+
+    /// Asks the firmware for its memory figures (into [`Self::report`]).
+    pub fn finish(&mut self) -> Result<(), FirmwareError> {
+        match self.ask(&Request::Report, "at the end of the walk")? {
+            Reply::Report(r) => {
+                self.report.memory = Some(r);
+                Ok(())
+            }
+            other => Err(unexpected(other, "at the end of the walk")),
         }
     }
 
@@ -495,6 +511,7 @@ fn unexpected(reply: Reply, when: &str) -> FirmwareError {
         Reply::Hello(_) => "a handshake",
         Reply::Started => "a start",
         Reply::Stepped(_) => "a step",
+        Reply::Report(_) => "a report",
         Reply::Refused(_) => "a refusal",
     };
     FirmwareError::Unexpected {

@@ -166,6 +166,9 @@ pub fn walk_with(
         }
     }
     let metrics = recorder.metrics();
+    if let Driver::Firmware(f) = &mut pilot {
+        f.finish()?;
+    }
     Ok(WalkOutcome {
         fitness: fitness(&metrics),
         phase_resets: pilot.resets(),

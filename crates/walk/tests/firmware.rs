@@ -124,6 +124,11 @@ fn the_firmware_walks_as_the_host_does_bit_for_bit() {
     assert_eq!(report.ticks.len(), mcu_trace.len());
     assert!(report.hello.instructions_per_tick > 0, "{:?}", report.hello);
     assert!(report.ticks.iter().all(|&t| t > 0));
+    let memory = report.memory.expect("the firmware's memory report");
+    assert!(
+        (1024..64 * 1024).contains(&memory.stack_bytes),
+        "{memory:?}"
+    );
 }
 
 /// The walk's error, and how long it took to come.

@@ -201,6 +201,12 @@ fn firmware_text(f: &FirmwareReport) -> String {
         h.oscillators,
         h.controller_bytes
     );
+    if let Some(m) = &f.memory {
+        text += &format!(
+            ", stack high-water {} B, static RAM {} B",
+            m.stack_bytes, m.static_bytes
+        );
+    }
     if let Some([min, median, max]) = f.instructions_per_step() {
         text += &format!(
             "\ninstructions per control step: median {median}, min {min}, max {max} \
@@ -226,6 +232,8 @@ fn firmware_json(f: &FirmwareReport) -> Value {
         "controller_bytes": h.controller_bytes,
         "instructions_per_tick": h.instructions_per_tick,
         "instructions_per_step": instructions,
+        "stack_bytes": f.memory.map(|m| m.stack_bytes),
+        "static_bytes": f.memory.map(|m| m.static_bytes),
     })
 }
 

@@ -9,6 +9,7 @@
 #![no_std]
 #![no_main]
 
+mod stack;
 mod timer;
 mod uart;
 
@@ -16,7 +17,9 @@ use core::mem::size_of;
 
 use cortex_m_rt::entry;
 use cpg_core::{CpgController, JOINT_COUNT, PAPER_OSCILLATORS, Pilot};
-use cpg_link::{Accumulator, Hello, MAX_FRAME, Refusal, Reply, Request, Start, Stepped, VERSION};
+use cpg_link::{
+    Accumulator, Hello, MAX_FRAME, Refusal, Reply, Report, Request, Start, Stepped, VERSION,
+};
 use panic_semihosting as _;
 
 /// The sequence number of a reply to a frame too damaged to have one.
@@ -24,6 +27,7 @@ const NO_SEQUENCE: u32 = u32::MAX;
 
 #[entry]
 fn main() -> ! {
+    stack::paint();
     let peripherals = cortex_m::Peripherals::take();
     let mut timer = peripherals.map(|p| timer::StepTimer::new(p.SYST));
     let instructions_per_tick = timer.as_mut().map_or(0, timer::StepTimer::calibrate);
@@ -55,6 +59,13 @@ fn main() -> ! {
                 }),
             ),
             Ok((seq, Request::Start(start))) => (seq, begin(&start, &mut pilot)),
+            Ok((seq, Request::Report)) => (
+                seq,
+                Reply::Report(Report {
+                    stack_bytes: stack::high_water(),
+                    static_bytes: stack::static_bytes(),
+                }),
+            ),
             Ok((seq, Request::Step(sensors))) => match pilot.as_mut() {
                 None => (seq, Reply::Refused(Refusal::NotStarted)),
                 Some(pilot) => {
