@@ -33,7 +33,8 @@ pub struct FirmwareOptions {
     /// Longest wait for each reply. Default 2 s: a control step takes well under a millisecond
     /// of the emulator's time, so only a hung or overloaded emulator comes near it.
     pub reply_timeout: Duration,
-    /// Longest wait for QEMU to start and connect. Default 20 s.
+    /// Longest wait for QEMU to start, connect and answer the handshake (the image boots
+    /// meanwhile). Default 20 s.
     pub start_timeout: Duration,
     /// More arguments for QEMU (tracing, `-S` to freeze the CPU, ...).
     pub qemu_args: Vec<String>,
@@ -44,6 +45,9 @@ pub struct FirmwareOptions {
     /// Flips a byte of the request of this control step (numbered from 0), for tests.
     #[doc(hidden)]
     pub corrupt_step: Option<u64>,
+    /// Drops the request of this control step on the way, for tests.
+    #[doc(hidden)]
+    pub lose_step: Option<u64>,
 }
 
 impl FirmwareOptions {
@@ -57,6 +61,7 @@ impl FirmwareOptions {
             qemu_args: Vec::new(),
             announce_version: VERSION,
             corrupt_step: None,
+            lose_step: None,
         }
     }
 }
@@ -318,7 +323,7 @@ impl FirmwarePilot {
         let hello = Request::Hello {
             version: options.announce_version,
         };
-        match pilot.ask(&hello, "in the handshake")? {
+        match pilot.ask(&hello, "in the handshake", options.start_timeout)? {
             Reply::Hello(h)
                 if h.version == VERSION && usize::from(h.oscillators) == PAPER_OSCILLATORS =>
             {
@@ -337,7 +342,7 @@ impl FirmwarePilot {
             other => return Err(unexpected(other, "in the handshake").into()),
         }
         let start = Request::Start(Start::new(params, *config, joints, *first));
-        match pilot.ask(&start, "starting the walk")? {
+        match pilot.ask(&start, "starting the walk", options.reply_timeout)? {
             Reply::Started => Ok(pilot),
             other => Err(unexpected(other, "starting the walk").into()),
         }
@@ -350,7 +355,7 @@ impl FirmwarePilot {
         targets: &mut [f32],
     ) -> Result<ControllerStep<PAPER_OSCILLATORS>, FirmwareError> {
         let when = format!("at control step {}", self.step);
-        let reply = self.ask(&Request::Step(*sensors), &when)?;
+        let reply = self.ask(&Request::Step(*sensors), &when, self.options.reply_timeout)?;
         self.step += 1;
         match reply {
             Reply::Stepped(s) => {
@@ -366,7 +371,8 @@ impl FirmwarePilot {
 
     /// Asks the firmware for its memory figures (into [`Self::report`]).
     pub fn finish(&mut self) -> Result<(), FirmwareError> {
-        match self.ask(&Request::Report, "at the end of the walk")? {
+        let timeout = self.options.reply_timeout;
+        match self.ask(&Request::Report, "at the end of the walk", timeout)? {
             Reply::Report(r) => {
                 self.report.memory = Some(r);
                 Ok(())
@@ -385,8 +391,13 @@ impl FirmwarePilot {
         &self.report
     }
 
-    /// Sends `request` and waits for its reply.
-    fn ask(&mut self, request: &Request, when: &str) -> Result<Reply, FirmwareError> {
+    /// Sends `request` and waits up to `timeout` for its reply.
+    fn ask(
+        &mut self,
+        request: &Request,
+        when: &str,
+        timeout: Duration,
+    ) -> Result<Reply, FirmwareError> {
         let seq = self.seq;
         self.seq = self.seq.wrapping_add(1);
         let mut frame = [0u8; MAX_FRAME + 1];
@@ -396,16 +407,18 @@ impl FirmwarePilot {
                 source,
             }
         })?;
-        if matches!(request, Request::Step(_)) && self.options.corrupt_step == Some(self.step) {
+        let step = matches!(request, Request::Step(_)).then_some(self.step);
+        if step.is_some() && step == self.options.corrupt_step {
             frame[n / 2] ^= 0x10;
         }
-        if let Err(e) = self.link.write_all(&frame[..n]) {
+        let lost = step.is_some() && step == self.options.lose_step;
+        if !lost && let Err(e) = self.link.write_all(&frame[..n]) {
             return Err(self
                 .qemu
                 .exited(when, Duration::from_secs(1))
                 .unwrap_or(e.into()));
         }
-        let (got, reply) = self.receive(when)?;
+        let (got, reply) = self.receive(when, timeout)?;
         if let Reply::Refused(why) = reply {
             return Err(FirmwareError::Refused {
                 when: when.to_string(),
@@ -422,8 +435,8 @@ impl FirmwarePilot {
         Ok(reply)
     }
 
-    fn receive(&mut self, when: &str) -> Result<(u32, Reply), FirmwareError> {
-        let deadline = Instant::now() + self.options.reply_timeout;
+    fn receive(&mut self, when: &str, timeout: Duration) -> Result<(u32, Reply), FirmwareError> {
+        let deadline = Instant::now() + timeout;
         loop {
             while let Some(byte) = self.pending.pop_front() {
                 if let Some(frame) = self.frames.push(byte) {
@@ -457,7 +470,7 @@ impl FirmwarePilot {
                 return Err(self.qemu.exited(when, Duration::ZERO).unwrap_or(
                     FirmwareError::Timeout {
                         when: when.to_string(),
-                        timeout_ms: self.options.reply_timeout.as_millis(),
+                        timeout_ms: timeout.as_millis(),
                     },
                 ));
             }

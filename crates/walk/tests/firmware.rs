@@ -157,6 +157,23 @@ fn a_corrupted_request_is_refused_by_the_image() {
 }
 
 #[test]
+fn a_lost_request_is_a_timeout_naming_the_step() {
+    let _one = QEMU.lock().unwrap_or_else(|e| e.into_inner());
+    let Some(elf) = image() else { return };
+    let options = FirmwareOptions {
+        lose_step: Some(30),
+        reply_timeout: Duration::from_millis(500),
+        ..FirmwareOptions::new(elf)
+    };
+    let (msg, took) = failure(options);
+    assert!(
+        msg.contains("no reply") && msg.contains("at control step 30 within 500 ms"),
+        "{msg}"
+    );
+    assert!(took < Duration::from_secs(20), "took {took:?}");
+}
+
+#[test]
 fn another_protocol_version_is_refused() {
     let _one = QEMU.lock().unwrap_or_else(|e| e.into_inner());
     let Some(elf) = image() else { return };
@@ -183,12 +200,12 @@ fn a_hung_emulator_is_a_timeout() {
     // `-S`: QEMU starts with its CPU stopped, so the image never answers.
     let options = FirmwareOptions {
         qemu_args: vec!["-S".into()],
-        reply_timeout: Duration::from_millis(300),
+        start_timeout: Duration::from_millis(1500),
         ..FirmwareOptions::new(elf)
     };
     let (msg, took) = failure(options);
     assert!(
-        msg.contains("no reply") && msg.contains("handshake") && msg.contains("300 ms"),
+        msg.contains("no reply") && msg.contains("handshake") && msg.contains("1500 ms"),
         "{msg}"
     );
     assert!(took < Duration::from_secs(20), "took {took:?}");
