@@ -72,6 +72,44 @@ fn invalid_numbers_are_named() {
     }
 }
 
+/// Counts that would exhaust memory or the machine's threads are refused at once, not tried.
+#[test]
+fn counts_beyond_a_machine_are_named() {
+    let huge = "99999999999";
+    for (args, needle) in [
+        (
+            &["walk", "--obstacles", huge][..],
+            "--obstacles must be at most 1000",
+        ),
+        (
+            &["robustness", "--courses", huge],
+            "--courses must be at most",
+        ),
+        (
+            &["robustness", "--obstacles", huge],
+            "--obstacles must be at most",
+        ),
+        (
+            &["robustness", "--courses", "1", "--threads", huge],
+            "--threads must be from 1 to 1024",
+        ),
+        (
+            &["evolve", "--population", huge, "--out", "o"],
+            "population",
+        ),
+        (
+            &["evolve", "--obstacles", huge, "--out", "o"],
+            "--obstacles must be at most",
+        ),
+        (
+            &["evolve", "--threads", huge, "--out", "o"],
+            "--threads must be from 1",
+        ),
+    ] {
+        fails_with(args, &[], needle);
+    }
+}
+
 #[test]
 fn bad_parameter_files_are_named() {
     fails_with(

@@ -41,3 +41,19 @@ pub fn default_length() -> f64 {
 pub fn default_max_height() -> f64 {
     CourseSpec::default().height_range.1
 }
+
+/// The most obstacles a course may have, and courses a run may walk: more would only exhaust
+/// memory (a 20 m course holds a few hundred obstacles side by side).
+const MOST_OBSTACLES: usize = 1000;
+const MOST_COURSES: usize = 100_000;
+
+/// Checks `--obstacles` and `--courses`.
+pub fn check_counts(obstacles: usize, courses: usize) -> Result<()> {
+    if obstacles > MOST_OBSTACLES {
+        bail!("--obstacles must be at most {MOST_OBSTACLES}, got {obstacles}");
+    }
+    if courses > MOST_COURSES {
+        bail!("--courses must be at most {MOST_COURSES}, got {courses}");
+    }
+    Ok(())
+}

@@ -6,8 +6,9 @@ use anyhow::{Context, Result, bail};
 pub fn pool(threads: Option<usize>) -> Result<rayon::ThreadPool> {
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(t) = threads {
-        if t == 0 {
-            bail!("--threads must be at least 1");
+        // More threads than this only exhaust the machine: walks are CPU-bound.
+        if !(1..=1024).contains(&t) {
+            bail!("--threads must be from 1 to 1024, got {t}");
         }
         pool = pool.num_threads(t);
     }

@@ -132,6 +132,9 @@ impl Default for GaConfig {
 }
 
 impl GaConfig {
+    /// The largest population accepted.
+    pub const MAX_POPULATION: usize = 1_000_000;
+
     /// Checks every setting; the first problem is named.
     pub fn validate(&self) -> Result<(), GaError> {
         if self.population < 2 {
@@ -152,6 +155,14 @@ impl GaConfig {
             value,
             requirement,
         };
+        // Beyond this a typo would ask for more memory than a machine has, not a search.
+        if self.population > Self::MAX_POPULATION {
+            return Err(invalid(
+                "population",
+                self.population as f64,
+                "must be at most 1000000",
+            ));
+        }
         if self.generations == 0 {
             return Err(invalid("generations", 0.0, "must be at least 1"));
         }

@@ -54,13 +54,25 @@ pub enum Error {
         /// What was found (the links on a cycle, or the roots).
         detail: String,
     },
-    /// A number is NaN or infinite.
-    #[error("{element}: `{field}` is not finite")]
+    /// A number is NaN, infinite, or too large for the simulation's single precision.
+    #[error("{element}: `{field}` is not finite (or beyond single precision, about 3.4e38)")]
     NotFinite {
         /// The link, joint or obstacle.
         element: String,
         /// The field.
         field: &'static str,
+    },
+    /// A number far beyond a robot's scale (where the collision queries break down).
+    #[error("{element}: `{field}` = {value} is beyond ±{limit}, far from a robot's scale")]
+    OutOfScale {
+        /// The link or joint.
+        element: String,
+        /// The field.
+        field: &'static str,
+        /// Its value.
+        value: f64,
+        /// The largest magnitude accepted.
+        limit: f64,
     },
     /// A link has a negative mass.
     #[error("link `{link}` has negative mass {mass}")]

@@ -274,6 +274,7 @@ impl Settings {
         if settings.courses == 0 {
             bail!("--courses must be at least 1");
         }
+        course_spec::check_counts(settings.obstacles, settings.courses)?;
         // The paper evaluates open loop, on flat ground (§2.3, §4); --closed-loop
         // evolves the gait with its feedback, --obstacles on seeded courses.
         let (control, pose_reference_s) = if settings.closed_loop {

@@ -44,6 +44,7 @@ impl RobustnessJob {
         if args.courses == 0 {
             bail!("--courses must be at least 1");
         }
+        course_spec::check_counts(args.obstacles, args.courses)?;
         if !(args.push.is_finite() && args.push >= 0.0) {
             bail!("--push must be an impulse >= 0 N s, got {}", args.push);
         }

@@ -68,11 +68,14 @@ pub fn run(args: &WalkArgs) -> Result<()> {
     config.sim.terrain = match (&args.terrain, args.obstacles) {
         (Some(path), _) => ObstacleCourse::from_file(path)
             .with_context(|| format!("cannot load the terrain {}", path.display()))?,
-        (None, Some(n)) => ObstacleCourse::random(
-            args.seed,
-            n,
-            &course_spec::ranges(args.max_height, args.course_length)?,
-        ),
+        (None, Some(n)) => {
+            course_spec::check_counts(n, 1)?;
+            ObstacleCourse::random(
+                args.seed,
+                n,
+                &course_spec::ranges(args.max_height, args.course_length)?,
+            )
+        }
         (None, None) => ObstacleCourse::flat(),
     };
     config.validate().context("invalid walk settings")?;

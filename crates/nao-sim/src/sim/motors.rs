@@ -76,7 +76,9 @@ pub(super) fn apply(mb: &mut Multibody, joints: &[SimJoint], targets: &[f32], ga
         let q = link.joint.coords()[ANG_X];
         if joint.actuated {
             let (lo, hi) = torque_bounds(joint, v, speed_limited);
-            let torque = (kp * (target - q) - kd * v).clamp(lo, hi);
+            let pd = kp * (target - q) - kd * v;
+            // NaN bounds come from a diverged state (NaN speed): no torque rather than a panic.
+            let torque = if lo <= hi { pd.clamp(lo, hi) } else { 0.0 };
             let rest = if kp > 0.0 {
                 q + (torque + kd * v) / kp
             } else {

@@ -74,8 +74,9 @@ pub(super) fn check(robot: &urdf_rs::Robot) -> Result<()> {
     Ok(())
 }
 
+/// Finite in `f32`, which the simulation computes in.
 fn finite(element: &str, field: &'static str, values: &[f64]) -> Result<()> {
-    if values.iter().all(|v| v.is_finite()) {
+    if values.iter().all(|&v| (v as f32).is_finite()) {
         Ok(())
     } else {
         Err(Error::NotFinite {
@@ -85,8 +86,28 @@ fn finite(element: &str, field: &'static str, values: &[f64]) -> Result<()> {
     }
 }
 
+/// Lengths, m: the ground is 100 m across.
+const MOST_M: f64 = 100.0;
+/// Masses, kg, and inertias, kg m².
+const MOST_KG: f64 = 1e5;
+const MOST_KG_M2: f64 = 1e6;
+
+/// Within `limit` in magnitude.
+fn scale(element: &str, field: &'static str, values: &[f64], limit: f64) -> Result<()> {
+    match values.iter().find(|v| v.abs() > limit) {
+        None => Ok(()),
+        Some(&value) => Err(Error::OutOfScale {
+            element: element.to_owned(),
+            field,
+            value,
+            limit,
+        }),
+    }
+}
+
 fn check_pose(element: &str, pose: &urdf_rs::Pose) -> Result<()> {
     finite(element, "origin xyz", &pose.xyz.0)?;
+    scale(element, "origin xyz", &pose.xyz.0, MOST_M)?;
     finite(element, "origin rpy", &pose.rpy.0)
 }
 
@@ -100,6 +121,13 @@ fn check_link(link: &urdf_rs::Link) -> Result<()> {
         &name,
         "inertia",
         &[i.ixx, i.ixy, i.ixz, i.iyy, i.iyz, i.izz],
+    )?;
+    scale(&name, "mass", &[inertial.mass.value], MOST_KG)?;
+    scale(
+        &name,
+        "inertia",
+        &[i.ixx, i.ixy, i.ixz, i.iyy, i.iyz, i.izz],
+        MOST_KG_M2,
     )?;
     if inertial.mass.value < 0.0 {
         return Err(Error::NegativeMass {
@@ -128,7 +156,7 @@ fn check_link(link: &urdf_rs::Link) -> Result<()> {
                 detail,
             })
         };
-        let positive = |v: f64| v.is_finite() && v > 0.0;
+        let positive = |v: f64| v.is_finite() && v > 0.0 && v <= MOST_M;
         match &collision.geometry {
             urdf_rs::Geometry::Box { size } if size.0.iter().all(|&v| positive(v)) => {}
             urdf_rs::Geometry::Box { size } => return bad(format!("box size {:?}", size.0)),
@@ -136,7 +164,7 @@ fn check_link(link: &urdf_rs::Link) -> Result<()> {
             urdf_rs::Geometry::Sphere { radius } => return bad(format!("sphere radius {radius}")),
             urdf_rs::Geometry::Cylinder { radius, length }
             | urdf_rs::Geometry::Capsule { radius, length }
-                if positive(*radius) && length.is_finite() && *length >= 0.0 => {}
+                if positive(*radius) && (0.0..=MOST_M).contains(length) => {}
             urdf_rs::Geometry::Cylinder { radius, length }
             | urdf_rs::Geometry::Capsule { radius, length } => {
                 return bad(format!("radius {radius}, length {length}"));
@@ -190,11 +218,13 @@ fn check_joint(joint: &urdf_rs::Joint) -> Result<()> {
         return bad(format!("velocity {} must be positive", l.velocity));
     }
     if joint.joint_type == urdf_rs::JointType::Revolute {
-        if !l.lower.is_finite() || !l.upper.is_finite() {
-            return Err(Error::NotFinite {
-                element: name,
-                field: "limit lower/upper",
-            });
+        finite(&name, "limit lower/upper", &[l.lower, l.upper])?;
+        // Beyond this their span overflows in the servos' arithmetic.
+        if l.lower.abs().max(l.upper.abs()) > 1e6 {
+            return bad(format!(
+                "limits {} to {} rad are beyond ±1e6 rad",
+                l.lower, l.upper
+            ));
         }
         if l.lower > l.upper {
             return bad(format!("lower {} above upper {}", l.lower, l.upper));
