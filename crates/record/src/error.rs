@@ -1,8 +1,9 @@
 //! The one error type of the crate.
 
+use std::net::SocketAddr;
 use std::path::PathBuf;
 
-/// What can go wrong while recording.
+/// What can go wrong while recording or streaming.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum RecordError {
@@ -22,7 +23,7 @@ pub enum RecordError {
     #[error("encoding a `{schema}` message: {detail}")]
     Encode {
         /// The message's schema.
-        schema: &'static str,
+        schema: String,
         /// What the encoder said.
         detail: String,
     },
@@ -40,4 +41,23 @@ pub enum RecordError {
         /// What differs.
         detail: String,
     },
+    /// The live server could not listen on its address (in use, or not this machine's).
+    #[error("cannot serve Foxglove WebSocket on {addr}: {detail}")]
+    Serve {
+        /// The address asked for.
+        addr: SocketAddr,
+        /// Why.
+        detail: String,
+    },
+    /// A live topic could not be set up.
+    #[error("live topic `{topic}`: {detail}")]
+    Channel {
+        /// The topic.
+        topic: String,
+        /// What the Foxglove SDK said.
+        detail: String,
+    },
+    /// Neither a file nor a live server to write to.
+    #[error("a recorder needs an output: a file, a live server or both")]
+    NoOutput,
 }

@@ -1,11 +1,14 @@
 //! `nao-record`: a walk of the simulated NAO written to an MCAP file that Foxglove's 3D panel
 //! shows without any setup — the robot's links moving over the ground and the obstacles — with
-//! the walk's signals beside it for the Plot and Raw Messages panels.
+//! the walk's signals beside it for the Plot and Raw Messages panels; or streamed, the same
+//! messages as they are made, to the Foxglove app over a WebSocket ([`LiveServer`]).
 //!
 //! [`Recorder::create`] opens the file and writes the scene; [`Recorder::record`] is the
 //! observer of [`nao_walk::walk`] and writes one sample per step (every step, or every n-th with
 //! [`Recorder::record_every`]); [`Recorder::finish`] closes the file and returns
-//! [`RecordingStats`]. Nothing touches the network: the file is all there is.
+//! [`RecordingStats`]. [`Recorder::new`] with [`Outputs`] writes to a live server instead, or
+//! to both: one message builder, two outputs, so a stream is what the file holds, byte for
+//! byte. Live, a message nobody is subscribed to is not even built.
 //!
 //! # What is in the file
 //!
@@ -77,6 +80,14 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 //!
+//! # Live
+//!
+//! [`LiveServer::start`] serves the topics below on a Foxglove WebSocket server (the Foxglove
+//! SDK's, WebSocket subprotocol `foxglove.sdk.v1`; the Foxglove app: *Open connection*,
+//! *Foxglove WebSocket*, `ws://ADDR`). `/scene` is sent again whenever a client subscribes to
+//! it, since it was sent once at the start. A slow client loses its oldest queued messages; it
+//! never holds the walk up. [`LiveServer::json_channel`] adds topics of one's own.
+//!
 //! Cargo features: none.
 //!
 //! Limitations: the robot is drawn from its collision primitives (there are no meshes); the
@@ -86,8 +97,13 @@
 
 mod error;
 mod json;
+mod live;
+mod mcap_file;
 mod recorder;
 mod scene;
+mod topics;
 
 pub use error::RecordError;
-pub use recorder::{Recorder, RecordingStats, TOPICS};
+pub use live::{LiveChannel, LiveServer};
+pub use recorder::{Outputs, Recorder, RecordingStats};
+pub use topics::TOPICS;

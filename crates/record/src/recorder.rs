@@ -1,46 +1,66 @@
-//! The recorder: an MCAP writer with one channel per topic.
+//! The recorder: builds a walk's messages, step by step, for its outputs (an MCAP file, a live
+//! server, or both), so that a recording and a stream are the same messages.
 
-use std::borrow::Cow;
-use std::collections::{BTreeMap, HashMap};
-use std::fs::File;
-use std::io::BufWriter;
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use cpg_core::feedback::{Leg, Verdict};
 use cpg_core::{Joint as CpgJoint, Topology};
 use foxglove::Encode;
-use foxglove::messages::{FrameTransform, FrameTransforms, SceneUpdate, Timestamp};
-use mcap::records::MessageHeader;
+use foxglove::messages::{FrameTransform, FrameTransforms, Timestamp};
 use nao_sim::{JointKind, RobotModel, SimOptions};
 use nao_walk::StepView;
 use rapier3d::math::Pose;
 
 use crate::RecordError;
 use crate::json;
+use crate::live::LiveServer;
+use crate::mcap_file::McapFile;
 use crate::scene::{self, WORLD, quat, vec3};
-
-/// Every topic a recording has, in the order its channels are written.
-pub const TOPICS: [&str; 9] = [
-    "/tf",
-    "/scene",
-    "/joints/angles",
-    "/joints/targets",
-    "/cpg/outputs",
-    "/fsr",
-    "/imu",
-    "/cpg/phase_reset",
-    "/cpg/pose",
-];
+use crate::topics::Topic;
 
 /// What a finished recording holds.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct RecordingStats {
-    /// Messages written, on all topics.
+    /// Messages written to the file, on all topics (0 without a file).
     pub messages: u64,
-    /// Size of the file, bytes.
+    /// Size of the file, bytes (0 without a file).
     pub bytes: u64,
-    /// Steps recorded (one `/tf` message each).
+    /// Steps recorded (one `/tf` message each in the file).
     pub steps: u64,
+    /// Messages handed to the live server for its subscribed clients (0 without a server).
+    pub streamed: u64,
+}
+
+/// Where a [`Recorder`] writes: an MCAP file, a live server, or both.
+#[derive(Debug, Clone, Default)]
+pub struct Outputs {
+    file: Option<PathBuf>,
+    live: Option<LiveServer>,
+}
+
+impl Outputs {
+    /// An MCAP file at `path` (created, or truncated).
+    pub fn file(path: impl AsRef<Path>) -> Outputs {
+        Outputs {
+            file: Some(path.as_ref().to_path_buf()),
+            live: None,
+        }
+    }
+
+    /// The clients of `server`.
+    pub fn live(server: &LiveServer) -> Outputs {
+        Outputs {
+            file: None,
+            live: Some(server.clone()),
+        }
+    }
+
+    /// These outputs and the clients of `server`.
+    pub fn and_live(mut self, server: &LiveServer) -> Outputs {
+        self.live = Some(server.clone());
+        self
+    }
 }
 
 /// Where a model joint's angle comes from.
@@ -60,25 +80,16 @@ enum Source {
     },
 }
 
-/// The channel ids, in [`TOPICS`] order.
-#[derive(Debug, Clone, Copy)]
-struct Channels {
-    tf: u16,
-    scene: u16,
-    angles: u16,
-    targets: u16,
-    cpg: u16,
-    fsr: u16,
-    imu: u16,
-    reset: u16,
-    pose: u16,
-}
-
-/// Writes a walk to an MCAP file; see the [crate] documentation for what goes in it.
+/// Writes a walk to an MCAP file, a live server or both; see the [crate] documentation for
+/// what goes in it.
 pub struct Recorder {
-    writer: mcap::Writer<BufWriter<File>>,
-    path: PathBuf,
-    channels: Channels,
+    file: Option<McapFile>,
+    live: Option<LiveServer>,
+    /// The encoded `/scene`, sent again when a live client subscribes to it.
+    scene: Vec<u8>,
+    /// Added to every message's time (a live server's clock across several walks).
+    offset_ns: u64,
+    streamed: u64,
     model: RobotModel,
     locked: HashMap<String, f32>,
     /// Per model joint, resolved at the first recorded step.
@@ -87,8 +98,6 @@ pub struct Recorder {
     oscillator_names: Vec<String>,
     every: usize,
     calls: u64,
-    sequence: u32,
-    messages: u64,
     steps: u64,
     last_time_s: f64,
     buf: Vec<u8>,
@@ -98,9 +107,9 @@ pub struct Recorder {
 impl std::fmt::Debug for Recorder {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Recorder")
-            .field("path", &self.path)
+            .field("path", &self.file.as_ref().map(McapFile::path))
+            .field("live", &self.live)
             .field("every", &self.every)
-            .field("messages", &self.messages)
             .field("steps", &self.steps)
             .finish_non_exhaustive()
     }
@@ -140,97 +149,46 @@ impl Recorder {
         model: &RobotModel,
         options: &SimOptions,
     ) -> Result<Recorder, RecordError> {
-        let path = path.as_ref().to_path_buf();
-        let file = File::create(&path).map_err(|source| RecordError::Io {
-            path: path.clone(),
-            source,
-        })?;
-        let write_options = mcap::WriteOptions::new()
-            .compression(Some(mcap::Compression::Zstd))
-            // Compress on this thread: a walk is timed, and GA runs fill the cores already.
-            .compression_threads(0)
-            .profile("")
-            .library(format!("nao-record {}", env!("CARGO_PKG_VERSION")));
-        let mut writer = write_options.create(BufWriter::new(file))?;
+        Recorder::new(Outputs::file(path), model, options)
+    }
 
-        let mut add = |topic: &str,
-                       schema_name: &str,
-                       encoding: &str,
-                       schema: Cow<'_, [u8]>,
-                       message_encoding: &str|
-         -> Result<u16, RecordError> {
-            let schema_id = writer.add_schema(schema_name, encoding, &schema)?;
-            Ok(writer.add_channel(schema_id, topic, message_encoding, &BTreeMap::new())?)
-        };
-        let proto = |s: Option<foxglove::Schema>| s.map(|s| s.data).unwrap_or_default();
-        let tf = add(
-            TOPICS[0],
-            "foxglove.FrameTransforms",
-            "protobuf",
-            proto(FrameTransforms::get_schema()),
-            "protobuf",
-        )?;
-        let scene = add(
-            TOPICS[1],
-            "foxglove.SceneUpdate",
-            "protobuf",
-            proto(SceneUpdate::get_schema()),
-            "protobuf",
-        )?;
-        let mut json_channel = |topic: &str, name: &str| {
-            add(
-                topic,
-                name,
-                "jsonschema",
-                Cow::Owned(json::schema(name).into_bytes()),
-                "json",
-            )
-        };
-        let channels = Channels {
-            tf,
-            scene,
-            angles: json_channel(TOPICS[2], "nao_cpg.JointState")?,
-            targets: json_channel(TOPICS[3], "nao_cpg.JointState")?,
-            cpg: json_channel(TOPICS[4], "nao_cpg.CpgOutputs")?,
-            fsr: json_channel(TOPICS[5], "nao_cpg.FootForces")?,
-            imu: json_channel(TOPICS[6], "nao_cpg.Imu")?,
-            reset: json_channel(TOPICS[7], "nao_cpg.PhaseResetEvent")?,
-            pose: json_channel(TOPICS[8], "nao_cpg.PoseCorrection")?,
-        };
+    /// A recorder writing to `outputs`: the file as [`Recorder::create`] does, the live
+    /// server's clients the same messages as they are made. The `/scene` goes out at once.
+    pub fn new(
+        outputs: Outputs,
+        model: &RobotModel,
+        options: &SimOptions,
+    ) -> Result<Recorder, RecordError> {
+        Recorder::starting_at(outputs, model, options, 0)
+    }
 
+    /// [`Recorder::new`] with every time `offset_ns` later: for a live server that streams
+    /// one walk after another on a clock that must not go back.
+    pub fn starting_at(
+        outputs: Outputs,
+        model: &RobotModel,
+        options: &SimOptions,
+        offset_ns: u64,
+    ) -> Result<Recorder, RecordError> {
+        if outputs.file.is_none() && outputs.live.is_none() {
+            return Err(RecordError::NoOutput);
+        }
+        let file = match &outputs.file {
+            Some(path) => Some(McapFile::create(path, model, options)?),
+            None => None,
+        };
         let locked: HashMap<String, f32> = options.locked_joints.iter().cloned().collect();
-        let mut metadata = BTreeMap::new();
-        metadata.insert("robot".to_owned(), model.name.clone());
-        metadata.insert("links".to_owned(), model.links.len().to_string());
-        metadata.insert("dt_s".to_owned(), options.dt.to_string());
-        metadata.insert(
-            "control_period_s".to_owned(),
-            options.control_period_s.to_string(),
-        );
-        metadata.insert(
-            "locked_joints".to_owned(),
-            options
-                .locked_joints
-                .iter()
-                .map(|(n, q)| format!("{n}={q}"))
-                .collect::<Vec<_>>()
-                .join(","),
-        );
-        metadata.insert("obstacles".to_owned(), options.terrain.to_json());
-        writer.write_metadata(&mcap::records::Metadata {
-            name: "nao-cpg".to_owned(),
-            metadata,
-        })?;
-
         let oscillator_names = Topology::paper()
             .nodes()
             .iter()
             .map(|n| n.joint.map_or("pacemaker", CpgJoint::name).to_owned())
             .collect();
         let mut recorder = Recorder {
-            writer,
-            path,
-            channels,
+            file,
+            live: outputs.live,
+            scene: Vec::new(),
+            offset_ns,
+            streamed: 0,
             model: model.clone(),
             locked,
             sources: None,
@@ -238,22 +196,22 @@ impl Recorder {
             oscillator_names,
             every: 1,
             calls: 0,
-            sequence: 0,
-            messages: 0,
             steps: 0,
             last_time_s: f64::NEG_INFINITY,
             buf: Vec::with_capacity(4096),
             angles: vec![0.0; model.joints.len()],
         };
-        let scene = scene::scene(model, options);
-        recorder.buf.clear();
-        scene
-            .encode(&mut recorder.buf)
-            .map_err(|e| RecordError::Encode {
-                schema: "foxglove.SceneUpdate",
-                detail: e.to_string(),
-            })?;
-        recorder.put(recorder.channels.scene, 0)?;
+        scene::scene(model, options)
+            .encode(&mut recorder.scene)
+            .map_err(|e| encode_error(Topic::Scene, e))?;
+        if let Some(live) = &recorder.live {
+            // A client already subscribed gets it now; one that subscribes later, on request.
+            live.take_scene_request();
+        }
+        recorder.buf = std::mem::take(&mut recorder.scene);
+        let sent = recorder.put(Topic::Scene, offset_ns);
+        recorder.scene = std::mem::take(&mut recorder.buf);
+        sent?;
         Ok(recorder)
     }
 
@@ -264,35 +222,38 @@ impl Recorder {
         self
     }
 
-    /// Writes `self.buf` as one message on `channel` at `ns`.
-    fn put(&mut self, channel: u16, ns: u64) -> Result<(), RecordError> {
-        self.writer.write_to_known_channel(
-            &MessageHeader {
-                channel_id: channel,
-                sequence: self.sequence,
-                log_time: ns,
-                publish_time: ns,
-            },
-            &self.buf,
-        )?;
-        self.sequence = self.sequence.wrapping_add(1);
-        self.messages += 1;
+    /// Whether an output takes `topic` now: a file takes every topic, a live server those a
+    /// client subscribes to (the message is not even built for none).
+    fn wants(&self, topic: Topic) -> bool {
+        self.file.is_some() || self.live.as_ref().is_some_and(|l| l.wants(topic))
+    }
+
+    /// Writes `self.buf` as one message on `topic` at `ns` to every output.
+    fn put(&mut self, topic: Topic, ns: u64) -> Result<(), RecordError> {
+        if let Some(file) = &mut self.file {
+            file.put(topic, ns, &self.buf)?;
+        }
+        if let Some(live) = &self.live
+            && live.wants(topic)
+        {
+            live.put(topic, ns, &self.buf);
+            self.streamed += 1;
+        }
         Ok(())
     }
 
     fn put_json(
         &mut self,
-        channel: u16,
+        topic: Topic,
         ns: u64,
-        schema: &'static str,
         value: &impl serde::Serialize,
     ) -> Result<(), RecordError> {
+        if !self.wants(topic) {
+            return Ok(());
+        }
         self.buf.clear();
-        serde_json::to_writer(&mut self.buf, value).map_err(|e| RecordError::Encode {
-            schema,
-            detail: e.to_string(),
-        })?;
-        self.put(channel, ns)
+        serde_json::to_writer(&mut self.buf, value).map_err(|e| encode_error(topic, e))?;
+        self.put(topic, ns)
     }
 
     /// Works out, once, where each model joint's angle comes from in this simulation.
@@ -375,20 +336,27 @@ impl Recorder {
                 ),
             });
         }
-        let ns = (view.time_s.max(0.0) * 1e9).round() as u64;
+        let ns = self.offset_ns + (view.time_s.max(0.0) * 1e9).round() as u64;
         let time = json::Time::from_nanos(ns);
+        if let Some(live) = &self.live
+            && live.take_scene_request()
+        {
+            live.put(Topic::Scene, ns, &self.scene);
+            self.streamed += 1;
+        }
         let sampled = self.calls.is_multiple_of(self.every as u64);
         self.calls += 1;
         self.last_time_s = view.time_s;
 
         if sampled {
-            self.write_tf(view, sources, ns)?;
+            if self.wants(Topic::Tf) {
+                self.write_tf(view, sources, ns)?;
+            }
             let names = std::mem::take(&mut self.sim_joint_names);
             let r = self
                 .put_json(
-                    self.channels.angles,
+                    Topic::Angles,
                     ns,
-                    "nao_cpg.JointState",
                     &json::JointState {
                         timestamp: time,
                         names: &names,
@@ -397,9 +365,8 @@ impl Recorder {
                 )
                 .and_then(|()| {
                     self.put_json(
-                        self.channels.targets,
+                        Topic::Targets,
                         ns,
-                        "nao_cpg.JointState",
                         &json::JointState {
                             timestamp: time,
                             names: &names,
@@ -412,9 +379,8 @@ impl Recorder {
 
             let names = std::mem::take(&mut self.oscillator_names);
             let r = self.put_json(
-                self.channels.cpg,
+                Topic::Cpg,
                 ns,
-                "nao_cpg.CpgOutputs",
                 &json::CpgOutputs {
                     timestamp: time,
                     names: &names,
@@ -433,9 +399,8 @@ impl Recorder {
                 cop_y: sensors.centre_of_pressure[side].map(|c| c[1]),
             };
             self.put_json(
-                self.channels.fsr,
+                Topic::Fsr,
                 ns,
-                "nao_cpg.FootForces",
                 &json::FootForces {
                     timestamp: time,
                     left: foot(0),
@@ -443,9 +408,8 @@ impl Recorder {
                 },
             )?;
             self.put_json(
-                self.channels.imu,
+                Topic::Imu,
                 ns,
-                "nao_cpg.Imu",
                 &json::Imu {
                     timestamp: time,
                     trunk_pitch: sensors.trunk_pitch,
@@ -459,9 +423,8 @@ impl Recorder {
             )?;
             if let Some(pose) = view.control.pose {
                 self.put_json(
-                    self.channels.pose,
+                    Topic::Pose,
                     ns,
-                    "nao_cpg.PoseCorrection",
                     &json::PoseCorrection {
                         timestamp: time,
                         error: pose.error,
@@ -485,9 +448,8 @@ impl Recorder {
             }
             let change = control.support_change.filter(|_| event == "started");
             self.put_json(
-                self.channels.reset,
+                Topic::Reset,
                 ns,
-                "nao_cpg.PhaseResetEvent",
                 &json::PhaseResetEvent {
                     timestamp: time,
                     time_s: view.time_s,
@@ -569,29 +531,33 @@ impl Recorder {
             .collect();
         let msg = FrameTransforms { transforms };
         self.buf.clear();
-        msg.encode(&mut self.buf).map_err(|e| RecordError::Encode {
-            schema: "foxglove.FrameTransforms",
-            detail: e.to_string(),
-        })?;
-        self.put(self.channels.tf, ns)
+        msg.encode(&mut self.buf)
+            .map_err(|e| encode_error(Topic::Tf, e))?;
+        self.put(Topic::Tf, ns)
     }
 
-    /// Writes the summary and closes the file.
-    pub fn finish(mut self) -> Result<RecordingStats, RecordError> {
-        self.writer.finish()?;
-        let path = self.path.clone();
-        let io = |source| RecordError::Io {
-            path: path.clone(),
-            source,
+    /// Writes the file's summary and closes it; what the live server was sent is gone already
+    /// (the server keeps serving: it may stream other walks).
+    pub fn finish(self) -> Result<RecordingStats, RecordError> {
+        let (messages, bytes) = match self.file {
+            Some(file) => {
+                let messages = file.messages;
+                (messages, file.finish()?)
+            }
+            None => (0, 0),
         };
-        let mut inner = self.writer.into_inner();
-        std::io::Write::flush(&mut inner).map_err(io)?;
-        drop(inner);
-        let bytes = std::fs::metadata(&self.path).map_err(io)?.len();
         Ok(RecordingStats {
-            messages: self.messages,
+            messages,
             bytes,
             steps: self.steps,
+            streamed: self.streamed,
         })
+    }
+}
+
+fn encode_error(topic: Topic, e: impl std::fmt::Display) -> RecordError {
+    RecordError::Encode {
+        schema: topic.schema_name().to_owned(),
+        detail: e.to_string(),
     }
 }
