@@ -1,5 +1,6 @@
 //! The command line, as clap derive types; the doc comments are the help.
 
+use std::net::SocketAddr;
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
@@ -62,6 +63,7 @@ pub enum Command {
     ///   nao-cpg walk --params best.json --obstacles 8 --seed 3 --json
     ///   nao-cpg walk --obstacles 4 --seed 7 --record walk.mcap --plot walk-plots
     ///   nao-cpg walk --seconds 60 --record long.mcap --record-every 4
+    ///   nao-cpg walk --live                      # watch it: Foxglove, ws://127.0.0.1:8765
     #[command(verbatim_doc_comment)]
     Walk(WalkArgs),
     /// Search the CPG's 11 genes with the paper's genetic algorithm.
@@ -71,10 +73,15 @@ pub enum Command {
     /// history.csv, fitness.png and fitness.svg (Fig. 6), and checkpoint.json after every
     /// generation.
     ///
+    /// --live serves /evolve/fitness (each generation's best and mean, with the history) and
+    /// the best gait so far walking, replayed at --speed on a thread of its own while a client
+    /// is subscribed, with the topics of `walk --record`.
+    ///
     /// Examples:
     ///   nao-cpg evolve                                  # the paper's run: 200 × 50, seed 0
     ///   nao-cpg evolve --population 40 --generations 10 --seed 7 --out quick
     ///   nao-cpg evolve --resume quick                   # continue a killed run
+    ///   nao-cpg evolve --live 127.0.0.1:8765            # watch it in Foxglove
     #[command(verbatim_doc_comment)]
     Evolve(EvolveArgs),
     /// Walk one gait open loop and closed loop over the same seeded obstacle courses.
@@ -276,6 +283,46 @@ pub struct WalkArgs {
     pub plot: Option<PathBuf>,
     #[command(flatten)]
     pub size: PlotSizeArg,
+    #[command(flatten)]
+    pub live: LiveArgs,
+}
+
+/// Streaming to the Foxglove app while the simulation runs.
+#[derive(Debug, Clone, Copy, Args)]
+pub struct LiveArgs {
+    /// Serve the walk live on a Foxglove WebSocket server at ADDR (IP:PORT; default
+    /// 127.0.0.1:8765; port 0 takes a free port, printed), with the topics of --record; in
+    /// the Foxglove app: Open connection, Foxglove WebSocket, ws://ADDR.
+    #[arg(long, value_name = "ADDR", num_args = 0..=1,
+          default_missing_value = "127.0.0.1:8765", value_parser = parse_addr)]
+    pub live: Option<SocketAddr>,
+    /// Pace of the live walk in times real time (2: two simulated seconds per second).
+    #[arg(long, value_name = "X", default_value_t = 1.0, requires = "live",
+          value_parser = parse_speed)]
+    pub speed: f64,
+}
+
+/// Parses an `IP:PORT` to serve on.
+fn parse_addr(text: &str) -> Result<SocketAddr, String> {
+    let text = text.trim();
+    let local = text
+        .strip_prefix("localhost:")
+        .map(|port| format!("127.0.0.1:{port}"));
+    local
+        .as_deref()
+        .unwrap_or(text)
+        .parse()
+        .map_err(|_| format!("`{text}` is not an address IP:PORT, e.g. 127.0.0.1:8765"))
+}
+
+/// Parses a factor of real time: finite and above 0 (0 would never end a walk).
+fn parse_speed(text: &str) -> Result<f64, String> {
+    match text.trim().parse::<f64>() {
+        Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
+        _ => Err(format!(
+            "`{text}` is not a pace: a positive, finite number of times real time (e.g. 1, 4, 100)"
+        )),
+    }
 }
 
 /// The size of the plotted images.
@@ -443,6 +490,8 @@ pub struct EvolveArgs {
     /// No progress bar (for scripts); the summary is still printed.
     #[arg(long)]
     pub quiet: bool,
+    #[command(flatten)]
+    pub live: LiveArgs,
 }
 
 /// Crossover operators (see ga::Crossover).

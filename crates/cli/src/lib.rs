@@ -5,5 +5,6 @@ pub mod args;
 mod body;
 pub mod commands;
 mod course_spec;
+mod live;
 mod params_file;
 mod workers;

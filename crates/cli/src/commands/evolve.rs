@@ -19,8 +19,9 @@ use nao_walk::{WalkConfig, WalkFitness, gene_bounds, params_from_genes, walk};
 use serde::{Deserialize, Serialize};
 use serde_json::json;
 
+use super::evolve_live::LiveEvolve;
 use crate::args::{self, CrossoverArg, EvolveArgs, MutationArg, NegativeArg};
-use crate::{body, course_spec, params_file, workers};
+use crate::{body, course_spec, live, params_file, workers};
 
 /// A search in its output folder: the evaluation settings beside the checkpoint, the ask/tell
 /// state, the outputs kept current after every generation. `nao-cpg evolve` evaluates its
@@ -179,6 +180,8 @@ pub fn fitness_of_settings(settings_json: &str, model: RobotModel) -> Result<Wal
 }
 
 pub fn run(args: &EvolveArgs) -> Result<()> {
+    // Served first, so that an address in use fails before the output folder is touched.
+    let server = args.live.live.map(live::serve).transpose()?;
     let mut job = EvolveJob::new(args)?;
     let pool = workers::pool(job.threads)?;
     let bar = if job.quiet {
@@ -193,11 +196,19 @@ pub fn run(args: &EvolveArgs) -> Result<()> {
         .unwrap_or_else(|_| ProgressStyle::default_bar())
         .progress_chars("=> "),
     );
+    // Dropped at the end, or on an error: the replay thread and the server stop with it.
+    let live = match server {
+        Some(server) => Some(LiveEvolve::start(server, args.live.speed, &job.fitness)?),
+        None => None,
+    };
     while let Some(ask) = job.ask() {
         let values = pool
             .install(|| ga::evaluate_ask(&job.fitness, &ask))
             .context("the genetic algorithm stopped")?;
         job.tell(ask.generation, &values)?;
+        if let Some(live) = &live {
+            live.generation(&job.search)?;
+        }
         if let Some(p) = job.search.progress() {
             bar.set_length(p.generations as u64);
             bar.set_position(p.stats.generation as u64 + 1);

@@ -8,6 +8,7 @@ use crate::args::{Cli, Command};
 
 mod csv;
 pub mod evolve;
+mod evolve_live;
 mod network;
 mod oscillator;
 pub mod robustness;

@@ -5,12 +5,13 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result, anyhow};
 use cpg_core::{ControllerConfig, Topology};
 use nao_cpg_plots::{Obstacle, PhaseReset, Size, TorsoPath, phase_reset, torso_path};
-use nao_record::{RecordError, Recorder, RecordingStats};
+use nao_record::{LiveServer, Outputs, RecordError, Recorder, RecordingStats};
 use nao_sim::{ObstacleCourse, ObstacleShape};
 use nao_walk::{StepView, WalkConfig, walk};
 use serde_json::{Value, json};
 
 use crate::args::WalkArgs;
+use crate::live::{self, Pacer};
 use crate::{body, course_spec, params_file};
 
 /// What the plots need from each step of the walk.
@@ -44,11 +45,20 @@ impl PhaseTrace {
     }
 }
 
-/// A recording in progress; the first error stops it and is reported after the walk.
+/// A recording or a stream in progress; the first error stops it and is reported after the
+/// walk.
 struct Recording<'a> {
-    path: &'a Path,
+    path: Option<&'a Path>,
     recorder: Recorder,
     error: Option<RecordError>,
+}
+
+/// What failed: the file, or the stream when there is none.
+fn output_context(path: Option<&Path>) -> String {
+    match path {
+        Some(path) => format!("cannot record to {}", path.display()),
+        None => "cannot stream the walk".to_owned(),
+    }
 }
 
 pub fn run(args: &WalkArgs) -> Result<()> {
@@ -81,18 +91,29 @@ pub fn run(args: &WalkArgs) -> Result<()> {
         std::fs::create_dir_all(dir)
             .with_context(|| format!("cannot create the plot folder {}", dir.display()))?;
     }
-    let mut recording = match &args.record {
-        Some(path) => Some(Recording {
-            path,
-            recorder: Recorder::create(path, &model, &config.sim)
-                .with_context(|| format!("cannot record to {}", path.display()))?
-                .record_every(args.record_every as usize),
-            error: None,
-        }),
+    let server = args.live.live.map(live::serve).transpose()?;
+    let outputs = match (&args.record, &server) {
+        (Some(path), Some(server)) => Some(Outputs::file(path).and_live(server)),
+        (Some(path), None) => Some(Outputs::file(path)),
+        (None, Some(server)) => Some(Outputs::live(server)),
+        (None, None) => None,
+    };
+    let mut recording = match outputs {
+        Some(outputs) => {
+            let path = args.record.as_deref();
+            let recorder = Recorder::new(outputs, &model, &config.sim)
+                .with_context(|| output_context(path))?;
+            Some(Recording {
+                path,
+                recorder: recorder.record_every(args.record_every as usize),
+                error: None,
+            })
+        }
         None => None,
     };
     let mut trace = args.plot.as_ref().map(|_| PhaseTrace::new());
     let mut simulated_s = 0.0;
+    let pacer = server.as_ref().map(|_| Pacer::new(args.live.speed));
 
     let out = walk(&model, params, &config, &mut |step| {
         simulated_s = step.time_s;
@@ -102,12 +123,22 @@ pub fn run(args: &WalkArgs) -> Result<()> {
         if let Some(t) = trace.as_mut() {
             t.push(step);
         }
+        if let Some(p) = &pacer {
+            p.wait_until(step.time_s);
+        }
     })
     .context("the walk failed")?;
+    let wall_s = pacer.as_ref().map(Pacer::elapsed_s);
 
     let recorded = match recording {
         Some(r) => Some(finish_recording(r, simulated_s, args.record_every)?),
         None => None,
+    };
+    let streamed = match (server, &recorded, wall_s) {
+        (Some(server), Some(r), Some(wall_s)) => {
+            Some(Streamed::stop(server, r, wall_s, args.live.speed))
+        }
+        _ => None,
     };
     let plots = match (&args.plot, trace) {
         (Some(dir), Some(trace)) => write_plots(
@@ -138,8 +169,11 @@ pub fn run(args: &WalkArgs) -> Result<()> {
             "closed_loop": !args.open_loop,
             "obstacles": config.sim.terrain.obstacles.len(),
         });
-        if let Some(r) = &recorded {
+        if let Some(r) = recorded.as_ref().filter(|r| r.path.is_some()) {
             value["recording"] = r.json();
+        }
+        if let Some(s) = &streamed {
+            value["live"] = s.json();
         }
         if !plots.is_empty() {
             value["plots"] = json!(plots);
@@ -170,8 +204,11 @@ pub fn run(args: &WalkArgs) -> Result<()> {
                 "closed loop"
             }
         );
-        if let Some(r) = &recorded {
+        if let Some(r) = recorded.as_ref().filter(|r| r.path.is_some()) {
             eprintln!("{}", r.text());
+        }
+        if let Some(s) = &streamed {
+            eprintln!("{}", s.text());
         }
         if !plots.is_empty() {
             let names: Vec<_> = plots.iter().map(|p| p.display().to_string()).collect();
@@ -183,7 +220,7 @@ pub fn run(args: &WalkArgs) -> Result<()> {
 
 /// A finished recording, for the report.
 struct Recorded {
-    path: PathBuf,
+    path: Option<PathBuf>,
     stats: RecordingStats,
     simulated_s: f64,
     every: u32,
@@ -207,13 +244,14 @@ impl Recorded {
     }
 
     fn text(&self) -> String {
+        let path = self.path.as_deref().unwrap_or(Path::new("-"));
         let rate = match self.bytes_per_second() {
             Some(b) => format!("{:.1} KiB per simulated second", b / 1024.0),
             None => "no simulated time".to_owned(),
         };
         format!(
             "recorded {}: {} steps, {} messages, {} bytes over {:.3} simulated s ({rate})",
-            self.path.display(),
+            path.display(),
             self.stats.steps,
             self.stats.messages,
             self.stats.bytes,
@@ -223,7 +261,7 @@ impl Recorded {
 }
 
 fn finish_recording(r: Recording<'_>, simulated_s: f64, every: u32) -> Result<Recorded> {
-    let context = || format!("cannot record to {}", r.path.display());
+    let context = || output_context(r.path);
     if let Some(e) = r.error {
         // Close what was written; the first error is the one to report.
         let _ = r.recorder.finish();
@@ -231,11 +269,49 @@ fn finish_recording(r: Recording<'_>, simulated_s: f64, every: u32) -> Result<Re
     }
     let stats = r.recorder.finish().with_context(context)?;
     Ok(Recorded {
-        path: r.path.to_path_buf(),
+        path: r.path.map(Path::to_path_buf),
         stats,
         simulated_s,
         every,
     })
+}
+
+/// A finished stream, for the report.
+struct Streamed {
+    url: String,
+    messages: u64,
+    wall_s: f64,
+    speed: f64,
+}
+
+impl Streamed {
+    /// Stops the server (its clients are disconnected) once the walk is over.
+    fn stop(server: LiveServer, recorded: &Recorded, wall_s: f64, speed: f64) -> Self {
+        let url = format!("ws://{}", server.local_addr());
+        server.stop();
+        Streamed {
+            url,
+            messages: recorded.stats.streamed,
+            wall_s,
+            speed,
+        }
+    }
+
+    fn json(&self) -> Value {
+        json!({
+            "url": self.url,
+            "messages": self.messages,
+            "wall_s": self.wall_s,
+            "speed": self.speed,
+        })
+    }
+
+    fn text(&self) -> String {
+        format!(
+            "streamed {} messages on {} over {:.2} s at {}x real time",
+            self.messages, self.url, self.wall_s, self.speed
+        )
+    }
 }
 
 fn shape_name(shape: ObstacleShape) -> &'static str {
