@@ -75,6 +75,12 @@ impl PyEvolveJob {
     fn new(py: Python<'_>, argv: Vec<String>) -> PyResult<Self> {
         let command = Command::try_parse_from(&argv)
             .map_err(|e| PyValueError::new_err(e.render().to_string()))?;
+        if command.args.live.live.is_some() {
+            // The stream lives in the command's own loop, which a Python search replaces.
+            return Err(PyValueError::new_err(
+                "--live streams from the command only: run `nao-cpg evolve --live`",
+            ));
+        }
         let job = py
             .detach(|| EvolveJob::new(&command.args))
             .map_err(|e| job_error(py, &e))?;

@@ -138,6 +138,8 @@ def test_bad_options_are_named_and_exit_2(tmp_path: pathlib.Path) -> None:
 def test_the_job_refuses_misuse_with_named_errors(tmp_path: pathlib.Path) -> None:
     with pytest.raises(nao_cpg.InvalidParameterError, match="population"):
         nao_cpg.EvolveJob(["--population", "0", "--out", str(tmp_path / "a")])
+    with pytest.raises(ValueError, match="--live streams from the command only"):
+        nao_cpg.EvolveJob(["--live", "--out", str(tmp_path / "a")])
     job = nao_cpg.EvolveJob(["--population", "4", "--generations", "2", "--seconds", "1", "--out", str(tmp_path / "b")])
     asked = job.ask()
     assert asked is not None
