@@ -134,7 +134,7 @@ def run(args):
         "closed_by_server": False,
     }
     received = []  # (topic, log_time, payload) for --mcap
-    with connect(args.url, subprotocols=[SUBPROTOCOL], open_timeout=10, max_size=None) as ws:
+    with connect(args.url, subprotocols=[SUBPROTOCOL], open_timeout=10, close_timeout=1, max_size=None) as ws:
         if ws.subprotocol != SUBPROTOCOL:
             raise Invalid(f"the server chose subprotocol {ws.subprotocol!r}")
         channels = {}
