@@ -12,8 +12,8 @@ use foxglove::{
 use crate::RecordError;
 use crate::topics::Topic;
 
-/// A Foxglove WebSocket server (protocol `foxglove.websocket.v1`) that streams walks as they
-/// are simulated, on the topics and with the schemas of a recording.
+/// A Foxglove WebSocket server (subprotocol `foxglove.sdk.v1`, the protocol's current name)
+/// that streams walks as they are simulated, on the topics and with the schemas of a recording.
 ///
 /// Clones share the server. Messages go only to the channels a client has subscribed to; with
 /// no client, logging a message costs a check and nothing more. A slow client loses its oldest
