@@ -229,7 +229,7 @@ fn a_run_started_from_a_gait_keeps_its_score_under_the_clearance_target() {
     let dir = tempfile::tempdir().unwrap();
     let gait = common::repo_root().join("docs/jump-gait.json");
     let gait = gait.to_str().unwrap();
-    let short = ["--seconds", "4", "--open-loop", "--json"];
+    let short = ["--seconds", "4", "--open-loop", "--flat", "--json"];
     let walked: serde_json::Value = serde_json::from_str(&ok(
         dir.path(),
         &[&["walk", "--params", gait][..], &short].concat(),
@@ -587,7 +587,7 @@ fn a_traversed_course_adds_the_traverse_bonus() {
         dir.path(),
         "walk",
         "docs/jump-gait.json",
-        &["--open-loop", "--seconds", "3"],
+        &["--open-loop", "--seconds", "3", "--flat"],
     );
     assert_eq!(walked["fell"], false);
     let gait = common::repo_root().join("docs/jump-gait.json");
@@ -657,4 +657,94 @@ fn a_perturbed_run_keeps_its_runs_and_their_combination() {
     assert_eq!(best["evaluation"]["perturbed_runs"], 3);
     assert_eq!(best["evaluation"]["robust"], "worst");
     assert!(best["fitness"].as_f64().unwrap() >= 0.0);
+}
+
+/// The line `evolve` ends with replays the gait as it was evaluated: the metrics it printed,
+/// digit for digit, and best.json's exactly; open loop on flat ground as the paper's search,
+/// and closed loop with gyro feedback on an obstacle course.
+#[test]
+fn the_replay_line_gives_back_what_evolve_printed() {
+    let dir = tempfile::tempdir().unwrap();
+    let searches: [&[&str]; 2] = [
+        &[
+            "--population",
+            "6",
+            "--generations",
+            "2",
+            "--seconds",
+            "3",
+            "--seed",
+            "2",
+        ],
+        &[
+            "--population",
+            "6",
+            "--generations",
+            "2",
+            "--seconds",
+            "3",
+            "--seed",
+            "4",
+            "--closed-loop",
+            "--gyro",
+            "0.06",
+            "--no-pose-control",
+            "--obstacles",
+            "2",
+        ],
+    ];
+    for (i, search) in searches.iter().enumerate() {
+        let out = format!("replay{i}");
+        let mut args = vec!["evolve", "--quiet", "--out", &out];
+        args.extend_from_slice(search);
+        let printed = ok(dir.path(), &args);
+        let replay = printed
+            .lines()
+            .find_map(|l| l.strip_prefix("replay: "))
+            .unwrap_or_else(|| panic!("no replay line in {printed}"));
+        let words: Vec<&str> = replay.split_whitespace().collect();
+        assert_eq!(words[..2], ["nao-cpg", "walk"], "{replay}");
+        let walked = ok(dir.path(), &words[1..]);
+        // evolve: "best fitness F (generation g): V m/s, lateral deviation D m, ..."
+        let summary = printed
+            .lines()
+            .find(|l| l.starts_with("best fitness"))
+            .unwrap();
+        let (fitness, rest) = summary["best fitness ".len()..].split_once(' ').unwrap();
+        let velocity = rest.split(": ").nth(1).unwrap().split(' ').next().unwrap();
+        let deviation = rest
+            .split("lateral deviation ")
+            .nth(1)
+            .unwrap()
+            .split(' ')
+            .next()
+            .unwrap();
+        assert!(
+            walked.contains(&format!(
+                ": {velocity} m/s, lateral deviation {deviation} m"
+            )),
+            "{summary}\n{walked}"
+        );
+        assert!(
+            walked.contains(&format!("fitness {fitness} (")),
+            "{summary}\n{walked}"
+        );
+
+        let mut json = words[1..].to_vec();
+        json.push("--json");
+        let walked: serde_json::Value = serde_json::from_str(&ok(dir.path(), &json)).unwrap();
+        let best = json_file(&dir.path().join(&out), "best.json");
+        for key in [
+            "distance_m",
+            "velocity_mps",
+            "lateral_deviation_m",
+            "fell",
+            "swings",
+        ] {
+            assert_eq!(walked[key], best["metrics"][key], "{key}, search {i}");
+        }
+        assert_eq!(walked["fitness"], best["fitness"], "search {i}");
+        assert_eq!(walked["closed_loop"], i == 1);
+        assert_eq!(walked["obstacles"], if i == 1 { 2 } else { 0 });
+    }
 }

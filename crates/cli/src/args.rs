@@ -293,6 +293,8 @@ pub struct BodyArgs {
 #[command(allow_negative_numbers = true)]
 pub struct WalkArgs {
     /// CPG parameters as JSON (e.g. an `evolve` run's best.json); default: the paper's Table 4.
+    /// A gait file `evolve` wrote replays its evaluation (duration, feedback, first course)
+    /// unless flags say otherwise.
     #[arg(long, value_name = "FILE")]
     pub params: Option<PathBuf>,
     #[command(flatten)]
@@ -301,8 +303,15 @@ pub struct WalkArgs {
     #[arg(long, default_value_t = 16.0, value_name = "T")]
     pub seconds: f64,
     /// No feedback: neither phase resetting nor pose control.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "closed_loop")]
     pub open_loop: bool,
+    /// Phase resetting and pose control on, also for a gait that was evaluated open loop.
+    #[arg(long)]
+    pub closed_loop: bool,
+    /// The options given on the command line (the rest are defaults, which a gait file's
+    /// evaluation replaces).
+    #[arg(skip)]
+    pub given: Vec<String>,
     #[command(flatten)]
     pub feedback: FeedbackArgs,
     #[command(flatten)]
@@ -313,6 +322,9 @@ pub struct WalkArgs {
     /// A random obstacle course of N obstacles, drawn from --seed.
     #[arg(long, value_name = "N")]
     pub obstacles: Option<usize>,
+    /// Flat ground, also for a gait file evaluated on a course.
+    #[arg(long, conflicts_with_all = ["terrain", "obstacles"])]
+    pub flat: bool,
     /// The seed of the random obstacle course (a `robustness --json` run's `course_seed`
     /// walks that course again, with its --max-height and --course-length).
     #[arg(long, default_value_t = 0, value_name = "S", requires = "obstacles")]

@@ -2,11 +2,26 @@
 
 use std::process::ExitCode;
 
-use clap::Parser;
+use clap::parser::ValueSource;
+use clap::{CommandFactory, FromArgMatches};
 use nao_cpg_cli::{args, commands};
 
 fn main() -> ExitCode {
-    let args = args::Cli::parse();
+    let matches = args::Cli::command().get_matches();
+    let mut args = match args::Cli::from_arg_matches(&matches) {
+        Ok(args) => args,
+        Err(e) => e.exit(),
+    };
+    // Which options were typed, so that a gait file's own settings fill in the rest.
+    if let (args::Command::Walk(walk), Some(("walk", m))) =
+        (&mut args.command, matches.subcommand())
+    {
+        walk.given = m
+            .ids()
+            .filter(|id| m.value_source(id.as_str()) == Some(ValueSource::CommandLine))
+            .map(|id| id.to_string())
+            .collect();
+    }
     match commands::run(args) {
         Ok(code) => code,
         Err(err) => {

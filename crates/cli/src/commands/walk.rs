@@ -11,9 +11,65 @@ use nao_walk::firmware::FirmwareReport;
 use nao_walk::{StepView, WalkConfig, walk_with};
 use serde_json::{Value, json};
 
-use crate::args::WalkArgs;
+use crate::args::{self, WalkArgs};
 use crate::live::{self, Pacer};
+use crate::params_file::Evaluation;
 use crate::{body, course_spec, params_file};
+
+/// The controller and eq. 7's reference window: a gait file's evaluation, with every option
+/// given on the command line overriding its part; without an evaluation, the options alone
+/// (closed loop unless --open-loop).
+fn controller(args: &WalkArgs, evaluation: Option<&Evaluation>) -> Result<(ControllerConfig, f64)> {
+    let given = |id: &str| args.given.iter().any(|g| g == id);
+    let f = &args.feedback;
+    let Some(e) = evaluation.map(Evaluation::feedback) else {
+        let control = if args.open_loop {
+            ControllerConfig::open_loop()
+        } else {
+            f.control()?
+        };
+        return Ok((control, f.pose_reference));
+    };
+    if args.open_loop {
+        return Ok((ControllerConfig::open_loop(), 0.0));
+    }
+    let pick = |id: &str, flag: f32, own: f32| if given(id) { flag } else { own };
+    let on = |id: &str, own| {
+        if given(id) {
+            false
+        } else {
+            own || args.closed_loop
+        }
+    };
+    let control = args::closed_loop(
+        on("no_phase_reset", e.phase_reset),
+        on("no_pose_control", e.pose_control),
+        pick("k1", f.k1, e.k1),
+        pick("ki", f.ki, e.ki),
+        pick("gyro", f.gyro, e.gyro),
+        if given("reset_method") {
+            f.reset_method.into()
+        } else {
+            e.reset_method
+        },
+    )?;
+    Ok((
+        control,
+        if given("pose_reference") {
+            f.pose_reference
+        } else {
+            e.pose_reference_s
+        },
+    ))
+}
+
+fn loop_name(c: &ControllerConfig) -> &'static str {
+    if c.phase_reset || c.pose_control || c.gyro.is_on() {
+        "closed loop"
+    } else {
+        "open loop"
+    }
+}
 
 /// What the plots need from each step of the walk.
 #[derive(Debug, Default)]
@@ -65,20 +121,24 @@ fn output_context(path: Option<&Path>) -> String {
 pub fn run(args: &WalkArgs) -> Result<()> {
     let params = params_file::load(args.params.as_deref())?;
     let model = body::model(&args.body)?;
+    let evaluation = match &args.params {
+        Some(path) => params_file::evaluation(path)?,
+        None => None,
+    };
+    let given = |id: &str| args.given.iter().any(|g| g == id);
     let mut config = WalkConfig {
-        seconds: args.seconds,
+        seconds: match &evaluation {
+            Some(e) if !given("seconds") => e.seconds,
+            _ => args.seconds,
+        },
         stop_on_fall: !args.no_stop_on_fall,
-        control: args.feedback.control()?,
-        pose_reference_s: args.feedback.pose_reference,
         ..WalkConfig::default()
     };
-    if args.open_loop {
-        config.control = ControllerConfig::open_loop();
-    }
-    config.sim.terrain = match (&args.terrain, args.obstacles) {
-        (Some(path), _) => ObstacleCourse::from_file(path)
+    (config.control, config.pose_reference_s) = controller(args, evaluation.as_ref())?;
+    config.sim.terrain = match (&args.terrain, args.obstacles, &evaluation) {
+        (Some(path), _, _) => ObstacleCourse::from_file(path)
             .with_context(|| format!("cannot load the terrain {}", path.display()))?,
-        (None, Some(n)) => {
+        (None, Some(n), _) => {
             course_spec::check_counts(n, 1)?;
             ObstacleCourse::random(
                 args.seed,
@@ -86,8 +146,22 @@ pub fn run(args: &WalkArgs) -> Result<()> {
                 &course_spec::ranges(args.max_height, args.course_length)?,
             )
         }
-        (None, None) => ObstacleCourse::flat(),
+        (None, None, Some(e)) if !args.flat => e.terrain()?,
+        (None, None, _) => ObstacleCourse::flat(),
     };
+    if let (Some(_), Some(path)) = (&evaluation, &args.params) {
+        let kind = if config.sim.terrain.obstacles.is_empty() {
+            "flat ground"
+        } else {
+            "its first course"
+        };
+        eprintln!(
+            "replaying the evaluation {} records ({} s, {}, {kind}) where no option says otherwise",
+            path.display(),
+            config.seconds,
+            loop_name(&config.control)
+        );
+    }
     config.validate().context("invalid walk settings")?;
 
     // The outputs are opened before the walk, so that a bad path fails at once.
@@ -171,7 +245,7 @@ pub fn run(args: &WalkArgs) -> Result<()> {
             "swings": m.swings,
             "fitness": out.fitness,
             "phase_resets": out.phase_resets,
-            "closed_loop": !args.open_loop,
+            "closed_loop": loop_name(&config.control) == "closed loop",
             "obstacles": config.sim.terrain.obstacles.len(),
         });
         if let Some(r) = recorded.as_ref().filter(|r| r.path.is_some()) {
@@ -206,11 +280,7 @@ pub fn run(args: &WalkArgs) -> Result<()> {
             m.strongly_oscillates,
             out.phase_resets,
             out.fitness,
-            if args.open_loop {
-                "open loop"
-            } else {
-                "closed loop"
-            }
+            loop_name(&config.control)
         );
         if let Some(f) = &out.firmware {
             println!("{}", firmware_text(f));
