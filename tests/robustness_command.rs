@@ -196,6 +196,9 @@ fn walk_replays_a_robustness_course_by_its_seed() {
         "--seconds",
         "6",
         "--no-pose-control",
+        // Typed, so that walk does not take the gait file's own (jump) from its evaluation.
+        "--reset-method",
+        "hold",
     ];
     let gait = "docs/jump-gait.json";
     let mut args = vec!["--courses", "2"];

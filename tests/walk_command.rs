@@ -118,7 +118,12 @@ fn a_stepping_gait_reports_its_swings_and_their_clearance() {
     // 48 times, its soles about 9 mm up. (The sliding case is metrics.rs's unit test: the
     // shuffling gaits the 15 ms physics allowed fall within 2 s now.)
     let dir = tempfile::tempdir().unwrap();
-    let m = common::json_with_gait(dir.path(), "walk", "docs/jump-gait.json", &["--open-loop"]);
+    let m = common::json_with_gait(
+        dir.path(),
+        "walk",
+        "docs/jump-gait.json",
+        &["--open-loop", "--flat"],
+    );
     println!("{m}");
     assert_eq!(m["fell"], false, "{m}");
     let (clearance, swings) = (
