@@ -20,19 +20,6 @@ use serde_json::Value;
 
 const MODULES: &[&str] = &["websockets", "google.protobuf", "mcap"];
 
-/// The walk's topics with their schemas and encodings, as the MCAP recording has them.
-const TOPICS: [(&str, &str, &str); 9] = [
-    ("/tf", "foxglove.FrameTransforms", "protobuf"),
-    ("/scene", "foxglove.SceneUpdate", "protobuf"),
-    ("/joints/angles", "nao_cpg.JointState", "json"),
-    ("/joints/targets", "nao_cpg.JointState", "json"),
-    ("/cpg/outputs", "nao_cpg.CpgOutputs", "json"),
-    ("/fsr", "nao_cpg.FootForces", "json"),
-    ("/imu", "nao_cpg.Imu", "json"),
-    ("/cpg/phase_reset", "nao_cpg.PhaseResetEvent", "json"),
-    ("/cpg/pose", "nao_cpg.PoseCorrection", "json"),
-];
-
 /// A `nao-cpg` run serving live; its URL read from the line it prints on stderr.
 struct Served {
     child: Child,
@@ -181,12 +168,15 @@ fn a_live_walk_streams_the_recordings_own_messages() {
     let got = found(c);
     let walk = walk_json(&served.finish());
 
-    for (topic, schema, encoding) in TOPICS {
+    for (topic, schema, encoding) in common::TOPICS {
         let ad = &got["advertised"][topic];
         assert_eq!(ad["schemaName"], schema, "{topic}: {ad}");
         assert_eq!(ad["encoding"], encoding, "{topic}: {ad}");
     }
-    assert_eq!(got["advertised"].as_object().unwrap().len(), TOPICS.len());
+    assert_eq!(
+        got["advertised"].as_object().unwrap().len(),
+        common::TOPICS.len()
+    );
     assert!(count(&got, "/tf") > 10, "{got}");
     assert!(count(&got, "/cpg/outputs") > 10, "{got}");
     // Sent at the start, before this client came, and again when it subscribed.
@@ -265,7 +255,7 @@ fn clients_that_come_go_or_stall_do_not_slow_the_walk() {
     assert_eq!(left["closed_by_server"], false, "{left}");
     assert_eq!(
         stalled["subscribed"].as_array().unwrap().len(),
-        TOPICS.len()
+        common::TOPICS.len()
     );
 }
 

@@ -15,19 +15,6 @@ use serde_json::Value;
 
 const MODULES: &[&str] = &["mcap", "mcap_protobuf"];
 
-/// The topics the recording documents (crates/record), with their schemas and encodings.
-const TOPICS: [(&str, &str, &str); 9] = [
-    ("/tf", "foxglove.FrameTransforms", "protobuf"),
-    ("/scene", "foxglove.SceneUpdate", "protobuf"),
-    ("/joints/angles", "nao_cpg.JointState", "json"),
-    ("/joints/targets", "nao_cpg.JointState", "json"),
-    ("/cpg/outputs", "nao_cpg.CpgOutputs", "json"),
-    ("/fsr", "nao_cpg.FootForces", "json"),
-    ("/imu", "nao_cpg.Imu", "json"),
-    ("/cpg/phase_reset", "nao_cpg.PhaseResetEvent", "json"),
-    ("/cpg/pose", "nao_cpg.PoseCorrection", "json"),
-];
-
 /// Runs tests/read_mcap.py on `file`; returns its exit status success, its JSON, its stderr.
 fn read_mcap(python: &Path, file: &Path) -> (bool, Option<Value>, String) {
     let out = Command::new(python)
@@ -143,9 +130,9 @@ fn the_python_mcap_reader_finds_schemas_topics_and_a_transform_per_link_per_step
     let topics = read["topics"].as_object().unwrap();
     assert_eq!(
         topics.keys().map(String::as_str).collect::<BTreeSet<_>>(),
-        TOPICS.iter().map(|t| t.0).collect::<BTreeSet<_>>()
+        common::TOPICS.iter().map(|t| t.0).collect::<BTreeSet<_>>()
     );
-    for (topic, schema, encoding) in TOPICS {
+    for (topic, schema, encoding) in common::TOPICS {
         let t = &topics[topic];
         assert_eq!(t["schema"], schema, "{topic}: {t}");
         assert_eq!(t["message_encoding"], encoding, "{topic}: {t}");

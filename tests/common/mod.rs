@@ -155,3 +155,16 @@ pub fn python_or_skip(test: &str, modules: &[&str]) -> Option<std::path::PathBuf
         }
     }
 }
+
+/// The topics a walk's recording (and its live stream) has, with their schemas and encodings.
+pub const TOPICS: [(&str, &str, &str); 9] = [
+    ("/tf", "foxglove.FrameTransforms", "protobuf"),
+    ("/scene", "foxglove.SceneUpdate", "protobuf"),
+    ("/joints/angles", "nao_cpg.JointState", "json"),
+    ("/joints/targets", "nao_cpg.JointState", "json"),
+    ("/cpg/outputs", "nao_cpg.CpgOutputs", "json"),
+    ("/fsr", "nao_cpg.FootForces", "json"),
+    ("/imu", "nao_cpg.Imu", "json"),
+    ("/cpg/phase_reset", "nao_cpg.PhaseResetEvent", "json"),
+    ("/cpg/pose", "nao_cpg.PoseCorrection", "json"),
+];
