@@ -214,10 +214,13 @@ fn angles<'py>(py: Python<'py>, table: &[(&str, f32)]) -> PyResult<Bound<'py, Py
     Ok(d)
 }
 
+/// A blow as `walk(pushes=)` takes it: `(at_s, (jx, jy, jz))`, the impulse in N s.
+type Blow = (f64, (f32, f32, f32));
+
 /// The pushes of perturbed runs 0..n (run 0 none, the nominal walk), each a
-/// list of `(at_s, (jx, jy, jz))` blows in N s as `walk(pushes=)` takes.
+/// list of blows.
 #[pyfunction]
-pub fn perturbations(n: usize) -> PyResult<Vec<Vec<(f64, (f32, f32, f32))>>> {
+pub fn perturbations(n: usize) -> PyResult<Vec<Vec<Blow>>> {
     if n > 10_000 {
         return Err(errors::invalid(format!(
             "{n} perturbed runs is more than 10000"
