@@ -17,7 +17,7 @@ fn firmware() -> Option<String> {
         "no controller image at {} (scripts/build-firmware)",
         elf.display()
     );
-    assert!(std::env::var_os("NAO_CPG_REQUIRE_TOOLS").is_none(), "{why}");
+    assert!(!common::tools_required(), "{why}");
     eprintln!("skipped: {why}");
     None
 }

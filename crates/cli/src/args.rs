@@ -281,6 +281,15 @@ pub fn closed_loop(
     })
 }
 
+/// Whether any feedback acts: `"closed loop"` or `"open loop"`, as gait files and reports say.
+pub fn loop_name(c: &cpg_core::ControllerConfig) -> &'static str {
+    if c.phase_reset || c.pose_control || c.gyro.is_on() {
+        "closed loop"
+    } else {
+        "open loop"
+    }
+}
+
 /// Which body and ground.
 #[derive(Debug, Args)]
 pub struct BodyArgs {

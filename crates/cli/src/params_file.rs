@@ -9,16 +9,28 @@ use cpg_core::CpgParams;
 /// (`{"kf": ..., "GAIN1": ..., ...}`) or any object holding one under
 /// `"params"` (as `evolve` writes `best.json`). `None` gives Table 4.
 pub fn load(path: Option<&Path>) -> Result<CpgParams> {
+    Ok(load_gait(path)?.0)
+}
+
+/// [`load`], and the evaluation the file records, if it records one (`evolve`'s best.json
+/// does; bare genes and older files do not); the file is read once.
+pub fn load_gait(path: Option<&Path>) -> Result<(CpgParams, Option<Evaluation>)> {
     let Some(path) = path else {
-        return Ok(CpgParams::TABLE_4);
+        return Ok((CpgParams::TABLE_4, None));
     };
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("cannot read parameter file {}", path.display()))?;
     let value: serde_json::Value = serde_json::from_str(&text)
         .with_context(|| format!("{} is not valid JSON", path.display()))?;
+    let evaluation = value.get("evaluation").cloned();
     let genes = value.get("params").cloned().unwrap_or(value);
-    serde_json::from_value(genes)
-        .with_context(|| format!("{} does not hold valid CPG parameters", path.display()))
+    let params = serde_json::from_value(genes)
+        .with_context(|| format!("{} does not hold valid CPG parameters", path.display()))?;
+    let evaluation = evaluation
+        .map(serde_json::from_value)
+        .transpose()
+        .with_context(|| format!("{}: its \"evaluation\" is invalid", path.display()))?;
+    Ok((params, evaluation))
 }
 
 /// How `evolve` evaluated a gait, as its `best.json` records it under `"evaluation"`: what
@@ -76,20 +88,5 @@ impl Evaluation {
         }
         nao_sim::ObstacleCourse::from_json(&self.terrain.to_string())
             .context("the gait file's evaluation terrain is invalid")
-    }
-}
-
-/// The evaluation a gait file records, if it records one (`evolve`'s best.json does; bare
-/// genes and older files do not).
-pub fn evaluation(path: &Path) -> Result<Option<Evaluation>> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("cannot read parameter file {}", path.display()))?;
-    let value: serde_json::Value = serde_json::from_str(&text)
-        .with_context(|| format!("{} is not valid JSON", path.display()))?;
-    match value.get("evaluation") {
-        None => Ok(None),
-        Some(e) => serde_json::from_value(e.clone())
-            .map(Some)
-            .with_context(|| format!("{}: its \"evaluation\" is invalid", path.display())),
     }
 }

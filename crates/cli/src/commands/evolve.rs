@@ -562,7 +562,7 @@ fn finish(
     let metrics = json!({
         "evaluation": {
             "seconds": fitness.config.seconds,
-            "control": if control.phase_reset || control.pose_control || control.gyro.is_on() { "closed loop" } else { "open loop" },
+            "control": args::loop_name(control),
             "feedback": {
                 "phase_reset": control.phase_reset,
                 "pose_control": control.pose_control,

@@ -63,14 +63,6 @@ fn controller(args: &WalkArgs, evaluation: Option<&Evaluation>) -> Result<(Contr
     ))
 }
 
-fn loop_name(c: &ControllerConfig) -> &'static str {
-    if c.phase_reset || c.pose_control || c.gyro.is_on() {
-        "closed loop"
-    } else {
-        "open loop"
-    }
-}
-
 /// What the plots need from each step of the walk.
 #[derive(Debug, Default)]
 struct PhaseTrace {
@@ -119,12 +111,8 @@ fn output_context(path: Option<&Path>) -> String {
 }
 
 pub fn run(args: &WalkArgs) -> Result<()> {
-    let params = params_file::load(args.params.as_deref())?;
+    let (params, evaluation) = params_file::load_gait(args.params.as_deref())?;
     let model = body::model(&args.body)?;
-    let evaluation = match &args.params {
-        Some(path) => params_file::evaluation(path)?,
-        None => None,
-    };
     let given = |id: &str| args.given.iter().any(|g| g == id);
     let mut config = WalkConfig {
         seconds: match &evaluation {
@@ -159,7 +147,7 @@ pub fn run(args: &WalkArgs) -> Result<()> {
             "replaying the evaluation {} records ({} s, {}, {kind}) where no option says otherwise",
             path.display(),
             config.seconds,
-            loop_name(&config.control)
+            args::loop_name(&config.control)
         );
     }
     config.validate().context("invalid walk settings")?;
@@ -245,7 +233,7 @@ pub fn run(args: &WalkArgs) -> Result<()> {
             "swings": m.swings,
             "fitness": out.fitness,
             "phase_resets": out.phase_resets,
-            "closed_loop": loop_name(&config.control) == "closed loop",
+            "closed_loop": args::loop_name(&config.control) == "closed loop",
             "obstacles": config.sim.terrain.obstacles.len(),
         });
         if let Some(r) = recorded.as_ref().filter(|r| r.path.is_some()) {
@@ -280,7 +268,7 @@ pub fn run(args: &WalkArgs) -> Result<()> {
             m.strongly_oscillates,
             out.phase_resets,
             out.fitness,
-            loop_name(&config.control)
+            args::loop_name(&config.control)
         );
         if let Some(f) = &out.firmware {
             println!("{}", firmware_text(f));
