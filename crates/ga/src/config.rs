@@ -8,7 +8,7 @@ use crate::GaError;
 /// How two parents make two children (applied with
 /// [`GaConfig::crossover_probability`]; otherwise the children are copies).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case", tag = "kind")]
+#[serde(rename_all = "snake_case", tag = "kind", deny_unknown_fields)]
 pub enum Crossover {
     /// Blend crossover BLX-α (Eshelman & Schaffer 1993), the default with
     /// α = 0.5: each child gene is drawn uniformly from the parents' interval
@@ -16,7 +16,8 @@ pub enum Crossover {
     /// bounds. Explores around and between the parents, which suits real
     /// genes better than swapping them.
     Blend {
-        /// The widening α ≥ 0.
+        /// The widening α ≥ 0 (absent: 0.5).
+        #[serde(default = "half")]
         alpha: f64,
     },
     /// Whole arithmetic crossover: children `λa + (1-λ)b` and
@@ -32,12 +33,13 @@ pub enum Crossover {
 /// How a child's genes are mutated (each gene independently, with
 /// [`GaConfig::mutation_probability`]).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case", tag = "kind")]
+#[serde(rename_all = "snake_case", tag = "kind", deny_unknown_fields)]
 pub enum Mutation {
     /// Add a normal deviate of standard deviation `sigma` times the gene's
     /// range, then clip to the bounds.
     Gaussian {
-        /// Standard deviation as a fraction of the gene's range.
+        /// Standard deviation as a fraction of the gene's range (absent: 0.1).
+        #[serde(default = "tenth")]
         sigma: f64,
     },
     /// Replace the gene with a uniform draw within its bounds. The default:
@@ -70,6 +72,7 @@ pub enum NegativeFitness {
 /// positivity guard keeps a run whose individuals all still fall (fitness 0
 /// throughout) from stopping for having "converged" on nothing.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct Convergence {
     /// ε; the paper's 0.01. 0 disables early stopping.
     pub epsilon: f64,
@@ -89,8 +92,17 @@ impl Default for Convergence {
     }
 }
 
-/// All settings of a run.
+fn half() -> f64 {
+    0.5
+}
+
+fn tenth() -> f64 {
+    0.1
+}
+
+/// All settings of a run; a setting left out takes its default.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct GaConfig {
     /// Individuals per generation; the paper's 200.
     pub population: usize,

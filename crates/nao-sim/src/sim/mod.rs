@@ -109,7 +109,8 @@ impl SimOptions {
         }
     }
 
-    fn validate(&self) -> Result<()> {
+    /// Checks the settings that do not need the model; the first bad one is named.
+    pub fn validate(&self) -> Result<()> {
         let bad = |option, detail: String| Err(Error::BadOption { option, detail });
         if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 0.05) {
             return bad("dt", format!("{} s is not in (0, 0.05]", self.dt));
