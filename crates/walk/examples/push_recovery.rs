@@ -122,7 +122,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "short-course-gait",
             "jump-gait",
         ]
-        .map(|g| format!("docs/{g}.json"))
+        .map(|g| format!("gaits/{g}.json"))
         .into();
     }
     let model = nao_sim::nao::model()?;

@@ -51,6 +51,7 @@ pub struct WalkConfig {
 /// delivered within the step that begins at or after `at_s`, or spread over `duration_s` as a
 /// steady force.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Push {
     /// Time of the push from the start of the walk, s.
     pub at_s: f64,

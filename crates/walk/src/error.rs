@@ -23,6 +23,12 @@ pub enum WalkError {
     /// The controller firmware failed.
     #[error(transparent)]
     Firmware(#[from] crate::firmware::FirmwareError),
+    /// An experiment spec is malformed or of another version.
+    #[error("invalid spec: {reason}")]
+    Spec {
+        /// What is wrong, naming the field.
+        reason: String,
+    },
     /// The CPG drives none of the simulated joints.
     #[error("the model has none of the joints the CPG drives")]
     NoDrivenJoints,

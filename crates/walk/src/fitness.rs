@@ -114,26 +114,6 @@ pub enum Robust {
 }
 
 impl Robust {
-    /// The names the CLI and Python take.
-    pub const NAMES: [(&'static str, Robust); 2] =
-        [("mean", Robust::Mean), ("worst", Robust::Worst)];
-
-    /// The combination named `name`.
-    pub fn parse(name: &str) -> Option<Self> {
-        Self::NAMES
-            .iter()
-            .find(|(n, _)| *n == name)
-            .map(|(_, r)| *r)
-    }
-
-    /// This combination's name.
-    pub fn name(self) -> &'static str {
-        Self::NAMES
-            .iter()
-            .find(|(_, r)| *r == self)
-            .map_or("mean", |(n, _)| n)
-    }
-
     fn combine(self, scores: &[f64]) -> f64 {
         match self {
             Robust::Mean => scores.iter().sum::<f64>() / scores.len().max(1) as f64,
@@ -167,47 +147,6 @@ impl WalkFitness {
             perturbed_runs: 1,
             robust: Robust::Mean,
         }
-    }
-
-    /// A name for this problem in GA checkpoints: the fitness definition,
-    /// the walk settings, the courses and the body, so a checkpoint is
-    /// never resumed against another.
-    pub fn problem(&self) -> String {
-        // (The courses only when there are any, so that the single-walk
-        // problem keeps the name its checkpoints were written with.)
-        let mut description = format!("{:?}|{:?}", self.config, self.model);
-        if !self.courses.is_empty() {
-            description += &format!("|{:?}", self.courses);
-        }
-        if self.fall_credit != 0.0 {
-            description += &format!("|fall credit {}", self.fall_credit);
-        }
-        if self.clearance_m != 0.0 {
-            description += &format!("|clearance {}", self.clearance_m);
-        }
-        if self.traverse_bonus != 0.0 {
-            description += &format!("|traverse bonus {}", self.traverse_bonus);
-        }
-        if self.perturbed_runs > 1 {
-            description += &format!(
-                "|{} of {} perturbed runs",
-                self.robust.name(),
-                self.perturbed_runs
-            );
-        }
-        // (γ is in the name below.)
-        // FNV-1a over the description.
-        let hash = description.bytes().fold(0xcbf2_9ce4_8422_2325u64, |h, b| {
-            (h ^ u64::from(b)).wrapping_mul(0x100_0000_01b3)
-        });
-        let courses = match self.courses.len() {
-            0 => String::new(),
-            n => format!(", mean over {n} courses"),
-        };
-        format!(
-            "nao-cpg walk, f = {ALPHA} vel - {} dev{courses}, {} s, config {hash:016x}",
-            self.gamma, self.config.seconds
-        )
     }
 
     /// The grounds each individual walks: the courses, or the config's
@@ -357,38 +296,11 @@ mod tests {
         m.distance_m = 1.6;
         m.fell = true;
         assert_eq!(search.bonus(&m, &course), 0.0, "a fall is no traversal");
-        assert!(search.problem().contains("config"));
-        let plain = WalkFitness {
-            traverse_bonus: 0.0,
-            ..search.clone()
-        };
-        assert_ne!(
-            plain.problem(),
-            search.problem(),
-            "checkpoints tell them apart"
-        );
     }
 
     #[test]
-    fn perturbed_runs_combine_by_mean_or_worst_and_name_the_problem() {
+    fn perturbed_runs_combine_by_mean_or_worst() {
         assert_eq!(Robust::Mean.combine(&[1.0, 0.0, 2.0]), 1.0);
         assert_eq!(Robust::Worst.combine(&[1.0, 0.0, 2.0]), 0.0);
-        for (name, r) in Robust::NAMES {
-            assert_eq!(Robust::parse(name), Some(r));
-            assert_eq!(r.name(), name);
-        }
-        assert_eq!(Robust::parse("median"), None);
-        let single = WalkFitness::paper(nao_sim::nao::model().unwrap(), WalkConfig::default());
-        let worst = WalkFitness {
-            perturbed_runs: 3,
-            robust: Robust::Worst,
-            ..single.clone()
-        };
-        let mean = WalkFitness {
-            robust: Robust::Mean,
-            ..worst.clone()
-        };
-        let names = [single.problem(), worst.problem(), mean.problem()];
-        assert!(names[0] != names[1] && names[1] != names[2] && names[0] != names[2]);
     }
 }

@@ -25,6 +25,7 @@ mod fitness;
 mod pilot;
 pub mod robustness;
 mod run;
+pub mod spec;
 
 pub use config::{Push, WalkConfig};
 pub use error::WalkError;

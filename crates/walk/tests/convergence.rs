@@ -19,7 +19,7 @@ use nao_walk::ensemble::{EnsembleSummary, walk_perturbed};
 const RUNS: usize = 7;
 
 fn gaits() -> Vec<(String, CpgParams)> {
-    let docs = concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs");
+    let docs = concat!(env!("CARGO_MANIFEST_DIR"), "/../../gaits");
     let mut files: Vec<_> = std::fs::read_dir(docs)
         .unwrap()
         .map(|e| e.unwrap().path())

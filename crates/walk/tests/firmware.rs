@@ -38,10 +38,10 @@ fn image() -> Option<PathBuf> {
 }
 
 /// A shipped gait closed loop: phase resetting, pose control and gyro feedback, on an
-/// obstacle course (`nao-cpg walk --params docs/gyro-gait.json --gyro 0.06 --pose-reference 2
+/// obstacle course (`nao-cpg walk --params gaits/gyro-gait.json --gyro 0.06 --pose-reference 2
 /// --obstacles 3 --seed 1 --max-height 0.008`: 16 s without a fall).
 fn gait_on_course(seconds: f64) -> (CpgParams, WalkConfig) {
-    let text = include_str!("../../../docs/gyro-gait.json");
+    let text = include_str!("../../../gaits/gyro-gait.json");
     let json: serde_json::Value = serde_json::from_str(text).unwrap();
     let params: CpgParams = serde_json::from_value(json["params"].clone()).unwrap();
     let mut config = WalkConfig {

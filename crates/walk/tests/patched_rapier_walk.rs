@@ -1,6 +1,6 @@
 //! The vendored rapier3d (vendor/rapier3d, see its PATCHES.md) steps the NAO as upstream
-//! rapier3d 0.36.1 does: the 16 s open-loop walk of docs/jump-gait.json
-//! (`nao-cpg walk --params docs/jump-gait.json --open-loop --seconds 16`) gives upstream's
+//! rapier3d 0.36.1 does: the 16 s open-loop walk of gaits/jump-gait.json
+//! (`nao-cpg walk --params gaits/jump-gait.json --open-loop --seconds 16`) gives upstream's
 //! metrics. Upstream's, measured with the unpatched crate: distance 0.8996217846870422 m,
 //! 48 swings, no fall; the patched build gives the same figures bit for bit (its mass-matrix
 //! assembly does the same floating-point operations, minus those on exact zeros). The

@@ -2,15 +2,15 @@
 
 use cpg_core::CpgParams;
 
-/// The genes of the gait file docs/`name`.json.
+/// The genes of the gait file gaits/`name`.json.
 pub fn gait(name: &str) -> CpgParams {
-    let path = format!("{}/../../docs/{name}.json", env!("CARGO_MANIFEST_DIR"));
+    let path = format!("{}/../../gaits/{name}.json", env!("CARGO_MANIFEST_DIR"));
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     serde_json::from_value(v["params"].clone()).unwrap()
 }
 
-/// docs/jump-gait.json: a gait that steps (48 swings in 16 s) and walks every perturbed run at
+/// gaits/jump-gait.json: a gait that steps (48 swings in 16 s) and walks every perturbed run at
 /// the default physics and at 1 ms (crates/walk/tests/convergence.rs).
 #[allow(dead_code)]
 pub fn walking_gait() -> CpgParams {

@@ -1,0 +1,334 @@
+//! What a walk is: its duration, feedback, ground, pushes and physics.
+
+use cpg_core::feedback::{GyroFeedback, PoseController};
+use cpg_core::{ControllerConfig, ResetMethod};
+use nao_sim::{CourseSpec, ObstacleCourse, SimOptions};
+use serde::{Deserialize, Serialize};
+
+use super::invalid;
+use crate::{Push, WalkConfig, WalkError};
+
+/// One walk, all of it but the genes. `{}` is the paper's evaluation: 16 s, open loop, flat
+/// ground, the default physics.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct WalkSpec {
+    /// Duration, s (the paper's 16).
+    pub seconds: f64,
+    /// The feedback around the CPG.
+    pub feedback: Feedback,
+    /// The ground walked on.
+    pub ground: Ground,
+    /// Pushes on the torso.
+    pub pushes: Vec<Push>,
+    /// The simulation's settings.
+    pub physics: Physics,
+    /// Seconds the CPG runs alone before the walk, to start on its limit cycle.
+    pub cpg_warmup_s: f64,
+    /// Seconds over which the targets blend from the stand pose into the CPG's.
+    pub ramp_s: f64,
+    /// Stop at a fall (the search's early stop).
+    pub stop_on_fall: bool,
+}
+
+impl Default for WalkSpec {
+    fn default() -> Self {
+        let config = WalkConfig::default();
+        Self {
+            seconds: config.seconds,
+            feedback: Feedback::OPEN_LOOP,
+            ground: Ground::Flat,
+            pushes: Vec::new(),
+            physics: Physics::default(),
+            cpg_warmup_s: config.cpg_warmup_s,
+            ramp_s: config.ramp_s,
+            stop_on_fall: config.stop_on_fall,
+        }
+    }
+}
+
+impl WalkSpec {
+    /// The walk's configuration: every setting checked, the first bad one named.
+    pub fn config(&self) -> Result<WalkConfig, WalkError> {
+        let mut sim = SimOptions {
+            terrain: self.ground.course()?,
+            ..SimOptions::default()
+        };
+        self.physics.apply(&mut sim);
+        let config = WalkConfig {
+            seconds: self.seconds,
+            control: self.feedback.controller()?,
+            sim,
+            cpg_warmup_s: self.cpg_warmup_s,
+            ramp_s: self.ramp_s,
+            pitch_filter_s: self.feedback.pitch_filter_s,
+            pose_reference_s: self.feedback.pose_reference_s,
+            stop_on_fall: self.stop_on_fall,
+            pushes: self.pushes.clone(),
+        };
+        config.validate()?;
+        Ok(config)
+    }
+}
+
+/// The feedback around the CPG: phase resetting (§3.1), pose control (eq. 7) and the gyro
+/// feedback to the ankles (beyond the paper). All off is the paper's open-loop evaluation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Feedback {
+    /// Phase resetting at support-leg changes.
+    pub phase_reset: bool,
+    /// How a reset reaches its phase.
+    pub reset_method: ResetMethod,
+    /// Pose control of BIAS1 by the trunk pitch.
+    pub pose_control: bool,
+    /// Eq. 7's `K1`, rad of BIAS1 per rad of pitch (the paper's 10).
+    pub k1: f32,
+    /// An integral term's gain, 1/s (0: eq. 7 as published).
+    pub ki: f32,
+    /// Eq. 7's reference: the gait's own mean pitch over this many seconds after the ramp
+    /// (0: the stand pose's pitch, the paper's).
+    pub pose_reference_s: f64,
+    /// Time constant of the low-pass filter on the pitch eq. 7 sees, s (0: none).
+    pub pitch_filter_s: f64,
+    /// The gyro feedback's `K_G`, s (0: off).
+    pub gyro: f32,
+}
+
+impl Feedback {
+    /// No feedback: the paper's evaluation during the search.
+    pub const OPEN_LOOP: Feedback = Feedback {
+        phase_reset: false,
+        reset_method: ResetMethod::Hold,
+        pose_control: false,
+        k1: 10.0,
+        ki: 0.0,
+        pose_reference_s: 0.0,
+        pitch_filter_s: 0.5,
+        gyro: 0.0,
+    };
+
+    /// The paper's feedback: phase resetting by holding, and eq. 7 with `K1` = 10 against the
+    /// stand pose's pitch.
+    pub const PAPER: Feedback = Feedback {
+        phase_reset: true,
+        pose_control: true,
+        ..Self::OPEN_LOOP
+    };
+
+    /// Whether any feedback acts.
+    pub fn is_closed_loop(&self) -> bool {
+        self.phase_reset || self.pose_control || self.gyro != 0.0
+    }
+
+    /// `"closed loop"` or `"open loop"`, as reports say.
+    pub fn loop_name(&self) -> &'static str {
+        if self.is_closed_loop() {
+            "closed loop"
+        } else {
+            "open loop"
+        }
+    }
+
+    /// The controller's configuration, its gains checked.
+    pub fn controller(&self) -> Result<ControllerConfig, WalkError> {
+        let defaults = ControllerConfig::default();
+        Ok(ControllerConfig {
+            phase_reset: self.phase_reset,
+            reset_method: self.reset_method,
+            pose_control: self.pose_control,
+            pose: PoseController::with_integral(self.k1, defaults.pose.theta_ref, self.ki)?,
+            gyro: GyroFeedback::new(self.gyro)?,
+            ..defaults
+        })
+    }
+}
+
+impl Default for Feedback {
+    fn default() -> Self {
+        Self::OPEN_LOOP
+    }
+}
+
+/// The ground under the walk.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Ground {
+    /// Flat ground, the paper's.
+    #[default]
+    Flat,
+    /// Given obstacles.
+    Course(ObstacleCourse),
+    /// A seeded random course.
+    Random(RandomCourse),
+}
+
+impl Ground {
+    /// The obstacles.
+    pub fn course(&self) -> Result<ObstacleCourse, WalkError> {
+        match self {
+            Ground::Flat => Ok(ObstacleCourse::flat()),
+            Ground::Course(course) => {
+                if course.obstacles.len() > RandomCourse::MOST_OBSTACLES {
+                    return invalid(
+                        "ground obstacles",
+                        course.obstacles.len() as f64,
+                        "must be at most 1000",
+                    );
+                }
+                Ok(course.clone())
+            }
+            Ground::Random(random) => random.course(0),
+        }
+    }
+
+    /// A short name for reports: `flat`, `a course of 3 obstacles`, `random course (seed 1)`.
+    pub fn describe(&self) -> String {
+        match self {
+            Ground::Flat => "flat ground".into(),
+            Ground::Course(c) => format!("a course of {} obstacles", c.obstacles.len()),
+            Ground::Random(r) => format!(
+                "the random course of seed {}, {} obstacles",
+                r.seed, r.obstacles
+            ),
+        }
+    }
+}
+
+/// A course of random obstacles, drawn from a seed: nao-sim's default ranges with the tallest
+/// obstacle and the course's end given.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RandomCourse {
+    /// The seed (course `i` of a search's courses has seed `seed + i`).
+    pub seed: u64,
+    /// How many obstacles.
+    pub obstacles: usize,
+    /// The tallest obstacle, m (heights drawn from 2 mm up to it).
+    pub max_height_m: f64,
+    /// Where the obstacles end, m (centres drawn from 0.2 m up to it).
+    pub length_m: f64,
+}
+
+impl Default for RandomCourse {
+    fn default() -> Self {
+        let spec = CourseSpec::default();
+        Self {
+            seed: 0,
+            obstacles: 8,
+            max_height_m: spec.height_range.1,
+            length_m: spec.x_range.1,
+        }
+    }
+}
+
+impl RandomCourse {
+    /// The most obstacles a course may have: more would only exhaust memory.
+    pub const MOST_OBSTACLES: usize = 1000;
+    /// The longest course, m (the ground is 100 m across).
+    pub const LONGEST_M: f64 = 20.0;
+
+    /// The ranges the obstacles are drawn from, checked.
+    pub fn ranges(&self) -> Result<CourseSpec, WalkError> {
+        let spec = CourseSpec::default();
+        if self.obstacles > Self::MOST_OBSTACLES {
+            return invalid("obstacles", self.obstacles as f64, "must be at most 1000");
+        }
+        let h = self.max_height_m;
+        if !(h.is_finite() && h >= spec.height_range.0 && h <= 0.2) {
+            return invalid("max_height_m", h, "must be from 0.002 m to 0.2 m");
+        }
+        let l = self.length_m;
+        if !(l.is_finite() && l > spec.x_range.0 && l <= Self::LONGEST_M) {
+            return invalid("length_m", l, "must be more than 0.2 m and at most 20 m");
+        }
+        Ok(CourseSpec {
+            height_range: (spec.height_range.0, h),
+            x_range: (spec.x_range.0, l),
+            ..spec
+        })
+    }
+
+    /// The `i`-th course of this recipe: the course of seed `seed + i`.
+    pub fn course(&self, i: u64) -> Result<ObstacleCourse, WalkError> {
+        let ranges = self.ranges()?;
+        Ok(ObstacleCourse::random(
+            self.seed.wrapping_add(i),
+            self.obstacles,
+            &ranges,
+        ))
+    }
+}
+
+/// The simulation's numerical and servo settings (nao-sim's [`SimOptions`], the body's own
+/// description aside).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Physics {
+    /// Physics step, s.
+    pub dt: f32,
+    /// How often the joint targets change, s (the motion board's 10 ms).
+    pub control_period_s: f32,
+    /// Solver substeps per step.
+    pub substeps: usize,
+    /// Projected Gauss-Seidel iterations per substep.
+    pub pgs_iterations: usize,
+    /// Extra velocity passes without position correction.
+    pub stabilization_iterations: usize,
+    /// Servo stiffness, N m/rad.
+    pub motor_stiffness: f32,
+    /// Servo damping, N m s/rad.
+    pub motor_damping: f32,
+    /// Servo torque on the motors' torque-speed line.
+    pub speed_limited: bool,
+    /// Reflected rotor inertia, kg m².
+    pub armature: f32,
+    /// Coulomb friction between the robot and the ground.
+    pub friction: f32,
+}
+
+impl Default for Physics {
+    fn default() -> Self {
+        let sim = SimOptions::default();
+        Self {
+            dt: sim.dt,
+            control_period_s: sim.control_period_s,
+            substeps: sim.substeps,
+            pgs_iterations: sim.pgs_iterations,
+            stabilization_iterations: sim.stabilization_iterations,
+            motor_stiffness: sim.motor_stiffness,
+            motor_damping: sim.motor_damping,
+            speed_limited: sim.speed_limited,
+            armature: sim.armature,
+            friction: sim.friction,
+        }
+    }
+}
+
+impl Physics {
+    /// Writes these settings into `sim` (which checks them when the simulation is built).
+    pub fn apply(&self, sim: &mut SimOptions) {
+        sim.dt = self.dt;
+        sim.control_period_s = self.control_period_s;
+        sim.substeps = self.substeps;
+        sim.pgs_iterations = self.pgs_iterations;
+        sim.stabilization_iterations = self.stabilization_iterations;
+        sim.motor_stiffness = self.motor_stiffness;
+        sim.motor_damping = self.motor_damping;
+        sim.speed_limited = self.speed_limited;
+        sim.armature = self.armature;
+        sim.friction = self.friction;
+    }
+
+    /// `dt 2 ms, 1 substep, 4 PGS, 10 ms control`: what a figure must say it holds at.
+    pub fn describe(&self) -> String {
+        format!(
+            "dt {} ms, {} substep{}, {} PGS, {} ms control",
+            self.dt * 1e3,
+            self.substeps,
+            if self.substeps == 1 { "" } else { "s" },
+            self.pgs_iterations,
+            self.control_period_s * 1e3
+        )
+    }
+}
