@@ -77,18 +77,12 @@ fn invalid_numbers_are_named() {
 fn counts_beyond_a_machine_are_named() {
     let huge = "99999999999";
     for (args, needle) in [
-        (
-            &["walk", "--obstacles", huge][..],
-            "--obstacles must be at most 1000",
-        ),
+        (&["walk", "--obstacles", huge][..], "invalid --obstacles"),
         (
             &["robustness", "--courses", huge],
-            "--courses must be at most",
+            "--courses must be from 1 to 100000",
         ),
-        (
-            &["robustness", "--obstacles", huge],
-            "--obstacles must be at most",
-        ),
+        (&["robustness", "--obstacles", huge], "invalid --obstacles"),
         (
             &["robustness", "--courses", "1", "--threads", huge],
             "--threads must be from 1 to 1024",
@@ -99,7 +93,7 @@ fn counts_beyond_a_machine_are_named() {
         ),
         (
             &["evolve", "--obstacles", huge, "--out", "o"],
-            "--obstacles must be at most",
+            "invalid --obstacles",
         ),
         (
             &["evolve", "--threads", huge, "--out", "o"],
@@ -120,7 +114,7 @@ fn bad_parameter_files_are_named() {
     fails_with(
         &["network", "--params", "p.json", "--csv", "-"],
         &[("p.json", "{not json")],
-        "not valid JSON",
+        "p.json is not a valid gait file",
     );
     let out_of_bounds = r#"{"kf": 0.9, "GAIN1": 0.5, "GAIN2": 0.2, "GAIN3": 0.1, "GAIN4": 0.1,
         "GAIN5": 0.1, "GAIN6": 0.5, "BIAS1": -0.3, "BIAS2": 0.8, "BIAS3": -0.4, "BIAS4": 1.2}"#;

@@ -111,7 +111,8 @@ fn a_closed_loop_run_says_so_and_its_best_replays_closed_loop() {
         &std::fs::read_to_string(dir.path().join("closed/best.json")).unwrap(),
     )
     .unwrap();
-    assert_eq!(best["evaluation"]["control"], "closed loop");
+    assert_eq!(best["spec"]["walk"]["feedback"]["phase_reset"], true);
+    assert_eq!(best["spec"]["walk"]["feedback"]["pose_control"], true);
     let walked = ok(
         dir.path(),
         &[
@@ -170,18 +171,22 @@ fn an_obstacle_course_run_evaluates_on_its_courses_and_records_them() {
     };
     let best = read("best.json");
     let settings = read("evolve.json");
+    let recipe = &settings["search"]["courses"];
     assert_eq!(
-        (&settings["obstacles"], &settings["courses"]),
+        (&recipe["course"]["obstacles"], &recipe["count"]),
         (&3.into(), &2.into())
     );
-    let courses = best["evaluation"]["courses"].as_array().unwrap();
-    assert_eq!(courses.len(), 2);
-    assert_eq!(best["evaluation"]["terrain"], courses[0]);
+    assert_eq!(best["spec"], settings, "best.json carries the run's spec");
     assert_eq!(best["courses"].as_array().unwrap().len(), 2);
     // Seeds 9 and 10, three obstacles each, none taller than --max-height,
     // their centres from 0.2 m to --course-length.
-    assert_eq!(settings["course_length_m"], 0.7);
-    for course in courses {
+    assert_eq!(recipe["course"]["length_m"], 0.7);
+    let recipe: nao_walk::spec::RandomCourse =
+        serde_json::from_value(recipe["course"].clone()).unwrap();
+    let courses: Vec<serde_json::Value> = (0..2)
+        .map(|i| serde_json::to_value(recipe.course(i).unwrap()).unwrap())
+        .collect();
+    for course in &courses {
         let obstacles = course["obstacles"].as_array().unwrap();
         assert_eq!(obstacles.len(), 3, "{course}");
         assert!(
@@ -227,7 +232,7 @@ fn json_file(dir: &Path, file: &str) -> serde_json::Value {
 #[test]
 fn a_run_started_from_a_gait_keeps_its_score_under_the_clearance_target() {
     let dir = tempfile::tempdir().unwrap();
-    let gait = common::repo_root().join("docs/jump-gait.json");
+    let gait = common::repo_root().join("gaits/jump-gait.json");
     let gait = gait.to_str().unwrap();
     let short = ["--seconds", "4", "--open-loop", "--flat", "--json"];
     let walked: serde_json::Value = serde_json::from_str(&ok(
@@ -267,9 +272,12 @@ fn a_run_started_from_a_gait_keeps_its_score_under_the_clearance_target() {
     ];
     ok(dir.path(), &args);
     let run = dir.path().join("seeded");
-    assert_eq!(json_file(&run, "evolve.json")["clearance_m"], 0.01);
+    assert_eq!(
+        json_file(&run, "evolve.json")["search"]["fitness"]["clearance_m"],
+        0.01
+    );
     let best = json_file(&run, "best.json");
-    assert_eq!(best["evaluation"]["clearance_m"], 0.01);
+    assert_eq!(best["spec"]["search"]["fitness"]["clearance_m"], 0.01);
     assert!(best["metrics"]["swing_clearance_m"].is_number(), "{best}");
     let history = std::fs::read_to_string(run.join("history.csv")).unwrap();
     let first_best: f64 = history
@@ -310,11 +318,14 @@ fn a_closed_loop_run_keeps_its_feedback_settings_and_its_best_replays_with_them(
     let run = dir.path().join("fb");
     let settings = json_file(&run, "evolve.json");
     assert_eq!(
-        settings["feedback"],
-        serde_json::json!({"phase_reset": true, "pose_control": false, "k1": 2.0, "ki": 1.0, "gyro": 0.25, "pose_reference_s": 1.0, "reset_method": "jump"})
+        settings["walk"]["feedback"],
+        serde_json::json!({"phase_reset": true, "pose_control": false, "k1": 2.0, "ki": 1.0, "gyro": 0.25, "pose_reference_s": 1.0, "pitch_filter_s": 0.5, "reset_method": "jump"})
     );
     let best = json_file(&run, "best.json");
-    assert_eq!(best["evaluation"]["feedback"], settings["feedback"]);
+    assert_eq!(
+        best["spec"]["walk"]["feedback"],
+        settings["walk"]["feedback"]
+    );
     let mut walk = vec![
         "walk",
         "--params",
@@ -329,19 +340,19 @@ fn a_closed_loop_run_keeps_its_feedback_settings_and_its_best_replays_with_them(
 }
 
 #[test]
-fn a_closed_loop_run_from_before_the_reset_method_resumes_holding() {
+fn a_spec_with_defaults_left_out_resumes_as_the_same_run() {
     let dir = tempfile::tempdir().unwrap();
     let mut args = vec!["evolve", "--quiet", "--out", "old", "--no-pose-control"];
     args.extend(TINY_CLOSED_LOOP);
     ok(dir.path(), &args);
     let run = dir.path().join("old");
-    // What evolve.json looked like before --reset-method, --ki and --gyro
-    // existed.
+    // The checkpoint names the canonical form, every default written out: a spec that leaves
+    // some out is the same problem.
     let mut settings = json_file(&run, "evolve.json");
-    assert_eq!(settings["feedback"]["reset_method"], "hold");
-    assert_eq!(settings["feedback"]["ki"], 0.0);
-    assert_eq!(settings["feedback"]["gyro"], 0.0);
-    let feedback = settings["feedback"].as_object_mut().unwrap();
+    assert_eq!(settings["walk"]["feedback"]["reset_method"], "hold");
+    assert_eq!(settings["walk"]["feedback"]["ki"], 0.0);
+    assert_eq!(settings["walk"]["feedback"]["gyro"], 0.0);
+    let feedback = settings["walk"]["feedback"].as_object_mut().unwrap();
     feedback.remove("reset_method");
     feedback.remove("ki");
     feedback.remove("gyro");
@@ -361,7 +372,7 @@ fn a_closed_loop_run_from_before_the_reset_method_resumes_holding() {
     ok(dir.path(), &["evolve", "--quiet", "--resume", "old"]);
     let resumed = json_file(&run, "best.json");
     assert_eq!(resumed["fitness"], best["fitness"]);
-    assert_eq!(resumed["evaluation"]["feedback"]["reset_method"], "hold");
+    assert_eq!(resumed["spec"]["walk"]["feedback"]["reset_method"], "hold");
 }
 
 #[test]
@@ -586,11 +597,11 @@ fn a_traversed_course_adds_the_traverse_bonus() {
     let walked = common::json_with_gait(
         dir.path(),
         "walk",
-        "docs/jump-gait.json",
+        "gaits/jump-gait.json",
         &["--open-loop", "--seconds", "3", "--flat"],
     );
     assert_eq!(walked["fell"], false);
-    let gait = common::repo_root().join("docs/jump-gait.json");
+    let gait = common::repo_root().join("gaits/jump-gait.json");
     let gait = gait.to_str().unwrap();
     let eq_6 = walked["fitness"].as_f64().unwrap();
     let args = [
@@ -617,9 +628,12 @@ fn a_traversed_course_adds_the_traverse_bonus() {
     ];
     ok(dir.path(), &args);
     let run = dir.path().join("bonus");
-    assert_eq!(json_file(&run, "evolve.json")["traverse_bonus"], 5.0);
+    assert_eq!(
+        json_file(&run, "evolve.json")["search"]["fitness"]["traverse_bonus"],
+        5.0
+    );
     let best = json_file(&run, "best.json");
-    assert_eq!(best["evaluation"]["traverse_bonus"], 5.0);
+    assert_eq!(best["spec"]["search"]["fitness"]["traverse_bonus"], 5.0);
     let best_fitness = best["fitness"].as_f64().unwrap();
     assert!(
         (best_fitness - (eq_6 + 5.0)).abs() < 1e-9 || best_fitness > eq_6 + 5.0,
@@ -651,11 +665,10 @@ fn a_perturbed_run_keeps_its_runs_and_their_combination() {
     ok(dir.path(), &args);
     let run = dir.path().join("robust");
     let settings = json_file(&run, "evolve.json");
-    assert_eq!(settings["perturbed_runs"], 3);
-    assert_eq!(settings["robust"], "worst");
+    assert_eq!(settings["search"]["fitness"]["perturbed_runs"], 3);
+    assert_eq!(settings["search"]["fitness"]["robust"], "worst");
     let best = json_file(&run, "best.json");
-    assert_eq!(best["evaluation"]["perturbed_runs"], 3);
-    assert_eq!(best["evaluation"]["robust"], "worst");
+    assert_eq!(best["spec"], settings);
     assert!(best["fitness"].as_f64().unwrap() >= 0.0);
 }
 
@@ -747,4 +760,72 @@ fn the_replay_line_gives_back_what_evolve_printed() {
         assert_eq!(walked["closed_loop"], i == 1);
         assert_eq!(walked["obstacles"], if i == 1 { 2 } else { 0 });
     }
+}
+
+#[test]
+fn a_spec_file_runs_the_search_its_flags_describe() {
+    let dir = tempfile::tempdir().unwrap();
+    let flags = [
+        "--population",
+        "6",
+        "--generations",
+        "2",
+        "--seconds",
+        "3",
+        "--seed",
+        "8",
+        "--closed-loop",
+        "--no-pose-control",
+        "--gyro",
+        "0.06",
+        "--mutation",
+        "gaussian",
+    ];
+    let mut print = vec!["evolve"];
+    print.extend(flags);
+    print.push("--print-spec");
+    std::fs::write(dir.path().join("spec.json"), ok(dir.path(), &print)).unwrap();
+    let mut by_flags = vec!["evolve", "--quiet", "--out", "flags"];
+    by_flags.extend(flags);
+    ok(dir.path(), &by_flags);
+    ok(
+        dir.path(),
+        &["evolve", "--quiet", "--out", "spec", "--spec", "spec.json"],
+    );
+    let (a, b) = (
+        json_file(&dir.path().join("flags"), "best.json"),
+        json_file(&dir.path().join("spec"), "best.json"),
+    );
+    assert_eq!(a["params"], b["params"]);
+    assert_eq!(a["fitness"], b["fitness"]);
+    assert_eq!(a["spec"], b["spec"]);
+    assert_eq!(a["spec"]["search"]["ga"]["mutation"]["kind"], "gaussian");
+    // A gait file is a spec too: its search again, to the same bits.
+    ok(
+        dir.path(),
+        &[
+            "evolve",
+            "--quiet",
+            "--out",
+            "again",
+            "--spec",
+            "spec/best.json",
+        ],
+    );
+    assert_eq!(
+        json_file(&dir.path().join("again"), "best.json")["params"],
+        a["params"]
+    );
+    // The spec replaces the flags that set the search: both is refused, a bad spec named.
+    common::fails(
+        dir.path(),
+        &["evolve", "--spec", "spec.json", "--seed", "1"],
+        "--seed",
+    );
+    std::fs::write(
+        dir.path().join("bad.json"),
+        r#"{"version": 1, "search": {"ga": {"populaton": 3}}}"#,
+    )
+    .unwrap();
+    common::fails(dir.path(), &["evolve", "--spec", "bad.json"], "populaton");
 }

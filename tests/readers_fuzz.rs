@@ -255,8 +255,9 @@ proptest! {
         }
     }
 
+    /// A run's spec (evolve.json), as a resumed run or a Ray worker reads it.
     #[test]
-    fn evolve_settings(e in edits()) {
+    fn experiment_spec(e in edits()) {
         let seed = include_str!("readers_fuzz/evolve.json");
         let text = apply(seed, &e);
         let model = nao_sim::nao::model().unwrap();
@@ -265,6 +266,21 @@ proptest! {
             model,
         ) {
             named(&format!("{err:#}"))?;
+        }
+    }
+
+    /// A gait file with its spec, replay and provenance, as `walk --params` reads it.
+    #[test]
+    fn gait_file(e in edits()) {
+        let text = apply(include_str!("../gaits/gyro-gait.json"), &e);
+        match nao_walk::spec::GaitFile::from_json(&String::from_utf8_lossy(&text)) {
+            Err(err) => named(&err)?,
+            // An accepted file replays a walk whose settings check, or are refused by name.
+            Ok(gait) => {
+                if let Err(err) = gait.replay_walk().config() {
+                    named(&err)?;
+                }
+            }
         }
     }
 

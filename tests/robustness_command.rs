@@ -140,7 +140,7 @@ fn on_flat_ground_every_walk_that_stands_traverses() {
     let v = common::json_with_gait(
         dir.path(),
         "robustness",
-        "docs/jump-gait.json",
+        "gaits/jump-gait.json",
         &["--courses", "2", "--obstacles", "0", "--seconds", "3"],
     );
     let mut standing = 0;
@@ -196,18 +196,18 @@ fn walk_replays_a_robustness_course_by_its_seed() {
         "--seconds",
         "6",
         "--no-pose-control",
-        // Typed, so that walk does not take the gait file's own (jump) from its evaluation.
         "--reset-method",
         "hold",
     ];
-    let gait = "docs/jump-gait.json";
+    let gait = "gaits/jump-gait.json";
     let mut args = vec!["--courses", "2"];
     args.extend(course);
     let v = common::json_with_gait(dir.path(), "robustness", gait, &args);
     for run in v["runs"].as_array().unwrap() {
         let closed = &run[1];
         let seed = closed["course_seed"].as_u64().unwrap().to_string();
-        let mut args = vec!["--seed", seed.as_str()];
+        // The gait file replays open loop; robustness's closed loop is the paper's feedback.
+        let mut args = vec!["--seed", seed.as_str(), "--closed-loop"];
         args.extend(course);
         let walked = common::json_with_gait(dir.path(), "walk", gait, &args);
         assert_eq!(walked["distance_m"], closed["distance_m"], "{walked}");
@@ -223,13 +223,13 @@ fn walk_replays_a_robustness_course_by_its_seed() {
 
 #[test]
 fn with_gyro_feedback_the_gyro_gait_falls_far_less_than_open_loop() {
-    // docs/gyro-gait.json, evolved (at the old 15 ms physics) with --gyro 0.05 and jump resets
+    // gaits/gyro-gait.json, evolved (at the old 15 ms physics) with --gyro 0.05 and jump resets
     // on short courses up to 10 mm. Closed loop here is the gyro feedback alone at K_G =
     // 0.06 s. Measured on these 40 courses at the default physics: up to 10 mm it falls on 12
     // against 40 open loop (it does not walk open loop at all now); it makes 0.38 m in 16 s,
     // so it gets across only 1 of them (it crossed 35 at 15 ms).
     let gyro = ["--no-phase-reset", "--gyro", "0.06"];
-    let v = short_courses("docs/gyro-gait.json", "0.01", &gyro);
+    let v = short_courses("gaits/gyro-gait.json", "0.01", &gyro);
     let (open, closed) = (&v["open_loop"]["fall_rate"], &v["closed_loop"]["fall_rate"]);
     assert!(
         closed["high"].as_f64().unwrap() < open["low"].as_f64().unwrap(),

@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::ok;
+use common::{nao_cpg, ok};
 
 fn json(dir: &std::path::Path, args: &[&str]) -> serde_json::Value {
     serde_json::from_str(&ok(dir, args)).expect("one JSON object")
@@ -121,7 +121,7 @@ fn a_stepping_gait_reports_its_swings_and_their_clearance() {
     let m = common::json_with_gait(
         dir.path(),
         "walk",
-        "docs/jump-gait.json",
+        "gaits/jump-gait.json",
         &["--open-loop", "--flat"],
     );
     println!("{m}");
@@ -140,7 +140,15 @@ fn a_stepping_gait_reports_its_swings_and_their_clearance() {
 fn each_feedback_can_be_switched_off() {
     let dir = tempfile::tempdir().unwrap();
     let walk = |extra: &[&str]| {
-        let mut args = vec!["walk", "--seconds", "3", "--no-stop-on-fall", "--json"];
+        let mut args = vec![
+            "walk",
+            "--preset",
+            "table4",
+            "--seconds",
+            "3",
+            "--no-stop-on-fall",
+            "--json",
+        ];
         args.extend(extra);
         let mut v = json(dir.path(), &args);
         v.as_object_mut().unwrap().remove("closed_loop");
@@ -185,4 +193,82 @@ fn bad_walk_input_is_named() {
     ] {
         common::fails(dir.path(), &args, needle);
     }
+}
+
+#[test]
+fn walk_with_no_options_is_the_best_gait_walking_and_table_4_says_what_it_does() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = nao_cpg(dir.path(), &["walk"]);
+    assert!(out.status.success());
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert!(
+        stderr.contains("preset best") && stderr.contains("gyro"),
+        "{stderr}"
+    );
+    assert!(
+        stdout.contains("did not fall") && stdout.contains("in 16.00 s"),
+        "{stdout}"
+    );
+    // The preset is the gait file with its replay: the same walk as --params.
+    let preset = json(dir.path(), &["walk", "--json"]);
+    let file = json(
+        dir.path(),
+        &[
+            "walk",
+            "--params",
+            common::repo_root()
+                .join("gaits/gyro-gait.json")
+                .to_str()
+                .unwrap(),
+            "--json",
+        ],
+    );
+    assert_eq!(preset, file);
+    assert!(preset["distance_m"].as_f64().unwrap() > 0.8, "{preset}");
+    // Table 4 with the paper's feedback falls here, when its description says.
+    let out = nao_cpg(dir.path(), &["walk", "--preset", "table4", "--json"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let fall = v["fall_time_s"].as_f64().unwrap();
+    assert!(
+        stderr.contains(&format!("it falls at {fall:.1} s")),
+        "{stderr} / {v}"
+    );
+    assert_eq!(v["closed_loop"], true);
+}
+
+#[test]
+fn print_spec_shows_the_walk_and_the_options_override_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = |extra: &[&str]| -> serde_json::Value {
+        let mut args = vec!["walk", "--print-spec"];
+        args.extend(extra);
+        json(dir.path(), &args)
+    };
+    let best = spec(&[]);
+    assert_eq!(best["version"], 1);
+    let fb = &best["walk"]["feedback"];
+    assert_eq!(
+        (&fb["phase_reset"], &fb["pose_control"]),
+        (&false.into(), &false.into())
+    );
+    assert!(fb["gyro"].as_f64().unwrap() > 0.05);
+    let changed = spec(&[
+        "--seconds",
+        "4",
+        "--gyro",
+        "0",
+        "--obstacles",
+        "3",
+        "--seed",
+        "7",
+    ]);
+    assert_eq!(changed["walk"]["seconds"], 4.0);
+    assert_eq!(changed["walk"]["feedback"]["gyro"], 0.0);
+    assert_eq!(changed["walk"]["ground"]["kind"], "random");
+    assert_eq!(changed["walk"]["ground"]["seed"], 7);
+    assert_eq!(spec(&["--open-loop"])["walk"]["feedback"]["gyro"], 0.0);
 }

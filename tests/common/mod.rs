@@ -100,7 +100,7 @@ pub fn repo_root() -> std::path::PathBuf {
 }
 
 /// Runs `nao-cpg <command> --params <gait> <args> --json` in `dir`, `gait` a path from the
-/// repository root (e.g. `docs/evolved-seed-2.json`), and parses the JSON it prints.
+/// repository root (e.g. `gaits/evolved-seed-2.json`), and parses the JSON it prints.
 pub fn json_with_gait(dir: &Path, command: &str, gait: &str, args: &[&str]) -> serde_json::Value {
     let gait = repo_root().join(gait);
     let mut all = vec![command, "--params", gait.to_str().expect("a UTF-8 path")];

@@ -4,7 +4,13 @@ use std::net::SocketAddr;
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
+use cpg_core::ResetMethod;
+use ga::{Crossover, Mutation, NegativeFitness};
 use nao_cpg_plots::Size;
+use nao_walk::Robust;
+use nao_walk::spec::Preset;
+
+use crate::to_spec::named;
 
 /// CPG locomotion for a simulated NAO humanoid: Matsuoka oscillators, a
 /// feedback CPG network, and a genetic algorithm that tunes it
@@ -46,7 +52,9 @@ pub enum Command {
     Urdf,
     /// Walk the simulated NAO with the CPG and print the walk's metrics; optionally record it for Foxglove and plot it.
     ///
-    /// Closed loop (phase resetting and pose control) unless --open-loop.
+    /// Walks a gait file's own walk (its duration, feedback, ground and physics; without
+    /// --params the project's best gait with its gyro feedback), each option given replacing
+    /// its part; --print-spec shows the result as JSON.
     ///
     /// --record writes an MCAP file (zstd chunks) that Foxglove opens as is: in a 3D panel with
     /// the fixed frame `world`, /tf moves the robot's links and /scene draws them, the ground and
@@ -59,6 +67,8 @@ pub enum Command {
     /// torso_path.png and .svg (the torso's path seen from above, over the obstacles).
     ///
     /// Examples:
+    ///   nao-cpg walk                             # the best gait, as it walks best
+    ///   nao-cpg walk --preset table4             # the paper's Table 4 and feedback
     ///   nao-cpg walk --params evolve-out/best.json --seconds 16
     ///   nao-cpg walk --params best.json --obstacles 8 --seed 3 --json
     ///   nao-cpg walk --obstacles 4 --seed 7 --record walk.mcap --plot walk-plots
@@ -69,7 +79,8 @@ pub enum Command {
     /// Search the CPG's 11 genes with the paper's genetic algorithm.
     ///
     /// Each individual walks 16 s open loop on flat ground and scores f = 80·vel − 100·dev (0 if
-    /// it falls or strongly oscillates). Writes to --out: best.json (loadable by --params),
+    /// it falls or strongly oscillates). Writes to --out: evolve.json (the run's spec, which
+    /// --spec runs again), best.json (the gait with its spec and provenance, for walk --params),
     /// history.csv, fitness.png and fitness.svg (Fig. 6), and checkpoint.json after every
     /// generation.
     ///
@@ -81,6 +92,7 @@ pub enum Command {
     ///   nao-cpg evolve                                  # the paper's run: 200 × 50, seed 0
     ///   nao-cpg evolve --population 40 --generations 10 --seed 7 --out quick
     ///   nao-cpg evolve --resume quick                   # continue a killed run
+    ///   nao-cpg evolve --seed 3 --print-spec > s.json && nao-cpg evolve --spec s.json
     ///   nao-cpg evolve --live 127.0.0.1:8765            # watch it in Foxglove
     #[command(verbatim_doc_comment)]
     Evolve(EvolveArgs),
@@ -92,10 +104,31 @@ pub enum Command {
     ///
     /// Examples:
     ///   nao-cpg robustness --params evolve-out/best.json --courses 100 --seed 1 --json
-    ///   nao-cpg robustness --params docs/gyro-gait.json --obstacles 3 --course-length 0.8 \
+    ///   nao-cpg robustness --params gaits/gyro-gait.json --obstacles 3 --course-length 0.8 \
     ///       --max-height 0.01 --no-phase-reset --no-pose-control --gyro 0.06   # gyro alone
     #[command(verbatim_doc_comment)]
     Robustness(RobustnessArgs),
+    /// Print the table of a folder of gait files (their replays, figures and provenance), or
+    /// write it as the folder's README.md.
+    ///
+    /// Examples:
+    ///   nao-cpg gaits                          # the table of gaits/
+    ///   nao-cpg gaits gaits --measure --write  # re-walk every replay, update metrics and README.md
+    #[command(verbatim_doc_comment)]
+    Gaits(GaitsArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct GaitsArgs {
+    /// The folder of gait files (*.json).
+    #[arg(default_value = "gaits", value_name = "DIR")]
+    pub dir: PathBuf,
+    /// Walk every gait's replay (built-in NAO) and write its figures into its file as "metrics".
+    #[arg(long)]
+    pub measure: bool,
+    /// Write the table to DIR/README.md instead of standard output.
+    #[arg(long)]
+    pub write: bool,
 }
 
 /// Where a time series goes (a CSV, a plot, or both) and how finely it is sampled.
@@ -221,73 +254,8 @@ pub struct FeedbackArgs {
     pub gyro: f32,
     /// How a phase reset reaches its phase: hold the pacemaker and release it (the paper's), or
     /// jump the whole network there at once.
-    #[arg(long, value_enum, default_value_t = ResetMethodArg::Hold, value_name = "HOW")]
-    pub reset_method: ResetMethodArg,
-}
-
-/// How a phase reset reaches its phase (see cpg_core::ResetMethod).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum ResetMethodArg {
-    /// Hold the pacemaker by feedback and release it at the asked zero phase (§3.1).
-    Hold,
-    /// Advance the whole network to the asked phase within the step.
-    Jump,
-}
-
-impl From<ResetMethodArg> for cpg_core::ResetMethod {
-    fn from(m: ResetMethodArg) -> Self {
-        match m {
-            ResetMethodArg::Hold => Self::Hold,
-            ResetMethodArg::Jump => Self::Jump,
-        }
-    }
-}
-
-impl FeedbackArgs {
-    /// The closed-loop controller these flags ask for.
-    pub fn control(&self) -> anyhow::Result<cpg_core::ControllerConfig> {
-        closed_loop(
-            !self.no_phase_reset,
-            !self.no_pose_control,
-            self.k1,
-            self.ki,
-            self.gyro,
-            self.reset_method.into(),
-        )
-    }
-}
-
-/// The paper's controller with each feedback on or off, eq. 7's gain `k1`
-/// (and an integral term's, `ki`), the gyro feedback's gain `k_g` (0: off)
-/// and the way a phase reset reaches its phase.
-pub fn closed_loop(
-    phase_reset: bool,
-    pose_control: bool,
-    k1: f32,
-    ki: f32,
-    k_g: f32,
-    reset_method: cpg_core::ResetMethod,
-) -> anyhow::Result<cpg_core::ControllerConfig> {
-    let defaults = cpg_core::ControllerConfig::default();
-    Ok(cpg_core::ControllerConfig {
-        phase_reset,
-        reset_method,
-        pose_control,
-        pose: cpg_core::feedback::PoseController::with_integral(k1, defaults.pose.theta_ref, ki)
-            .map_err(|e| anyhow::anyhow!("--k1/--ki: {e}"))?,
-        gyro: cpg_core::feedback::GyroFeedback::new(k_g)
-            .map_err(|e| anyhow::anyhow!("--gyro: {e}"))?,
-        ..defaults
-    })
-}
-
-/// Whether any feedback acts: `"closed loop"` or `"open loop"`, as gait files and reports say.
-pub fn loop_name(c: &cpg_core::ControllerConfig) -> &'static str {
-    if c.phase_reset || c.pose_control || c.gyro.is_on() {
-        "closed loop"
-    } else {
-        "open loop"
-    }
+    #[arg(long, value_name = "hold|jump", default_value = "hold", value_parser = named::<ResetMethod>)]
+    pub reset_method: ResetMethod,
 }
 
 /// Which body and ground.
@@ -301,11 +269,18 @@ pub struct BodyArgs {
 #[derive(Debug, Args)]
 #[command(allow_negative_numbers = true)]
 pub struct WalkArgs {
-    /// CPG parameters as JSON (e.g. an `evolve` run's best.json); default: the paper's Table 4.
-    /// A gait file `evolve` wrote replays its evaluation (duration, feedback, first course)
-    /// unless flags say otherwise.
-    #[arg(long, value_name = "FILE")]
+    /// A gait file (e.g. an `evolve` run's best.json, or one of gaits/): it replays the walk it
+    /// records (duration, feedback, ground, physics) unless options say otherwise; bare genes
+    /// walk the paper's feedback on flat ground.
+    #[arg(long, value_name = "FILE", conflicts_with = "preset")]
     pub params: Option<PathBuf>,
+    /// A named gait instead of --params: `best`, the project's best gait with the feedback it
+    /// walks with (the default), or `table4`, the paper's Table 4 with its feedback (K1 = 10).
+    #[arg(long, value_name = "best|table4", default_value = "best", value_parser = named::<Preset>)]
+    pub preset: Preset,
+    /// Print the walk's spec (JSON) instead of walking.
+    #[arg(long)]
+    pub print_spec: bool,
     #[command(flatten)]
     pub body: BodyArgs,
     /// Duration of the walk, s.
@@ -339,10 +314,10 @@ pub struct WalkArgs {
     #[arg(long, default_value_t = 0, value_name = "S", requires = "obstacles")]
     pub seed: u64,
     /// The random course's tallest obstacle, m (heights are drawn from 2 mm up to this).
-    #[arg(long, default_value_t = crate::course_spec::default_max_height(), value_name = "M", requires = "obstacles")]
+    #[arg(long, default_value_t = nao_walk::spec::RandomCourse::default().max_height_m, value_name = "M", requires = "obstacles")]
     pub max_height: f64,
     /// Where the random course's obstacles end, m.
-    #[arg(long, default_value_t = crate::course_spec::default_length(), value_name = "L", requires = "obstacles")]
+    #[arg(long, default_value_t = nao_walk::spec::RandomCourse::default().length_m, value_name = "L", requires = "obstacles")]
     pub course_length: f64,
     /// Keep simulating after a fall (by default the walk stops there).
     #[arg(long)]
@@ -470,8 +445,12 @@ pub struct EvolveArgs {
     /// Output folder.
     #[arg(long, default_value = "evolve-out", value_name = "DIR")]
     pub out: PathBuf,
+    /// Run the search an experiment spec FILE describes (JSON, see nao_walk::spec; a run's
+    /// evolve.json is one) instead of the options that set the evaluation and the GA.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["population", "generations", "seed", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "course_length", "fall_credit", "clearance", "gamma", "traverse_bonus", "perturbed_runs", "robust", "no_phase_reset", "no_pose_control", "pose_reference", "k1", "ki", "gyro", "reset_method", "crossover_probability", "mutation_probability", "crossover", "mutation", "negative_fitness", "epsilon", "window"])]
+    pub spec: Option<PathBuf>,
     /// Continue the run checkpointed in DIR (its settings are the checkpoint's); outputs go to DIR.
-    #[arg(long, value_name = "DIR", conflicts_with_all = ["population", "generations", "seed", "out", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "course_length", "fall_credit", "clearance", "gamma", "traverse_bonus", "perturbed_runs", "robust", "no_phase_reset", "no_pose_control", "pose_reference", "k1", "ki", "gyro", "reset_method", "init"])]
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["spec", "population", "generations", "seed", "out", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "course_length", "fall_credit", "clearance", "gamma", "traverse_bonus", "perturbed_runs", "robust", "no_phase_reset", "no_pose_control", "pose_reference", "k1", "ki", "gyro", "reset_method", "init"])]
     pub resume: Option<PathBuf>,
     /// Seconds each individual walks (a resumed run keeps its own, from DIR/evolve.json).
     #[arg(long, default_value_t = 16.0, value_name = "T")]
@@ -505,7 +484,7 @@ pub struct EvolveArgs {
     #[arg(
         long,
         value_name = "M",
-        default_value_t = crate::course_spec::default_max_height(),
+        default_value_t = nao_walk::spec::RandomCourse::default().max_height_m,
         requires = "obstacles"
     )]
     pub max_height: f64,
@@ -513,7 +492,7 @@ pub struct EvolveArgs {
     #[arg(
         long,
         value_name = "L",
-        default_value_t = crate::course_spec::default_length(),
+        default_value_t = nao_walk::spec::RandomCourse::default().length_m,
         requires = "obstacles"
     )]
     pub course_length: f64,
@@ -543,23 +522,25 @@ pub struct EvolveArgs {
     #[arg(long, value_name = "K", default_value_t = 1)]
     pub perturbed_runs: usize,
     /// How the perturbed walks' scores combine: their mean, or the worst.
-    #[arg(long, value_enum, default_value_t = RobustArg::Mean)]
-    pub robust: RobustArg,
+    #[arg(long, value_name = "mean|worst", default_value = "mean", value_parser = named::<Robust>)]
+    pub robust: Robust,
     /// Probability that two parents are crossed.
     #[arg(long, default_value_t = 0.8, value_name = "P")]
     pub crossover_probability: f64,
     /// Probability that each gene of a child mutates.
     #[arg(long, default_value_t = 0.1, value_name = "P")]
     pub mutation_probability: f64,
-    /// Crossover operator.
-    #[arg(long, value_enum, default_value_t = CrossoverArg::Blend)]
-    pub crossover: CrossoverArg,
-    /// Mutation operator.
-    #[arg(long, value_enum, default_value_t = MutationArg::Uniform)]
-    pub mutation: MutationArg,
-    /// What roulette selection does with negative fitness.
-    #[arg(long, value_enum, default_value_t = NegativeArg::Clamp)]
-    pub negative_fitness: NegativeArg,
+    /// Crossover operator: BLX-0.5 blend, whole arithmetic, uniform gene swap, single cut point.
+    #[arg(long, value_name = "blend|arithmetic|uniform|single_point", default_value = "blend",
+          value_parser = named::<Crossover>)]
+    pub crossover: Crossover,
+    /// Mutation operator: a uniform redraw within the bounds, or a normal deviate of σ = 10% of
+    /// the gene's range.
+    #[arg(long, value_name = "uniform|gaussian", default_value = "uniform", value_parser = named::<Mutation>)]
+    pub mutation: Mutation,
+    /// What roulette selection does with negative fitness: count it as 0, or shift all by the lowest.
+    #[arg(long, value_name = "clamp|shift", default_value = "clamp", value_parser = named::<NegativeFitness>)]
+    pub negative_fitness: NegativeFitness,
     /// Stop when the best fitness of the last --window generations spans less than this (0: never).
     #[arg(long, default_value_t = 0.01, value_name = "EPS")]
     pub epsilon: f64,
@@ -569,39 +550,11 @@ pub struct EvolveArgs {
     /// No progress bar (for scripts); the summary is still printed.
     #[arg(long)]
     pub quiet: bool,
+    /// Print the search's spec (JSON, for --spec) instead of running it.
+    #[arg(long, conflicts_with = "resume")]
+    pub print_spec: bool,
     #[command(flatten)]
     pub live: LiveArgs,
-}
-
-/// Crossover operators (see ga::Crossover).
-#[derive(Debug, Clone, Copy, clap::ValueEnum)]
-pub enum CrossoverArg {
-    /// BLX-0.5 blend crossover.
-    Blend,
-    /// Whole arithmetic crossover.
-    Arithmetic,
-    /// Uniform gene swap.
-    Uniform,
-    /// Single cut point.
-    SinglePoint,
-}
-
-/// Mutation operators (see ga::Mutation).
-#[derive(Debug, Clone, Copy, clap::ValueEnum)]
-pub enum MutationArg {
-    /// Normal deviate, σ = 10% of the gene's range.
-    Gaussian,
-    /// Uniform redraw within the bounds.
-    Uniform,
-}
-
-/// Negative fitness under roulette selection (see ga::NegativeFitness).
-#[derive(Debug, Clone, Copy, clap::ValueEnum)]
-pub enum NegativeArg {
-    /// Count it as 0.
-    Clamp,
-    /// Shift all by the lowest.
-    Shift,
 }
 
 #[derive(Debug, Args)]
@@ -619,11 +572,11 @@ pub struct RobustnessArgs {
     #[arg(long, default_value_t = 8, value_name = "K")]
     pub obstacles: usize,
     /// The tallest obstacle, m (heights are drawn from 2 mm up to this).
-    #[arg(long, default_value_t = crate::course_spec::default_max_height(), value_name = "M")]
+    #[arg(long, default_value_t = nao_walk::spec::RandomCourse::default().max_height_m, value_name = "M")]
     pub max_height: f64,
     /// Where the obstacles end, m: their centres are drawn from 0.2 m to L (a slow gait
     /// traverses a shorter course in its 16 s; keep the density with fewer --obstacles).
-    #[arg(long, default_value_t = crate::course_spec::default_length(), value_name = "L")]
+    #[arg(long, default_value_t = nao_walk::spec::RandomCourse::default().length_m, value_name = "L")]
     pub course_length: f64,
     /// The seed all courses derive from.
     #[arg(long, default_value_t = 0, value_name = "S")]
@@ -648,22 +601,4 @@ pub struct RobustnessArgs {
     /// Print one JSON object on stdout instead of a table.
     #[arg(long)]
     pub json: bool,
-}
-
-/// How perturbed walks combine into a course's score.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum RobustArg {
-    /// The mean score.
-    Mean,
-    /// The worst score.
-    Worst,
-}
-
-impl From<RobustArg> for nao_walk::Robust {
-    fn from(r: RobustArg) -> Self {
-        match r {
-            RobustArg::Mean => nao_walk::Robust::Mean,
-            RobustArg::Worst => nao_walk::Robust::Worst,
-        }
-    }
 }

@@ -4,7 +4,7 @@
 pub mod args;
 mod body;
 pub mod commands;
-mod course_spec;
 mod live;
 mod params_file;
+pub mod to_spec;
 mod workers;

@@ -6,22 +6,17 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
-use cpg_core::feedback::PoseController;
-use cpg_core::{ControllerConfig, ResetMethod};
-use ga::{
-    Ask, Bounds, Convergence, Crossover, Ga, GaConfig, GenerationStats, Mutation, NegativeFitness,
-    Outcome, Progress, Search,
-};
+use ga::{Ask, Bounds, Ga, GenerationStats, Outcome, Progress, Search};
 use indicatif::{ProgressBar, ProgressStyle};
 use nao_cpg_plots::{FitnessHistory, Size, fitness_history};
-use nao_sim::{ObstacleCourse, RobotModel};
-use nao_walk::{WalkConfig, WalkFitness, gene_bounds, params_from_genes, walk};
-use serde::{Deserialize, Serialize};
+use nao_sim::RobotModel;
+use nao_walk::spec::Experiment;
+use nao_walk::{WalkFitness, gene_bounds, params_from_genes, walk};
 use serde_json::json;
 
 use super::evolve_live::LiveEvolve;
-use crate::args::{self, CrossoverArg, EvolveArgs, MutationArg, NegativeArg};
-use crate::{body, course_spec, live, params_file, workers};
+use crate::args::EvolveArgs;
+use crate::{body, live, params_file, workers};
 
 /// A search in its output folder: the evaluation settings beside the checkpoint, the ask/tell
 /// state, the outputs kept current after every generation. `nao-cpg evolve` evaluates its
@@ -29,7 +24,9 @@ use crate::{body, course_spec, live, params_file, workers};
 #[derive(Debug)]
 pub struct EvolveJob {
     out: PathBuf,
-    settings: Settings,
+    spec: Experiment,
+    /// Where it came from, as best.json records it.
+    provenance: serde_json::Value,
     urdf: Option<String>,
     fitness: WalkFitness,
     search: Search,
@@ -48,13 +45,13 @@ impl EvolveJob {
     pub fn new(args: &EvolveArgs) -> Result<Self> {
         let (model, urdf) = body::model_and_urdf(&args.body)?;
         let out = args.resume.clone().unwrap_or_else(|| args.out.clone());
-        // The evaluation's own settings live beside the checkpoint, so that a
-        // resumed run evaluates as the run it continues.
-        let settings = match &args.resume {
-            Some(dir) => read_settings(dir)?,
-            None => Settings::of(args),
+        // The spec lives beside the checkpoint, so that a resumed run evaluates as the run it
+        // continues.
+        let spec = match &args.resume {
+            Some(dir) => read_spec(dir)?,
+            None => args.experiment()?,
         };
-        let fitness = settings.fitness(model)?;
+        let fitness = spec.fitness(model)?;
         let initial = args
             .init
             .iter()
@@ -65,25 +62,33 @@ impl EvolveJob {
                     .to_vec())
             })
             .collect::<Result<Vec<_>>>()?;
-        let problem = fitness.problem();
+        let problem = spec.problem(urdf.as_deref().unwrap_or(nao_sim::nao::urdf_string()));
         prepare_folder(&out)?;
         let search = match &args.resume {
             Some(dir) => Search::resume(&problem, dir)?,
             None => {
-                let ga = Ga::new(ga_config(args)?, Bounds::new(gene_bounds())?, problem)?;
+                let ga_config = spec.search.as_ref().map(|s| s.ga).unwrap_or_default();
+                let ga = Ga::new(ga_config, Bounds::new(gene_bounds())?, problem)?;
                 let search = ga.start(&initial)?;
-                write_atomic(
-                    &out,
-                    SETTINGS,
-                    serde_json::to_string_pretty(&settings)?.as_bytes(),
-                )?;
+                write_atomic(&out, SPEC, (spec.to_json() + "\n").as_bytes())?;
                 search
             }
         };
         let search = search.reuse_evaluations(!ga::Fitness::depends_on_seed(&fitness));
+        let provenance = json!({
+            "tool": concat!("nao-cpg ", env!("CARGO_PKG_VERSION")),
+            // A gait file is a spec: its own search again (with the same first members).
+            "command": std::iter::once("nao-cpg evolve --spec best.json".to_owned())
+                .chain(args.init.iter().map(|p| format!("--init {}", p.display())))
+                .collect::<Vec<_>>()
+                .join(" "),
+            "parents": args.init.iter().map(|p| p.display().to_string()).collect::<Vec<_>>(),
+            "body": if urdf.is_some() { "--urdf" } else { "built-in NAO H25 V5" },
+        });
         Ok(Self {
             out,
-            settings,
+            spec,
+            provenance,
             urdf,
             fitness,
             search,
@@ -104,10 +109,10 @@ impl EvolveJob {
         &self.fitness
     }
 
-    /// The evaluation settings as `evolve.json` holds them: with the body, all a remote worker
-    /// needs to rebuild [`Self::fitness`] ([`fitness_of_settings`]).
+    /// The run's spec, as `evolve.json` holds it: with the body, all a remote worker needs to
+    /// rebuild [`Self::fitness`] ([`fitness_of_settings`]).
     pub fn settings_json(&self) -> Result<String> {
-        Ok(serde_json::to_string(&self.settings)?)
+        Ok(self.spec.canonical())
     }
 
     /// `--threads`: how many threads evaluate on this machine (`None`: one per core).
@@ -145,7 +150,7 @@ impl EvolveJob {
         }
         if let Some(p) = self.search.progress() {
             self.evaluations += p.stats.evaluations;
-            write_progress(&self.out, &p)?;
+            write_progress(&self.out, &p, &self.gait_record())?;
         }
         Ok(())
     }
@@ -164,22 +169,31 @@ impl EvolveJob {
         finish(
             &self.out,
             &self.fitness,
+            &self.gait_record(),
             &outcome,
             self.evaluations,
             seconds,
         )
+    }
+
+    /// What every best.json of this run records besides the gait: its spec and provenance.
+    fn gait_record(&self) -> serde_json::Value {
+        json!({"spec": self.spec.to_value(), "provenance": self.provenance})
     }
 }
 
 /// The fitness a run with the settings `settings_json` (as [`EvolveJob::settings_json`] gives
 /// them) evaluates with on `model`.
 pub fn fitness_of_settings(settings_json: &str, model: RobotModel) -> Result<WalkFitness> {
-    let settings: Settings =
-        serde_json::from_str(settings_json).context("invalid evaluation settings")?;
-    settings.fitness(model)
+    let spec = Experiment::from_json(settings_json).context("invalid evaluation settings")?;
+    Ok(spec.fitness(model)?)
 }
 
 pub fn run(args: &EvolveArgs) -> Result<()> {
+    if args.print_spec {
+        println!("{}", args.experiment()?.to_json());
+        return Ok(());
+    }
     // Served first, so that an address in use fails before the output folder is touched.
     let server = args.live.live.map(live::serve).transpose()?;
     let mut job = EvolveJob::new(args)?;
@@ -223,252 +237,12 @@ pub fn run(args: &EvolveArgs) -> Result<()> {
     job.finish()
 }
 
-impl Settings {
-    /// The settings of a fresh run's command line.
-    fn of(args: &EvolveArgs) -> Self {
-        Settings {
-            seconds: args.seconds,
-            closed_loop: args.closed_loop,
-            obstacles: args.obstacles,
-            course_seed: args.course_seed,
-            courses: args.courses,
-            max_height_m: args.max_height,
-            course_length_m: args.course_length,
-            fall_credit: args.fall_credit,
-            traverse_bonus: args.traverse_bonus,
-            clearance_m: args.clearance,
-            gamma: args.gamma,
-            perturbed_runs: args.perturbed_runs,
-            robust: args.robust.into(),
-            feedback: Feedback {
-                phase_reset: !args.feedback.no_phase_reset,
-                pose_control: !args.feedback.no_pose_control,
-                k1: args.feedback.k1,
-                ki: args.feedback.ki,
-                gyro: args.feedback.gyro,
-                pose_reference_s: args.feedback.pose_reference,
-                reset_method: args.feedback.reset_method.into(),
-            },
-        }
-    }
+/// The file holding a run's spec, in its folder.
+const SPEC: &str = "evolve.json";
 
-    /// What each individual's fitness is under these settings, on `model`.
-    fn fitness(&self, model: RobotModel) -> Result<WalkFitness> {
-        let settings = self;
-        if !(1..=50).contains(&settings.perturbed_runs) {
-            bail!(
-                "--perturbed-runs must be from 1 to 50, got {}",
-                settings.perturbed_runs
-            );
-        }
-        if !(0.0..=1000.0).contains(&settings.gamma) {
-            bail!("--gamma must be from 0 to 1000, got {}", settings.gamma);
-        }
-        if !(0.0..=0.1).contains(&settings.clearance_m) {
-            bail!(
-                "--clearance must be from 0 to 0.1 m, got {}",
-                settings.clearance_m
-            );
-        }
-        if !(0.0..=100.0).contains(&settings.traverse_bonus) {
-            bail!(
-                "--traverse-bonus must be from 0 to 100, got {}",
-                settings.traverse_bonus
-            );
-        }
-        if !(0.0..=1.0).contains(&settings.fall_credit) {
-            bail!(
-                "--fall-credit must be from 0 to 1, got {}",
-                settings.fall_credit
-            );
-        }
-        if settings.courses == 0 {
-            bail!("--courses must be at least 1");
-        }
-        course_spec::check_counts(settings.obstacles, settings.courses)?;
-        // The paper evaluates open loop, on flat ground (§2.3, §4); --closed-loop
-        // evolves the gait with its feedback, --obstacles on seeded courses.
-        let (control, pose_reference_s) = if settings.closed_loop {
-            let f = settings.feedback;
-            let control = args::closed_loop(
-                f.phase_reset,
-                f.pose_control,
-                f.k1,
-                f.ki,
-                f.gyro,
-                f.reset_method,
-            )?;
-            (control, f.pose_reference_s)
-        } else {
-            (ControllerConfig::open_loop(), 0.0)
-        };
-        let walk_config = WalkConfig {
-            seconds: settings.seconds,
-            control,
-            pose_reference_s,
-            ..WalkConfig::default()
-        };
-        walk_config
-            .validate()
-            .context("invalid --seconds or --pose-reference")?;
-        let courses = if settings.obstacles == 0 {
-            Vec::new()
-        } else {
-            let spec = course_spec::ranges(settings.max_height_m, settings.course_length_m)?;
-            (0..settings.courses as u64)
-                .map(|i| {
-                    ObstacleCourse::random(
-                        settings.course_seed.wrapping_add(i),
-                        settings.obstacles,
-                        &spec,
-                    )
-                })
-                .collect()
-        };
-        let fitness = WalkFitness {
-            model,
-            config: walk_config,
-            courses,
-            fall_credit: settings.fall_credit,
-            clearance_m: settings.clearance_m,
-            gamma: settings.gamma,
-            traverse_bonus: settings.traverse_bonus,
-            perturbed_runs: settings.perturbed_runs,
-            robust: settings.robust,
-        };
-        Ok(fitness)
-    }
-}
-
-fn ga_config(args: &EvolveArgs) -> Result<GaConfig> {
-    let config = GaConfig {
-        population: args.population,
-        generations: args.generations,
-        crossover_probability: args.crossover_probability,
-        mutation_probability: args.mutation_probability,
-        elites: 1,
-        crossover: match args.crossover {
-            CrossoverArg::Blend => Crossover::Blend { alpha: 0.5 },
-            CrossoverArg::Arithmetic => Crossover::Arithmetic,
-            CrossoverArg::Uniform => Crossover::Uniform,
-            CrossoverArg::SinglePoint => Crossover::SinglePoint,
-        },
-        mutation: match args.mutation {
-            MutationArg::Gaussian => Mutation::Gaussian { sigma: 0.1 },
-            MutationArg::Uniform => Mutation::Uniform,
-        },
-        negative_fitness: match args.negative_fitness {
-            NegativeArg::Clamp => NegativeFitness::Clamp,
-            NegativeArg::Shift => NegativeFitness::Shift,
-        },
-        convergence: Convergence {
-            epsilon: args.epsilon,
-            window: args.window,
-        },
-        seed: args.seed,
-    };
-    config.validate()?;
-    Ok(config)
-}
-
-/// The file holding the evaluation settings of a run, in its folder.
-const SETTINGS: &str = "evolve.json";
-
-/// How each individual is evaluated, kept beside the checkpoint.
-#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
-struct Settings {
-    /// Seconds of each walk.
-    seconds: f64,
-    /// With phase resetting and pose control (absent in runs from before the option: open loop).
-    #[serde(default)]
-    closed_loop: bool,
-    /// Obstacles on the evaluation course (0: flat ground, the paper's).
-    #[serde(default)]
-    obstacles: usize,
-    /// The seed of the first course; course i has seed `course_seed + i`.
-    #[serde(default)]
-    course_seed: u64,
-    /// How many courses (absent in runs from before the option: one).
-    #[serde(default = "one")]
-    courses: usize,
-    /// The tallest obstacle, m (absent in runs from before the option:
-    /// nao-sim's default, 12 mm).
-    #[serde(default = "course_spec::default_max_height")]
-    max_height_m: f64,
-    /// Where the obstacles end, m (absent in runs from before the option:
-    /// nao-sim's default, 2 m).
-    #[serde(default = "course_spec::default_length")]
-    course_length_m: f64,
-    /// What a fall keeps of eq. 6 (absent in runs from before the option: 0).
-    #[serde(default)]
-    fall_credit: f64,
-    /// What a traversed course adds to its score (absent in runs from
-    /// before the option: 0).
-    #[serde(default)]
-    traverse_bonus: f64,
-    /// The swing clearance a gait must reach for its whole score, m
-    /// (absent in runs from before the option: 0, none).
-    #[serde(default)]
-    clearance_m: f64,
-    /// Eq. 6's γ (absent in runs from before the option: the paper's 100).
-    #[serde(default = "paper_gamma")]
-    gamma: f64,
-    /// Perturbed walks per course (absent in runs from before the option:
-    /// 1, the nominal walk alone).
-    #[serde(default = "one")]
-    perturbed_runs: usize,
-    /// How they combine (absent: the mean).
-    #[serde(default)]
-    robust: nao_walk::Robust,
-    /// The feedback of a closed-loop run (absent in runs from before the
-    /// option: the paper's, both controllers, K1 = 10 from the stand pose).
-    #[serde(default)]
-    feedback: Feedback,
-}
-
-/// Which feedback a closed-loop run evaluates with (see `FeedbackArgs`).
-#[derive(Debug, Clone, Copy, Serialize, Deserialize)]
-struct Feedback {
-    phase_reset: bool,
-    pose_control: bool,
-    k1: f32,
-    /// Runs from before `--ki` used eq. 7 alone.
-    #[serde(default)]
-    ki: f32,
-    /// The gyro feedback's K_G, s (runs from before `--gyro`: 0, off).
-    #[serde(default)]
-    gyro: f32,
-    pose_reference_s: f64,
-    /// Runs from before the flag existed reset by holding.
-    #[serde(default)]
-    reset_method: ResetMethod,
-}
-
-impl Default for Feedback {
-    fn default() -> Self {
-        Feedback {
-            phase_reset: true,
-            pose_control: true,
-            k1: PoseController::default().k1,
-            ki: 0.0,
-            gyro: 0.0,
-            pose_reference_s: 0.0,
-            reset_method: ResetMethod::Hold,
-        }
-    }
-}
-
-fn paper_gamma() -> f64 {
-    nao_walk::GAMMA
-}
-
-fn one() -> usize {
-    1
-}
-
-/// The evaluation settings of the run in `dir`.
-fn read_settings(dir: &Path) -> Result<Settings> {
-    let path = dir.join(SETTINGS);
+/// The spec of the run in `dir`.
+fn read_spec(dir: &Path) -> Result<Experiment> {
+    let path = dir.join(SPEC);
     let text = fs::read_to_string(&path).with_context(|| {
         format!(
             "cannot resume from {}: no {}",
@@ -476,7 +250,18 @@ fn read_settings(dir: &Path) -> Result<Settings> {
             path.display()
         )
     })?;
-    serde_json::from_str(&text).with_context(|| format!("{} is corrupt", path.display()))
+    let spec = Experiment::from_json(&text).with_context(|| {
+        format!(
+            "cannot resume from {}: {} is not a spec this nao-cpg reads",
+            dir.display(),
+            path.display()
+        )
+    })?;
+    spec.search
+        .is_some()
+        .then_some(())
+        .with_context(|| format!("{} describes no search", path.display()))?;
+    Ok(spec)
 }
 
 /// Creates the output folder and proves it writable before any work.
@@ -514,7 +299,12 @@ fn history_csv(history: &[GenerationStats]) -> String {
     csv
 }
 
-fn best_json(best: &ga::Individual, seed: u64, extra: serde_json::Value) -> Result<String> {
+fn best_json(
+    best: &ga::Individual,
+    seed: u64,
+    record: &serde_json::Value,
+    extra: serde_json::Value,
+) -> Result<String> {
     let params = params_from_genes(&best.genes).map_err(anyhow::Error::msg)?;
     let mut value = json!({
         "params": params,
@@ -522,19 +312,21 @@ fn best_json(best: &ga::Individual, seed: u64, extra: serde_json::Value) -> Resu
         "generation": best.generation,
         "seed": seed,
     });
-    if let (Some(obj), serde_json::Value::Object(more)) = (value.as_object_mut(), extra) {
-        obj.extend(more);
+    for more in [record.clone(), extra] {
+        if let (Some(obj), serde_json::Value::Object(more)) = (value.as_object_mut(), more) {
+            obj.extend(more);
+        }
     }
     Ok(serde_json::to_string_pretty(&value)? + "\n")
 }
 
-fn write_progress(dir: &Path, p: &Progress<'_>) -> Result<()> {
+fn write_progress(dir: &Path, p: &Progress<'_>, record: &serde_json::Value) -> Result<()> {
     let cp = ga::Checkpoint::read(dir)?;
     write_atomic(dir, "history.csv", history_csv(&cp.history).as_bytes())?;
     write_atomic(
         dir,
         "best.json",
-        best_json(p.best, cp.config.seed, json!({}))?.as_bytes(),
+        best_json(p.best, cp.config.seed, record, json!({}))?.as_bytes(),
     )?;
     Ok(())
 }
@@ -542,6 +334,7 @@ fn write_progress(dir: &Path, p: &Progress<'_>) -> Result<()> {
 fn finish(
     dir: &Path,
     fitness: &WalkFitness,
+    record: &serde_json::Value,
     outcome: &Outcome,
     evaluations: usize,
     seconds: f64,
@@ -558,32 +351,7 @@ fn finish(
         replays.push(walk(&fitness.model, params, &config, &mut |_| {})?.metrics);
     }
     let m = &replays[0];
-    let control = &fitness.config.control;
     let metrics = json!({
-        "evaluation": {
-            "seconds": fitness.config.seconds,
-            "control": args::loop_name(control),
-            "feedback": {
-                "phase_reset": control.phase_reset,
-                "pose_control": control.pose_control,
-                "k1": control.pose.k1,
-                "ki": control.pose.ki,
-                "gyro": control.gyro.k_g,
-                "pose_reference_s": fitness.config.pose_reference_s,
-                "reset_method": control.reset_method,
-            },
-            "clearance_m": fitness.clearance_m,
-            "gamma": fitness.gamma,
-            "traverse_bonus": fitness.traverse_bonus,
-            "perturbed_runs": fitness.perturbed_runs,
-            "robust": fitness.robust.name(),
-            "terrain": if fitness.courses.is_empty() {
-                json!("flat")
-            } else {
-                json!(fitness.courses[0])
-            },
-            "courses": fitness.courses,
-        },
         "metrics": {
             "distance_m": m.distance_m,
             "velocity_mps": m.velocity_mps,
@@ -605,7 +373,7 @@ fn finish(
     write_atomic(
         dir,
         "best.json",
-        best_json(&outcome.best, cp.config.seed, metrics)?.as_bytes(),
+        best_json(&outcome.best, cp.config.seed, record, metrics)?.as_bytes(),
     )?;
     write_atomic(dir, "history.csv", history_csv(&outcome.history).as_bytes())?;
     let plot = FitnessHistory {

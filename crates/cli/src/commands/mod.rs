@@ -9,6 +9,7 @@ use crate::args::{Cli, Command};
 mod csv;
 pub mod evolve;
 mod evolve_live;
+mod gaits;
 mod network;
 mod oscillator;
 pub mod robustness;
@@ -26,6 +27,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Walk(args) => walk::run(&args),
         Command::Evolve(args) => evolve::run(&args),
         Command::Robustness(args) => robustness::run(args),
+        Command::Gaits(args) => gaits::run(&args),
     }?;
     Ok(ExitCode::SUCCESS)
 }

@@ -7,10 +7,11 @@ use nao_walk::WalkConfig;
 use nao_walk::robustness::{
     CourseRun, Estimate, Robustness, RobustnessConfig, Summary, course_pair,
 };
+use nao_walk::spec::Courses;
 use rayon::prelude::*;
 
 use crate::args::RobustnessArgs;
-use crate::{body, course_spec, params_file, workers};
+use crate::{body, params_file, to_spec, workers};
 
 /// The courses of a `robustness` run as a job: each course (walked open and closed loop) is
 /// a pure function of the options, the gait and the body, so the courses can be walked on
@@ -40,11 +41,21 @@ impl RobustnessJob {
         model: RobotModel,
         urdf: Option<String>,
     ) -> Result<Self> {
-        let spec = course_spec::ranges(args.max_height, args.course_length)?;
-        if args.courses == 0 {
-            bail!("--courses must be at least 1");
+        let spec = to_spec::random_course(
+            args.seed,
+            args.obstacles,
+            args.max_height,
+            args.course_length,
+        )
+        .ranges()
+        .map_err(|e| to_spec::name_option(e.into()))?;
+        if !(1..=Courses::MOST).contains(&args.courses) {
+            bail!(
+                "--courses must be from 1 to {}, got {}",
+                Courses::MOST,
+                args.courses
+            );
         }
-        course_spec::check_counts(args.obstacles, args.courses)?;
         if !(args.push.is_finite() && args.push >= 0.0) {
             bail!("--push must be an impulse >= 0 N s, got {}", args.push);
         }
@@ -64,7 +75,11 @@ impl RobustnessJob {
                 pose_reference_s: args.feedback.pose_reference,
                 ..WalkConfig::default()
             },
-            closed_loop: args.feedback.control()?,
+            closed_loop: args
+                .feedback
+                .feedback()
+                .controller()
+                .map_err(|e| to_spec::name_option(e.into()))?,
             push_n_s: (args.push > 0.0).then_some(args.push),
             push_duration_s: args.push_duration,
             controller: args.controller.controller(),

@@ -3,64 +3,87 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, anyhow};
-use cpg_core::{ControllerConfig, Topology};
+use cpg_core::Topology;
 use nao_cpg_plots::{Obstacle, PhaseReset, Size, TorsoPath, phase_reset, torso_path};
 use nao_record::{LiveServer, Outputs, RecordError, Recorder, RecordingStats};
 use nao_sim::{ObstacleCourse, ObstacleShape};
 use nao_walk::firmware::FirmwareReport;
+use nao_walk::spec::{Experiment, Feedback, GaitFile, Ground, WalkSpec, name_of};
 use nao_walk::{StepView, WalkConfig, walk_with};
 use serde_json::{Value, json};
 
-use crate::args::{self, WalkArgs};
+use crate::args::WalkArgs;
 use crate::live::{self, Pacer};
-use crate::params_file::Evaluation;
-use crate::{body, course_spec, params_file};
+use crate::{body, params_file, to_spec};
 
-/// The controller and eq. 7's reference window: a gait file's evaluation, with every option
-/// given on the command line overriding its part; without an evaluation, the options alone
-/// (closed loop unless --open-loop).
-fn controller(args: &WalkArgs, evaluation: Option<&Evaluation>) -> Result<(ControllerConfig, f64)> {
+/// The walk asked for: the gait's own (its replay, or its evaluation on its first course), with
+/// each option typed on the command line overriding its part.
+fn walk_spec(args: &WalkArgs, gait: &GaitFile) -> Result<WalkSpec> {
     let given = |id: &str| args.given.iter().any(|g| g == id);
-    let f = &args.feedback;
-    let Some(e) = evaluation.map(Evaluation::feedback) else {
-        let control = if args.open_loop {
-            ControllerConfig::open_loop()
-        } else {
-            f.control()?
-        };
-        return Ok((control, f.pose_reference));
-    };
-    if args.open_loop {
-        return Ok((ControllerConfig::open_loop(), 0.0));
+    let mut spec = gait.replay_walk();
+    if given("seconds") {
+        spec.seconds = args.seconds;
     }
-    let pick = |id: &str, flag: f32, own: f32| if given(id) { flag } else { own };
-    let on = |id: &str, own| {
-        if given(id) {
-            false
-        } else {
-            own || args.closed_loop
+    let f = &args.feedback;
+    let fb = &mut spec.feedback;
+    if args.open_loop {
+        *fb = Feedback::OPEN_LOOP;
+    } else {
+        if args.closed_loop && !fb.is_closed_loop() {
+            *fb = Feedback::PAPER;
         }
-    };
-    let control = args::closed_loop(
-        on("no_phase_reset", e.phase_reset),
-        on("no_pose_control", e.pose_control),
-        pick("k1", f.k1, e.k1),
-        pick("ki", f.ki, e.ki),
-        pick("gyro", f.gyro, e.gyro),
-        if given("reset_method") {
-            f.reset_method.into()
-        } else {
-            e.reset_method
-        },
-    )?;
-    Ok((
-        control,
+        let defaults = f.feedback();
+        for (id, on) in [
+            ("no_phase_reset", &mut fb.phase_reset),
+            ("no_pose_control", &mut fb.pose_control),
+        ] {
+            if given(id) {
+                *on = false;
+            }
+        }
+        if given("k1") {
+            fb.k1 = defaults.k1;
+        }
+        if given("ki") {
+            fb.ki = defaults.ki;
+        }
+        if given("gyro") {
+            fb.gyro = defaults.gyro;
+        }
         if given("pose_reference") {
-            f.pose_reference
-        } else {
-            e.pose_reference_s
-        },
-    ))
+            fb.pose_reference_s = defaults.pose_reference_s;
+        }
+        if given("reset_method") {
+            fb.reset_method = defaults.reset_method;
+        }
+    }
+    if let Some(path) = &args.terrain {
+        spec.ground = Ground::Course(
+            ObstacleCourse::from_file(path)
+                .with_context(|| format!("cannot load the terrain {}", path.display()))?,
+        );
+    } else if let Some(n) = args.obstacles {
+        spec.ground = Ground::Random(to_spec::random_course(
+            args.seed,
+            n,
+            args.max_height,
+            args.course_length,
+        ));
+    } else if args.flat {
+        spec.ground = Ground::Flat;
+    }
+    if args.no_stop_on_fall {
+        spec.stop_on_fall = false;
+    }
+    Ok(spec)
+}
+
+/// The gait of `--params` or `--preset`, and a name for it.
+fn gait(args: &WalkArgs) -> Result<(GaitFile, String)> {
+    match (&args.params, args.preset) {
+        (Some(path), _) => Ok((params_file::load_gait(path)?, path.display().to_string())),
+        (None, preset) => Ok((preset.gait(), format!("preset {}", name_of(&preset)))),
+    }
 }
 
 /// What the plots need from each step of the walk.
@@ -111,46 +134,33 @@ fn output_context(path: Option<&Path>) -> String {
 }
 
 pub fn run(args: &WalkArgs) -> Result<()> {
-    let (params, evaluation) = params_file::load_gait(args.params.as_deref())?;
+    let (gait, source) = gait(args)?;
+    let params = gait.params;
     let model = body::model(&args.body)?;
-    let given = |id: &str| args.given.iter().any(|g| g == id);
-    let mut config = WalkConfig {
-        seconds: match &evaluation {
-            Some(e) if !given("seconds") => e.seconds,
-            _ => args.seconds,
-        },
-        stop_on_fall: !args.no_stop_on_fall,
-        ..WalkConfig::default()
-    };
-    (config.control, config.pose_reference_s) = controller(args, evaluation.as_ref())?;
-    config.sim.terrain = match (&args.terrain, args.obstacles, &evaluation) {
-        (Some(path), _, _) => ObstacleCourse::from_file(path)
-            .with_context(|| format!("cannot load the terrain {}", path.display()))?,
-        (None, Some(n), _) => {
-            course_spec::check_counts(n, 1)?;
-            ObstacleCourse::random(
-                args.seed,
-                n,
-                &course_spec::ranges(args.max_height, args.course_length)?,
-            )
-        }
-        (None, None, Some(e)) if !args.flat => e.terrain()?,
-        (None, None, _) => ObstacleCourse::flat(),
-    };
-    if let (Some(_), Some(path)) = (&evaluation, &args.params) {
-        let kind = if config.sim.terrain.obstacles.is_empty() {
-            "flat ground"
-        } else {
-            "its first course"
-        };
+    if args.print_spec {
+        println!("{}", Experiment::walk(walk_spec(args, &gait)?).to_json());
+        return Ok(());
+    }
+    let spec = walk_spec(args, &gait)?;
+    let config = spec
+        .config()
+        .context("invalid walk settings")
+        .map_err(to_spec::name_option)?;
+    if args.params.is_none() {
+        eprintln!("walking {source}: {}", args.preset.about());
+    } else if !gait.knows_its_walk() {
         eprintln!(
-            "replaying the evaluation {} records ({} s, {}, {kind}) where no option says otherwise",
-            path.display(),
-            config.seconds,
-            args::loop_name(&config.control)
+            "{source} records no spec: walking the paper's feedback on flat ground unless options say otherwise"
+        );
+    } else if args.given.is_empty() || args.given == ["params"] {
+        eprintln!(
+            "replaying {source}: {} s, {}, {} ({})",
+            spec.seconds,
+            spec.feedback.loop_name(),
+            spec.ground.describe(),
+            spec.physics.describe()
         );
     }
-    config.validate().context("invalid walk settings")?;
 
     // The outputs are opened before the walk, so that a bad path fails at once.
     if let Some(dir) = &args.plot {
@@ -233,7 +243,7 @@ pub fn run(args: &WalkArgs) -> Result<()> {
             "swings": m.swings,
             "fitness": out.fitness,
             "phase_resets": out.phase_resets,
-            "closed_loop": args::loop_name(&config.control) == "closed loop",
+            "closed_loop": spec.feedback.is_closed_loop(),
             "obstacles": config.sim.terrain.obstacles.len(),
         });
         if let Some(r) = recorded.as_ref().filter(|r| r.path.is_some()) {
@@ -268,7 +278,7 @@ pub fn run(args: &WalkArgs) -> Result<()> {
             m.strongly_oscillates,
             out.phase_resets,
             out.fitness,
-            args::loop_name(&config.control)
+            spec.feedback.loop_name()
         );
         if let Some(f) = &out.firmware {
             println!("{}", firmware_text(f));

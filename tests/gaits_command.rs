@@ -1,0 +1,76 @@
+//! gaits/: its table is what `nao-cpg gaits` makes of the files, and every file's figures are
+//! what its replay walks today.
+
+mod common;
+
+use common::{ok, repo_root};
+
+#[test]
+fn the_gaits_table_is_generated_from_the_files() {
+    let root = repo_root();
+    let printed = ok(&root, &["gaits", "gaits"]);
+    let committed = std::fs::read_to_string(root.join("gaits/README.md")).unwrap();
+    assert_eq!(
+        printed, committed,
+        "gaits/README.md is stale: run `nao-cpg gaits gaits --measure --write`"
+    );
+}
+
+#[test]
+fn every_gait_replays_the_figures_its_file_records() {
+    let root = repo_root();
+    let mut names: Vec<_> = std::fs::read_dir(root.join("gaits"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "json"))
+        .collect();
+    names.sort();
+    assert!(names.len() >= 9, "{names:?}");
+    for path in names {
+        let file: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        let walked: serde_json::Value = serde_json::from_str(&ok(
+            &root,
+            &["walk", "--params", path.to_str().unwrap(), "--json"],
+        ))
+        .unwrap();
+        let recorded = &file["metrics"];
+        for key in [
+            "distance_m",
+            "velocity_mps",
+            "lateral_deviation_m",
+            "fell",
+            "swings",
+        ] {
+            assert_eq!(walked[key], recorded[key], "{}: {key}", path.display());
+        }
+        assert!(
+            file["provenance"]["command"].is_string(),
+            "{}",
+            path.display()
+        );
+        assert!(
+            file["replay"]["physics"]["dt"].is_number(),
+            "{}",
+            path.display()
+        );
+    }
+}
+
+#[test]
+fn a_gait_file_is_the_spec_of_its_own_search() {
+    // evolve --print-spec of the command the gait records is the spec it carries.
+    let root = repo_root();
+    let file: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(root.join("gaits/jump-gait.json")).unwrap())
+            .unwrap();
+    let command = file["provenance"]["command"].as_str().unwrap();
+    let mut args: Vec<&str> = command.split_whitespace().skip(1).collect();
+    args.push("--print-spec");
+    let mut printed: serde_json::Value = serde_json::from_str(&ok(&root, &args)).unwrap();
+    // Evolved at the old 15 ms step, which the spec records.
+    printed["walk"]["physics"]["dt"] = file["spec"]["walk"]["physics"]["dt"].clone();
+    printed["walk"]["physics"]["control_period_s"] =
+        file["spec"]["walk"]["physics"]["control_period_s"].clone();
+    assert_eq!(printed, file["spec"]);
+}
