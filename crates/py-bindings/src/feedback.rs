@@ -406,13 +406,7 @@ pub struct PyCpgController {
 
 /// `"hold"` or `"jump"`: how a phase reset reaches its phase.
 pub fn parse_reset_method(name: &str) -> PyResult<ResetMethod> {
-    match name {
-        "hold" => Ok(ResetMethod::Hold),
-        "jump" => Ok(ResetMethod::Jump),
-        _ => Err(errors::invalid(format!(
-            "reset_method {name:?} is unknown: use \"hold\" or \"jump\""
-        ))),
-    }
+    nao_walk::spec::parse_name(name).map_err(|e| errors::invalid(format!("reset_method: {e}")))
 }
 
 /// A sensor array as `f32`: any 1-D array-like of finite numbers.

@@ -235,17 +235,15 @@ pub(crate) fn bounds(b: &PyArrayLike2<'_, f64, AllowTypeChange>) -> PyResult<Bou
     Bounds::new(pairs).map_err(errors::ga)
 }
 
+/// A named choice of the spec (one spelling for the CLI, Python and files).
+fn named<T: nao_walk::spec::Named>(name: &str) -> PyResult<T> {
+    nao_walk::spec::parse_name(name).map_err(|e| errors::invalid(e.to_string()))
+}
+
 fn crossover(name: &str, alpha: f64) -> PyResult<Crossover> {
-    Ok(match name {
-        "blend" => Crossover::Blend { alpha },
-        "arithmetic" => Crossover::Arithmetic,
-        "uniform" => Crossover::Uniform,
-        "single_point" => Crossover::SinglePoint,
-        _ => {
-            return Err(errors::invalid(format!(
-                "crossover {name:?} is unknown: use \"blend\", \"arithmetic\", \"uniform\" or \"single_point\""
-            )));
-        }
+    Ok(match named(name)? {
+        Crossover::Blend { .. } => Crossover::Blend { alpha },
+        other => other,
     })
 }
 
@@ -256,27 +254,14 @@ fn mutation(name: &str, sigma: f64) -> PyResult<Mutation> {
             "mutation_sigma = {sigma} is invalid: must be finite and > 0"
         )));
     }
-    Ok(match name {
-        "gaussian" => Mutation::Gaussian { sigma },
-        "uniform" => Mutation::Uniform,
-        _ => {
-            return Err(errors::invalid(format!(
-                "mutation {name:?} is unknown: use \"gaussian\" or \"uniform\""
-            )));
-        }
+    Ok(match named(name)? {
+        Mutation::Gaussian { .. } => Mutation::Gaussian { sigma },
+        other => other,
     })
 }
 
 fn negative(name: &str) -> PyResult<NegativeFitness> {
-    Ok(match name {
-        "clamp" => NegativeFitness::Clamp,
-        "shift" => NegativeFitness::Shift,
-        _ => {
-            return Err(errors::invalid(format!(
-                "negative_fitness {name:?} is unknown: use \"clamp\" or \"shift\""
-            )));
-        }
-    })
+    named(name)
 }
 
 /// Runs the GA with the fitness, and the callback after each generation.

@@ -20,6 +20,7 @@ use cpg_core::feedback::GyroFeedback;
 use cpg_core::{ControllerConfig, CpgError, CpgParams, GENE_COUNT, Topology};
 use ga::{Bounds, Ga};
 use nao_sim::{CourseSpec, ObstacleCourse, RobotModel, Simulation};
+use nao_walk::spec::{Experiment, SearchSpec, WalkSpec};
 use nao_walk::{Push, StepView, WalkConfig, WalkError, WalkFitness, gene_bounds};
 use numpy::{
     AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayLike2, PyArrayMethods,
@@ -394,11 +395,12 @@ impl PyWalkResult {
 ///   paper: both ankle pitch targets take K_G times the trunk pitch rate,
 ///   bounded to 0.25 rad); default 0, off.
 #[pyfunction]
-#[pyo3(signature = (params=None, *, seconds=16.0, open_loop=false, obstacles=None, seed=0, terrain=None, urdf=None, stop_on_fall=true, dt=None, reset_method="hold", phase_reset=true, pose_control=true, pose=None, pose_reference=0.0, pushes=None, gyro=0.0))]
+#[pyo3(signature = (params=None, *, spec=None, seconds=16.0, open_loop=false, obstacles=None, seed=0, terrain=None, urdf=None, stop_on_fall=true, dt=None, reset_method="hold", phase_reset=true, pose_control=true, pose=None, pose_reference=0.0, pushes=None, gyro=0.0))]
 #[allow(clippy::too_many_arguments)]
 pub fn walk(
     py: Python<'_>,
     params: Option<&Bound<'_, PyAny>>,
+    spec: Option<&Bound<'_, PyAny>>,
     seconds: f64,
     open_loop: bool,
     obstacles: Option<i64>,
@@ -416,24 +418,49 @@ pub fn walk(
     gyro: f32,
 ) -> PyResult<PyWalkResult> {
     let params = params_arg(params)?;
-    let mut config = WalkConfig {
-        seconds,
-        stop_on_fall,
-        pose_reference_s: pose_reference,
-        pushes: pushes.map(push_list).transpose()?.unwrap_or_default(),
-        ..WalkConfig::default()
+    let keywords_given = seconds != 16.0
+        || open_loop
+        || obstacles.is_some()
+        || terrain.is_some()
+        || !stop_on_fall
+        || dt.is_some()
+        || reset_method != "hold"
+        || !phase_reset
+        || !pose_control
+        || pose_reference != 0.0
+        || pushes.is_some()
+        || gyro != 0.0;
+    let by_keywords = |py| -> PyResult<WalkConfig> {
+        let mut config = WalkConfig {
+            seconds,
+            stop_on_fall,
+            pose_reference_s: pose_reference,
+            pushes: pushes.map(push_list).transpose()?.unwrap_or_default(),
+            ..WalkConfig::default()
+        };
+        config.control = control_config(
+            open_loop,
+            reset_method,
+            phase_reset,
+            pose_control,
+            pose,
+            gyro,
+        )?;
+        if let Some(dt) = dt {
+            config.sim.dt = narrow(dt);
+        }
+        config.sim.terrain = course(py, obstacles, seed, terrain)?;
+        Ok(config)
     };
-    config.control = control_config(
-        open_loop,
-        reset_method,
-        phase_reset,
-        pose_control,
-        pose,
-        gyro,
-    )?;
-    if let Some(dt) = dt {
-        config.sim.dt = narrow(dt);
-    }
+    let mut config = match spec {
+        Some(_) if keywords_given => {
+            return Err(errors::invalid(
+                "give the walk either as spec or as keyword settings, not both",
+            ));
+        }
+        Some(spec) => walk_of_spec(spec)?,
+        None => by_keywords(py)?,
+    };
     config
         .validate()
         .map_err(|e| errors::invalid(e.to_string()))?;
@@ -446,7 +473,6 @@ pub fn walk(
         )));
     }
     let body = Body::load(py, urdf)?;
-    config.sim.terrain = course(py, obstacles, seed, terrain)?;
     let pacemaker = Topology::paper().pacemaker();
     let mut trace = Trace::default();
     let model = &body.model;
@@ -480,7 +506,13 @@ pub fn walk(
         fitness: outcome.fitness,
         phase_resets: outcome.phase_resets,
         duration_s: m.duration_s,
-        open_loop,
+        open_loop: if spec.is_some() {
+            !(config.control.phase_reset
+                || config.control.pose_control
+                || config.control.gyro.is_on())
+        } else {
+            open_loop
+        },
         obstacles: config.sim.terrain.obstacles.len(),
         course: config.sim.terrain.to_json(),
         dt: f64::from(config.sim.control_period_s),
@@ -652,6 +684,23 @@ fn walk_fitness_of(py: Python<'_>, seconds: f64, urdf: Option<PathBuf>) -> PyRes
     Ok(WalkFitness::paper(body.model, config))
 }
 
+/// The checkpoint name of the walk search `walk_fitness_of` evaluates: its spec's, as the
+/// CLI's `evolve` names a run of the same spec and body.
+fn walk_problem(py: Python<'_>, seconds: f64, urdf: Option<&Path>) -> PyResult<String> {
+    let spec = Experiment::search(
+        WalkSpec {
+            seconds,
+            ..WalkSpec::default()
+        },
+        SearchSpec::default(),
+    );
+    let text = match urdf {
+        Some(path) => read_text(py, path, "robot model (URDF)", Kind::RobotModel)?,
+        None => nao_sim::nao::urdf_string().to_owned(),
+    };
+    Ok(spec.problem(&text))
+}
+
 /// Runs the GA with `fitness` on `threads` threads, the callback called per
 /// generation on the calling thread.
 fn drive_walk(
@@ -726,9 +775,10 @@ pub fn ga_run_walk(
         seed,
     }
     .config()?;
+    let problem = walk_problem(py, seconds, urdf.as_deref())?;
     let fitness = walk_fitness_of(py, seconds, urdf)?;
     let bounds = Bounds::new(gene_bounds()).map_err(errors::ga)?;
-    let ga = Ga::new(config, bounds, fitness.problem()).map_err(errors::ga)?;
+    let ga = Ga::new(config, bounds, problem).map_err(errors::ga)?;
     create_checkpoint_dir(checkpoint_dir.as_deref())?;
     let dir: Option<&Path> = checkpoint_dir.as_deref();
     drive_walk(py, &fitness, threads, callback.as_ref(), |f, observer| {
@@ -748,11 +798,35 @@ pub fn ga_resume_walk(
     callback: Option<Bound<'_, PyAny>>,
     urdf: Option<PathBuf>,
 ) -> PyResult<PyGaResult> {
+    let problem = walk_problem(py, seconds, urdf.as_deref())?;
     let fitness = walk_fitness_of(py, seconds, urdf)?;
-    let problem = fitness.problem();
     drive_walk(py, &fitness, threads, callback.as_ref(), |f, observer| {
         Ga::resume(&problem, f, &checkpoint_dir, observer)
     })
+}
+
+/// The walk of a spec: a `nao_cpg.spec.WalkSpec` or `Experiment` (anything with `to_json()`),
+/// or its JSON text.
+fn walk_of_spec(spec: &Bound<'_, PyAny>) -> PyResult<WalkConfig> {
+    let text: String = if spec.hasattr("to_json")? {
+        spec.call_method0("to_json")?.extract()?
+    } else {
+        spec.extract().map_err(|_| {
+            errors::invalid("spec must be a nao_cpg.spec.WalkSpec or Experiment, or its JSON")
+        })?
+    };
+    Experiment::from_json(&text)
+        .and_then(|e| e.walk.config())
+        .map_err(|e| errors::invalid(e.to_string()))
+}
+
+/// The canonical form of an experiment spec's JSON: every setting checked (the first bad one
+/// named in `InvalidInputError`), every default written out.
+#[pyfunction]
+pub fn spec_canonical(text: &str) -> PyResult<String> {
+    Experiment::from_json(text)
+        .map(|e| e.canonical())
+        .map_err(|e| errors::invalid(e.to_string()))
 }
 
 /// The built-in NAO H25 V5's URDF (what `walk` simulates without `urdf`),

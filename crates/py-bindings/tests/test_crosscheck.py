@@ -17,7 +17,7 @@ pytest.importorskip("mujoco", reason="the mujoco package is not installed (pip i
 
 from nao_cpg import crosscheck, mujoco_nao  # noqa: E402
 
-DOCS = pathlib.Path(__file__).resolve().parents[3] / "docs"
+DOCS = pathlib.Path(__file__).resolve().parents[3] / "gaits"
 SEED_2 = DOCS / "evolved-seed-2.json"
 TRAVERSE = DOCS / "traverse-gait.json"
 GYRO = DOCS / "gyro-gait.json"

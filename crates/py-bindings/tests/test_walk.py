@@ -118,7 +118,7 @@ def test_a_fall_stops_the_walk_unless_told_otherwise() -> None:
     np.testing.assert_array_equal(on.torso[: len(r)], r.torso)
 
 
-JUMP_GAIT = pathlib.Path(__file__).parents[3] / "docs/jump-gait.json"
+JUMP_GAIT = pathlib.Path(__file__).parents[3] / "gaits/jump-gait.json"
 
 
 def test_obstacles_and_course_files(tmp_path: pathlib.Path, open_walk: nao_cpg.WalkResult) -> None:
@@ -206,7 +206,7 @@ def _departure(w: nao_cpg.WalkResult, start: float, end: float) -> float:
 
 
 def test_gyro_feedback_reaches_the_walk_and_open_loop_turns_it_off() -> None:
-    gait = json.loads((pathlib.Path(__file__).parents[3] / "docs/gyro-gait.json").read_text())
+    gait = json.loads((pathlib.Path(__file__).parents[3] / "gaits/gyro-gait.json").read_text())
     params = nao_cpg.CpgParams.from_dict(gait["params"])
     plain = nao_cpg.walk(params, seconds=4.0, phase_reset=False, pose_control=False)
     gyro = nao_cpg.walk(params, seconds=4.0, phase_reset=False, pose_control=False, gyro=0.06)

@@ -11,6 +11,8 @@
 - :func:`walk`: the CPG walking the simulated NAO (Rapier physics, built from
   URDF), closed or open loop, on flat ground or an obstacle course; a
   :class:`WalkResult` with the walk's metrics and numpy trajectories.
+- :mod:`nao_cpg.spec`: the experiment spec as typed classes (what a walk is,
+  what a search is), the JSON of ``nao-cpg`` gait files and run folders.
 - :func:`walk_fitness`: the paper's fitness (eq. 6) of a population of genes,
   evaluated in parallel in Rust, the GIL released (one call per Ray task);
   :func:`nao_urdf`: the built-in NAO's URDF, to edit and walk with.
@@ -36,7 +38,7 @@ a :class:`NaoCpgError`; bad values are also ``ValueError``
 ``FileNotFoundError``), wrong types ``TypeError``.
 """
 
-from . import ga
+from . import ga, spec
 from ._nao_cpg import (
     GENE_NAMES,
     GYRO_LIMIT_RAD,
@@ -117,6 +119,7 @@ __all__ = [
     "TerrainError",
     "WalkResult",
     "ga",
+    "spec",
     "locked_joints",
     "nao_urdf",
     "perturbations",

@@ -2,7 +2,7 @@
 
 from collections.abc import Callable, Mapping, Sequence
 from os import PathLike
-from typing import Any, Literal, final
+from typing import Any, Literal, Protocol, final
 
 import numpy as np
 import numpy.typing as npt
@@ -63,6 +63,7 @@ __all__ = [
     "perturbations",
     "robustness_help",
     "servo_model",
+    "spec_canonical",
     "stand_pose",
     "walk",
     "walk_fitness",
@@ -535,9 +536,13 @@ class WalkResult:
     def resets(self) -> npt.NDArray[np.bool_]: ...
     def __len__(self) -> int: ...
 
+class _ToJson(Protocol):
+    def to_json(self) -> str: ...
+
 def walk(
     params: CpgParams | Sequence[float] | npt.NDArray[np.floating[Any]] | str | PathLike[str] | None = None,
     *,
+    spec: _ToJson | str | None = None,
     seconds: float = 16.0,
     open_loop: bool = False,
     obstacles: int | None = None,
@@ -555,6 +560,7 @@ def walk(
     gyro: float = 0.0,
 ) -> WalkResult: ...
 def nao_urdf() -> str: ...
+def spec_canonical(text: str) -> str: ...
 @final
 class Pilot:
     def __new__(
