@@ -1,11 +1,13 @@
 //! The network's state laid out as one array per variable, and its
 //! integration: eqs. 1–2 and the Runge–Kutta (or Euler) update over all
 //! oscillators at once, four at a time, which the compiler turns into vector
-//! operations (on targets that have them) with the same bits as the scalar
-//! per-oscillator code.
+//! operations (on targets that have them) with the same bits as one
+//! oscillator alone, since both run the same lane-generic equations.
 
 use crate::Real;
-use crate::oscillator::{OscillatorParams, OscillatorState, TimeConstants, firing};
+use crate::oscillator::{
+    LaneInputs, Lanes, OscillatorParams, OscillatorState, TimeConstants, derivative_lanes,
+};
 use core::array::from_fn;
 
 /// `u1, v1, u2, v2` of `N` oscillators, one array each.
@@ -22,11 +24,8 @@ pub(crate) struct NetworkState<const N: usize> {
 /// coupling gain `a·w` (see [`Drive::coupling`]), and the feedback.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Drive<'a, const N: usize> {
-    pub w0: Real,
-    pub beta: Real,
-    pub ue: Real,
-    pub inv_tau: Real,
-    pub inv_tau_adapt: Real,
+    pub params: OscillatorParams,
+    pub tc: TimeConstants,
     /// Each node's master (itself for a root), clamped to the network
     /// (they are valid anyway) so that the gathers need no bounds checks.
     pub master: [usize; N],
@@ -49,11 +48,8 @@ impl<'a, const N: usize> Drive<'a, N> {
         [f1, f2]: [&'a [Real; N]; 2],
     ) -> Self {
         Self {
-            w0: p.w0,
-            beta: p.beta,
-            ue: p.ue,
-            inv_tau: tc.inv_tau,
-            inv_tau_adapt: tc.inv_tau_adapt,
+            params: *p,
+            tc,
             master: master.map(|j| j.min(N.saturating_sub(1))),
             coupling,
             f1,
@@ -61,36 +57,18 @@ impl<'a, const N: usize> Drive<'a, N> {
         }
     }
 
-    /// Eqs. 1–2 for oscillators `i..i + L` at `x = [u1, v1, u2, v2]` whose
-    /// masters have potentials `m = [u1, u2]`: element by element exactly
-    /// [`crate::oscillator::derivative`], term for term in the same order,
-    /// so the same bits (a test below holds it to that).
+    /// Eqs. 1–2 ([`derivative_lanes`]) for oscillators `i..i + L` at
+    /// `x = [u1, v1, u2, v2]` whose masters have potentials `m = [u1, u2]`.
     #[inline(always)]
-    fn rate<const L: usize>(&self, i: usize, x: Lanes<L>, [m1, m2]: [[Real; L]; 2]) -> Lanes<L> {
-        let (w0, beta, ue) = (self.w0, self.beta, self.ue);
-        let (inv_tau, inv_tau_adapt) = (self.inv_tau, self.inv_tau_adapt);
-        let [u1, v1, u2, v2] = x;
-        let c: [Real; L] = ld(self.coupling, i);
-        let f1: [Real; L] = ld(self.f1, i);
-        let f2: [Real; L] = ld(self.f2, i);
-        let y1 = u1.map(firing);
-        let y2 = u2.map(firing);
-        // Eq. 1 for either neuron `(u, v)`, inhibited by the other's `y`,
-        // with feedback `f` and its master's potential `m`.
-        let du = |u: Real, y: Real, v: Real, f: Real, c: Real, m: Real| {
-            (-u - w0 * y - beta * v + ue + f + c * m) * inv_tau
+    fn rate<const L: usize>(&self, i: usize, x: Lanes<L>, m: [[Real; L]; 2]) -> Lanes<L> {
+        let inputs = LaneInputs {
+            feedback: [ld(self.f1, i), ld(self.f2, i)],
+            gain: ld(self.coupling, i),
+            coupled: m,
         };
-        [
-            from_fn(|l| du(u1[l], y2[l], v1[l], f1[l], c[l], m1[l])),
-            from_fn(|l| (-v1[l] + y1[l]) * inv_tau_adapt),
-            from_fn(|l| du(u2[l], y1[l], v2[l], f2[l], c[l], m2[l])),
-            from_fn(|l| (-v2[l] + y2[l]) * inv_tau_adapt),
-        ]
+        derivative_lanes(&self.params, self.tc, x, &inputs)
     }
 }
-
-/// `[u1, v1, u2, v2]` of `L` consecutive oscillators.
-type Lanes<const L: usize> = [[Real; L]; 4];
 
 /// Elements `i..i + L` of `a`.
 #[inline(always)]

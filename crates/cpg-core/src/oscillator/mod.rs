@@ -2,8 +2,9 @@
 //! neurons with self-adaptation.
 //!
 //! Parameters ([`OscillatorParams`]), state ([`OscillatorState`]) and inputs
-//! ([`Coupling`], [`Feedback`]) are kept apart; [`derivative`] is the one
-//! place where eqs. 1–2 are written, and [`Integrator`] steps any state with it.
+//! ([`Coupling`], [`Feedback`]) are kept apart; eqs. 1–2 are written once,
+//! over any number of oscillators side by side, and [`derivative`] is their
+//! one-oscillator case; [`Integrator`] steps any state with them.
 
 mod integrate;
 mod limit_cycle;
@@ -18,6 +19,7 @@ pub use single::{Oscillator, OscillatorOutput};
 pub use state::OscillatorState;
 
 use crate::Real;
+use core::array::from_fn;
 
 /// The interaction `s = w_ij u_j` received from a master oscillator (eq. 3).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -77,6 +79,9 @@ pub fn output(params: &OscillatorParams, state: &OscillatorState) -> Real {
 }
 
 /// The right-hand side of eqs. 1–2: the time derivative of the state.
+///
+/// The one-lane case of the lane-generic equations a network's step runs
+/// too, so both compute the same bits.
 #[inline]
 pub fn derivative(
     params: &OscillatorParams,
@@ -85,20 +90,63 @@ pub fn derivative(
     coupling: Coupling,
     feedback: Feedback,
 ) -> OscillatorState {
-    let y1 = firing(x.u1);
-    let y2 = firing(x.u2);
-    OscillatorState {
-        u1: (-x.u1 - params.w0 * y2 - params.beta * x.v1
-            + params.ue
-            + feedback.f1
-            + params.a * coupling.s1)
-            * tc.inv_tau,
-        v1: (-x.v1 + y1) * tc.inv_tau_adapt,
-        u2: (-x.u2 - params.w0 * y1 - params.beta * x.v2
-            + params.ue
-            + feedback.f2
-            + params.a * coupling.s2)
-            * tc.inv_tau,
-        v2: (-x.v2 + y2) * tc.inv_tau_adapt,
-    }
+    let inputs = LaneInputs {
+        feedback: [[feedback.f1], [feedback.f2]],
+        gain: [params.a],
+        coupled: [[coupling.s1], [coupling.s2]],
+    };
+    let [[u1], [v1], [u2], [v2]] =
+        derivative_lanes(params, tc, [[x.u1], [x.v1], [x.u2], [x.v2]], &inputs);
+    OscillatorState { u1, v1, u2, v2 }
+}
+
+/// `[u1, v1, u2, v2]` of `L` oscillators, one array per variable: the
+/// layout that lets one writing of eqs. 1–2 serve one oscillator and a
+/// network's vector lanes alike.
+pub(crate) type Lanes<const L: usize> = [[Real; L]; 4];
+
+/// The inputs of eqs. 1–2 from outside the state of `L` oscillators, held
+/// constant over a step.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct LaneInputs<const L: usize> {
+    /// `[f1, f2]`.
+    pub feedback: [[Real; L]; 2],
+    /// What multiplies `coupled` in eq. 1's coupling term: `a` for a
+    /// coupling given as `s`, or `a·w` for a network that passes its
+    /// masters' potentials (see [`crate::network`]).
+    pub gain: [Real; L],
+    /// `[s1, s2]`, or the masters' `[u1, u2]`.
+    pub coupled: [[Real; L]; 2],
+}
+
+/// Eqs. 1–2 for `L` oscillators at once, lane by lane: the one place they
+/// are written. Element-wise, so that a network's lanes become vector
+/// operations, and each lane's terms are summed in the same order, so that
+/// every lane count gives the same bits.
+#[inline(always)]
+pub(crate) fn derivative_lanes<const L: usize>(
+    params: &OscillatorParams,
+    tc: TimeConstants,
+    x: Lanes<L>,
+    inputs: &LaneInputs<L>,
+) -> Lanes<L> {
+    let (w0, beta, ue) = (params.w0, params.beta, params.ue);
+    let (inv_tau, inv_tau_adapt) = (tc.inv_tau, tc.inv_tau_adapt);
+    let [u1, v1, u2, v2] = x;
+    let [f1, f2] = &inputs.feedback;
+    let [s1, s2] = &inputs.coupled;
+    let g = &inputs.gain;
+    let y1 = u1.map(firing);
+    let y2 = u2.map(firing);
+    // Eq. 1 for either neuron `(u, v)`, inhibited by the other's `y`, with
+    // feedback `f` and coupling `g·s`.
+    let du = |u: Real, y: Real, v: Real, f: Real, g: Real, s: Real| {
+        (-u - w0 * y - beta * v + ue + f + g * s) * inv_tau
+    };
+    [
+        from_fn(|l| du(u1[l], y2[l], v1[l], f1[l], g[l], s1[l])),
+        from_fn(|l| (-v1[l] + y1[l]) * inv_tau_adapt),
+        from_fn(|l| du(u2[l], y1[l], v2[l], f2[l], g[l], s2[l])),
+        from_fn(|l| (-v2[l] + y2[l]) * inv_tau_adapt),
+    ]
 }
