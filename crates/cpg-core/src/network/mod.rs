@@ -258,12 +258,7 @@ impl<const N: usize> Network<N> {
         let f1: [Real; N] = core::array::from_fn(|i| inputs.feedback[i].f1);
         let f2: [Real; N] = core::array::from_fn(|i| inputs.feedback[i].f2);
         let drive = Drive::new(&self.osc, self.tc, &self.master, &self.coupling, [&f1, &f2]);
-        // The integrator's arithmetic, fused over the network's arrays (see
-        // `NetworkState::rk4`).
-        match self.integrator {
-            Integrator::RungeKutta4 => self.state.rk4(&drive, dt.seconds()),
-            Integrator::ForwardEuler => self.state.euler(&drive, dt.seconds()),
-        }
+        self.state.step(self.integrator, &drive, dt.seconds());
         self.current(inputs.bias1)
     }
 

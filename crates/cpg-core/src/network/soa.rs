@@ -6,7 +6,8 @@
 
 use crate::Real;
 use crate::oscillator::{
-    LaneInputs, Lanes, OscillatorParams, OscillatorState, TimeConstants, derivative_lanes,
+    Integrator, LaneInputs, Lanes, OscillatorParams, OscillatorState, TimeConstants, Update,
+    derivative_lanes,
 };
 use core::array::from_fn;
 
@@ -193,47 +194,39 @@ impl<const N: usize> NetworkState<N> {
         });
     }
 
-    /// One forward-Euler step of `h` seconds: `x + h·f(x)`, as
-    /// [`crate::Integrator::ForwardEuler`] computes it.
-    pub fn euler(&mut self, d: &Drive<'_, N>, h: Real) {
-        // Into a fresh buffer and copied back, rather than from a copy of
-        // `self`: the pass's vector loads of a just-copied state would wait
-        // on the copy's stores (perf showed a sixth of the step there).
-        let mut next = Self::ZERO;
-        pass(d, self, (self, h, &mut next), None);
-        *self = next;
+    /// One step of `h` seconds by `integrator`'s own scheme (see
+    /// `Integrator::run`) with each of its passes fused over the arrays:
+    /// every stage's coupling comes from the masters' stage state, and each
+    /// stage's derivative goes straight into the running sum and the next
+    /// stage.
+    #[inline]
+    pub fn step(&mut self, integrator: Integrator, d: &Drive<'_, N>, h: Real) {
+        // Zeroed buffers rather than copies of `self`: the passes' vector
+        // loads of a just-copied state would wait on the copy's stores.
+        integrator.run(
+            self,
+            h,
+            Self::ZERO,
+            #[inline(always)]
+            |at, sum, stage| pass(d, at, sum, stage),
+        );
     }
 
-    /// One classical Runge–Kutta step of `h` seconds, every stage's coupling
-    /// from the masters' stage state, with exactly the arithmetic of
-    /// [`crate::Integrator::RungeKutta4`] (a test below holds it to that),
-    /// but fused: each stage's derivative goes straight into the running
-    /// sum and the next stage. Sums and stages alternate between two
-    /// buffers each, so that no pass writes what it reads.
+    /// One forward-Euler step, `x + h·f(x)`.
+    #[cfg(test)]
+    pub fn euler(&mut self, d: &Drive<'_, N>, h: Real) {
+        self.step(Integrator::ForwardEuler, d, h);
+    }
+
+    /// One classical Runge–Kutta step.
+    #[cfg(test)]
     pub fn rk4(&mut self, d: &Drive<'_, N>, h: Real) {
-        let (h6, h3, h2) = (h / 6.0, h / 3.0, 0.5 * h);
-        let (mut sum_a, mut sum_b) = (Self::ZERO, Self::ZERO);
-        let (mut stage_a, mut stage_b) = (Self::ZERO, Self::ZERO);
-        let x0 = &*self;
-        pass(d, x0, (x0, h6, &mut sum_a), Some((x0, h2, &mut stage_a)));
-        pass(
-            d,
-            &stage_a,
-            (&sum_a, h3, &mut sum_b),
-            Some((x0, h2, &mut stage_b)),
-        );
-        pass(
-            d,
-            &stage_b,
-            (&sum_b, h3, &mut sum_a),
-            Some((x0, h, &mut stage_a)),
-        );
-        pass(d, &stage_a, (&sum_a, h6, self), None);
+        self.step(Integrator::RungeKutta4, d, h);
     }
 }
 
 /// One evaluation of the derivative `k` at `at` and the updates that use
-/// it: `sum_out = sum + c·k` and, if asked, `stage_out = x0 + c'·k`.
+/// it (see `Integrator::run`), chunk by chunk.
 // Inlined where four `f32` lanes are one vector (see `LANES`), so that each
 // pass is specialised to its arguments; elsewhere the four passes share one
 // copy, which keeps the firmware small.
@@ -245,15 +238,15 @@ impl<const N: usize> NetworkState<N> {
 fn pass<const N: usize>(
     d: &Drive<'_, N>,
     at: &NetworkState<N>,
-    (sum, c, sum_out): (&NetworkState<N>, Real, &mut NetworkState<N>),
-    mut stage: Option<(&NetworkState<N>, Real, &mut NetworkState<N>)>,
+    sum: Update<'_, NetworkState<N>>,
+    mut stage: Option<Update<'_, NetworkState<N>>>,
 ) {
     let [m1, m2] = at.masters(&d.master);
     chunked!(N, |i, L| {
         let k = d.rate(i, at.lanes::<L>(i), [ld(&m1, i), ld(&m2, i)]);
-        sum_out.put(i, axpy(&sum.lanes(i), &k, c));
-        if let Some((x0, c, stage_out)) = &mut stage {
-            stage_out.put(i, axpy(&x0.lanes(i), &k, *c));
+        sum.into.put(i, axpy(&sum.from.lanes(i), &k, sum.by));
+        if let Some(stage) = &mut stage {
+            stage.into.put(i, axpy(&stage.from.lanes(i), &k, stage.by));
         }
     });
 }

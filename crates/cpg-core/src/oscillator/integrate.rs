@@ -55,38 +55,92 @@ impl Integrator {
     /// time derivative of its first argument into its second.
     ///
     /// `S` is any state that can be scaled and added (one oscillator, or a
-    /// whole network). No allocation; the stages are updated in place, since
-    /// for a network each copy of the state is a few hundred bytes.
+    /// whole network). No allocation.
     #[inline]
     pub fn step<S, F>(self, x: &mut S, dt: TimeStep, f: F)
     where
         S: Copy + Scaled,
         F: Fn(&S, &mut S),
     {
-        let h = dt.seconds();
-        let mut k = *x;
-        f(x, &mut k);
+        let blank = *x;
+        self.run(x, dt.seconds(), blank, |at, sum, stage| {
+            let mut k = *at;
+            f(at, &mut k);
+            sum.apply(&k);
+            if let Some(stage) = stage {
+                stage.apply(&k);
+            }
+        });
+    }
+
+    /// The scheme itself, written once for every kind of state: advances
+    /// `x` by `h` seconds as a sequence of passes, each of which evaluates
+    /// the derivative `k` at a state and makes one or two [`Update`]s with
+    /// it. A network fuses each pass over its arrays; a single state runs
+    /// [`Integrator::step`]. `blank` initialises the buffers between passes,
+    /// every element of which a pass overwrites.
+    #[inline]
+    pub(crate) fn run<S, P>(self, x: &mut S, h: Real, blank: S, mut pass: P)
+    where
+        S: Copy,
+        P: FnMut(&S, Update<'_, S>, Option<Update<'_, S>>),
+    {
+        fn up<'a, S>(from: &'a S, by: Real, into: &'a mut S) -> Update<'a, S> {
+            Update { from, by, into }
+        }
         match self {
-            Integrator::ForwardEuler => x.add_scaled(&k, h),
+            Integrator::ForwardEuler => {
+                // `x + h·k` into a fresh buffer, so that no pass writes what
+                // it reads.
+                let mut next = blank;
+                pass(x, up(x, h, &mut next), None);
+                *x = next;
+            }
             Integrator::RungeKutta4 => {
                 // x + h/6 (k1 + 2 k2 + 2 k3 + k4), accumulated in this fixed
-                // order so that every build gives the same bits.
-                let x0 = *x;
-                let mut stage = x0;
-                x.add_scaled(&k, h / 6.0);
-                stage.add_scaled(&k, 0.5 * h);
-                f(&stage, &mut k);
-                x.add_scaled(&k, h / 3.0);
-                stage = x0;
-                stage.add_scaled(&k, 0.5 * h);
-                f(&stage, &mut k);
-                x.add_scaled(&k, h / 3.0);
-                stage = x0;
-                stage.add_scaled(&k, h);
-                f(&stage, &mut k);
-                x.add_scaled(&k, h / 6.0);
+                // order so that every build gives the same bits; sums and
+                // stages alternate between two buffers each, so that no pass
+                // writes what it reads.
+                let (h6, h3, h2) = (h / 6.0, h / 3.0, 0.5 * h);
+                let (mut sum_a, mut sum_b) = (blank, blank);
+                let (mut stage_a, mut stage_b) = (blank, blank);
+                let x0 = &*x;
+                pass(x0, up(x0, h6, &mut sum_a), Some(up(x0, h2, &mut stage_a)));
+                pass(
+                    &stage_a,
+                    up(&sum_a, h3, &mut sum_b),
+                    Some(up(x0, h2, &mut stage_b)),
+                );
+                pass(
+                    &stage_b,
+                    up(&sum_b, h3, &mut sum_a),
+                    Some(up(x0, h, &mut stage_a)),
+                );
+                pass(&stage_a, up(&sum_a, h6, x), None);
             }
         }
+    }
+}
+
+/// One of the updates a pass of [`Integrator::run`] makes with the
+/// derivative `k` it evaluated: `into = from + by·k`.
+#[derive(Debug)]
+pub(crate) struct Update<'a, S> {
+    pub from: &'a S,
+    pub by: Real,
+    pub into: &'a mut S,
+}
+
+impl<S: Copy + Scaled> Update<'_, S> {
+    /// Makes the update with the derivative `k`.
+    #[inline]
+    fn apply(self, k: &S) {
+        // Through a local: `into = from` directly would be a `memmove`, as
+        // the compiler cannot see that two references in a struct never
+        // alias.
+        let mut x = *self.from;
+        x.add_scaled(k, self.by);
+        *self.into = x;
     }
 }
 

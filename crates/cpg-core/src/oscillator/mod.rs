@@ -12,6 +12,7 @@ mod params;
 mod single;
 mod state;
 
+pub(crate) use integrate::Update;
 pub use integrate::{Integrator, Scaled, TimeStep};
 pub use limit_cycle::LimitCycle;
 pub use params::{OscillatorParams, TimeConstants};
