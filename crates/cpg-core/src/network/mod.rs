@@ -15,7 +15,7 @@ mod soa;
 use soa::{Drive, NetworkState};
 
 use crate::oscillator::{
-    Feedback, Integrator, OscillatorParams, OscillatorState, TimeConstants, TimeStep, firing,
+    Feedback, Integrator, OscillatorParams, OscillatorState, TimeConstants, TimeStep, output,
 };
 use crate::{CpgError, Real};
 
@@ -241,11 +241,7 @@ impl<const N: usize> Network<N> {
 
     /// The current outputs and joint targets, without stepping.
     pub fn current(&self, bias1: Option<Real>) -> NetworkOutput<N> {
-        // Eq. 4 for every oscillator, `-m1 y1 + m2 y2` as in
-        // [`crate::oscillator::output`].
-        let (m1, m2) = (self.osc.m1, self.osc.m2);
-        let (u1, u2) = (&self.state.u1, &self.state.u2);
-        let outputs: [Real; N] = core::array::from_fn(|i| -m1 * firing(u1[i]) + m2 * firing(u2[i]));
+        let outputs: [Real; N] = core::array::from_fn(|i| output(&self.osc, &self.state.get(i)));
         NetworkOutput {
             outputs,
             targets: self.targets(&outputs, bias1),
@@ -284,7 +280,6 @@ impl<const N: usize> Network<N> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::oscillator::output;
 
     /// The output table against the topology read node by node, with the
     /// genes changed after construction and BIAS1 both from the gene and
