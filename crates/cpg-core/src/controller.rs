@@ -1,8 +1,8 @@
 //! The closed loop in one place: sensors → feedback → network → joint targets.
 
 use crate::feedback::{
-    GyroFeedback, PhaseResetConfig, PhaseResetter, PoseController, PoseCorrection, ResetStep,
-    ResetTrigger, ResetTriggerConfig, SupportChange, SupportDetector,
+    GyroFeedback, PhaseResetConfig, PhaseResetter, PoseControl, PoseController, PoseCorrection,
+    ResetStep, ResetTrigger, ResetTriggerConfig, SupportChange, SupportDetector,
 };
 use crate::network::{Gene, Joint, Network, NetworkInputs, NetworkOutput};
 use crate::oscillator::{Coupling, TimeStep};
@@ -164,8 +164,7 @@ pub struct CpgController<const N: usize> {
     trigger: ResetTrigger,
     support: SupportDetector,
     resets: u32,
-    /// Eq. 7's accumulated pitch error for its integral term, rad·s.
-    pose_error_s: Real,
+    pose: PoseControl,
 }
 
 impl<const N: usize> CpgController<N> {
@@ -173,7 +172,7 @@ impl<const N: usize> CpgController<N> {
     pub fn new(network: Network<N>, config: ControllerConfig) -> Result<Self, CpgError> {
         let resetter = PhaseResetter::new(network.oscillator_params(), config.reset)?;
         let trigger = ResetTrigger::new(config.trigger)?;
-        PoseController::with_integral(config.pose.k1, config.pose.theta_ref, config.pose.ki)?;
+        let pose = PoseControl::new(config.pose)?;
         GyroFeedback::new(config.gyro.k_g)?;
         let support =
             SupportDetector::new(config.support.min_load_n, config.support.switch_margin_n)?;
@@ -185,7 +184,7 @@ impl<const N: usize> CpgController<N> {
             trigger,
             support,
             resets: 0,
-            pose_error_s: 0.0,
+            pose,
         })
     }
 
@@ -212,6 +211,11 @@ impl<const N: usize> CpgController<N> {
     /// The phase resetter, e.g. to request a reset by hand.
     pub fn resetter_mut(&mut self) -> &mut PhaseResetter {
         &mut self.resetter
+    }
+
+    /// Eq. 7 as it runs, its integral term's state with it.
+    pub fn pose(&self) -> &PoseControl {
+        &self.pose
     }
 
     /// How many phase resets were started.
@@ -257,14 +261,8 @@ impl<const N: usize> CpgController<N> {
             Coupling::NONE,
         );
         let pose = self.config.pose_control.then(|| {
-            let pose = &self.config.pose;
-            let theta = sensors.trunk_pitch_rad;
-            self.pose_error_s = pose.integrate(self.pose_error_s, theta, dt.seconds());
-            pose.correct_with(
-                self.network.params().get(Gene::Bias1),
-                theta,
-                self.pose_error_s,
-            )
+            let bias1 = self.network.params().get(Gene::Bias1);
+            self.pose.step(dt.seconds(), bias1, sensors.trunk_pitch_rad)
         });
         let mut inputs = NetworkInputs::<N>::OPEN_LOOP;
         inputs.feedback[pacemaker] = reset.feedback;

@@ -1,5 +1,8 @@
 //! The pose controller of eq. 7 (paper §3.2): BIAS1 follows the trunk pitch,
 //! with an optional integral term beyond the paper.
+//!
+//! Its gains are a [`PoseController`]; a [`PoseControl`] runs them, holding
+//! the integral term's state.
 
 use crate::{CpgError, Real};
 
@@ -134,5 +137,45 @@ impl PoseController {
             correction,
             bias1: bias1 + correction,
         }
+    }
+}
+
+/// Eq. 7 as it runs, step after step: the gains and the integral term's
+/// state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PoseControl {
+    gains: PoseController,
+    /// `∫(θ_trunk − θ̂_trunk) dt` so far, rad·s; stays 0 while `K_I` is.
+    accumulated: Real,
+}
+
+impl PoseControl {
+    /// Eq. 7 with these gains, nothing accumulated yet; fails if a gain or
+    /// the reference is not finite.
+    pub fn new(gains: PoseController) -> Result<Self, CpgError> {
+        let gains = PoseController::with_integral(gains.k1, gains.theta_ref, gains.ki)?;
+        Ok(Self {
+            gains,
+            accumulated: 0.0,
+        })
+    }
+
+    /// The gains.
+    pub fn gains(&self) -> &PoseController {
+        &self.gains
+    }
+
+    /// The accumulated error `∫(θ_trunk − θ̂_trunk) dt`, rad·s.
+    pub fn accumulated(&self) -> Real {
+        self.accumulated
+    }
+
+    /// One control step of `dt_s` seconds at the trunk pitch `theta_trunk`:
+    /// accumulates the error, then corrects the gene's `bias1` by eq. 7.
+    #[inline]
+    pub fn step(&mut self, dt_s: Real, bias1: Real, theta_trunk: Real) -> PoseCorrection {
+        self.accumulated = self.gains.integrate(self.accumulated, theta_trunk, dt_s);
+        self.gains
+            .correct_with(bias1, theta_trunk, self.accumulated)
     }
 }
