@@ -12,7 +12,8 @@
 //!   ankles.
 //! - [`controller`]: all of it in one closed loop.
 //! - [`pilot`]: the controller with a walk's start-up: warm-up, ramp from
-//!   the stand pose, the pitch filter and eq. 7's reference.
+//!   the stand pose, and eq. 7's pitch filtered and against a learned
+//!   reference.
 //!
 //! Everything is `f32`, fixed-step and deterministic: the same inputs give
 //! the same bits on a PC and on a Cortex-M4F. Nothing allocates; state lives

@@ -1,10 +1,12 @@
 //! The controller as a robot runs it: the CPG's warm-up before the walk, the ramp from the
-//! stand pose into the CPG's targets, the trunk-pitch filter and eq. 7's reference. One control
-//! period in: the raw sensor readings; out: the targets of the driven joints.
+//! stand pose into the CPG's targets, and the trunk pitch filtered and measured against the
+//! gait's own mean for eq. 7 ([`PitchReference`]). One control period in: the raw sensor
+//! readings; out: the targets of the driven joints.
 //!
 //! The host's simulated walks and the firmware run this same type, so that the image that is
 //! flashed computes what the simulation was tuned with, bit for bit.
 
+use crate::feedback::PitchReference;
 use crate::{
     ControllerConfig, ControllerStep, CpgController, CpgError, CpgParams, JOINT_COUNT, Joint,
     JointAngles, PAPER_OSCILLATORS, PaperNetwork, Real, Sensors, TimeStep,
@@ -31,38 +33,6 @@ pub struct PilotConfig {
     pub pitch_filter_s: f64,
 }
 
-/// A first-order low-pass filter.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct LowPass {
-    alpha: Real,
-    value: Option<Real>,
-}
-
-impl LowPass {
-    fn new(dt_s: f64, time_constant_s: f64) -> Self {
-        let alpha = if time_constant_s > 0.0 {
-            (dt_s / (dt_s + time_constant_s)) as Real
-        } else {
-            1.0
-        };
-        Self { alpha, value: None }
-    }
-
-    /// Starts over from `value`, as if it had been the input all along.
-    fn restart(&mut self, value: Real) {
-        self.value = Some(value);
-    }
-
-    fn update(&mut self, x: Real) -> Real {
-        let v = match self.value {
-            Some(v) => v + self.alpha * (x - v),
-            None => x,
-        };
-        self.value = Some(v);
-        v
-    }
-}
-
 /// The CPG controller of a walk with its start-up (see the module's documentation).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Pilot {
@@ -73,14 +43,9 @@ pub struct Pilot {
     joint_count: u8,
     /// Their stand angles, rad.
     stand: JointAngles,
-    theta_ref: Real,
-    pitch: LowPass,
+    pitch: PitchReference,
     step: u32,
     ramp_steps: u32,
-    reference_from: u32,
-    reference_to: u32,
-    pitch_sum: f64,
-    gait_pitch: Option<Real>,
 }
 
 impl Pilot {
@@ -119,14 +84,15 @@ impl Pilot {
                 requirement: "must be at least 1",
             });
         }
-        if !(config.pitch_filter_s.is_finite() && config.pitch_filter_s >= 0.0) {
-            return Err(CpgError::InvalidControllerParameter {
-                name: "pitch_filter_s",
-                value: config.pitch_filter_s as Real,
-                requirement: "must be a finite time >= 0 s",
-            });
-        }
         let dt = config.dt;
+        // Eq. 7's reference is learned over the window after the ramp.
+        let pitch = PitchReference::new(
+            first.trunk_pitch_rad,
+            dt,
+            config.pitch_filter_s,
+            config.ramp_steps,
+            config.pose_reference_steps,
+        )?;
         let mut control = config.control;
         control.pose.theta_ref = first.trunk_pitch_rad;
         let mut cpg = CpgController::new(PaperNetwork::paper(params), control)?;
@@ -148,21 +114,15 @@ impl Pilot {
             *slot = joint;
             stand.0[joint.index()] = angle;
         }
-        let reference_from = config.ramp_steps;
         Ok(Self {
             cpg,
             dt,
             joints: driven,
             stand,
             joint_count: joints.len() as u8,
-            theta_ref: first.trunk_pitch_rad,
-            pitch: LowPass::new(f64::from(dt.seconds()), config.pitch_filter_s),
+            pitch,
             step: 0,
             ramp_steps: config.ramp_steps,
-            reference_from,
-            reference_to: reference_from.saturating_add(config.pose_reference_steps),
-            pitch_sum: 0.0,
-            gait_pitch: None,
         })
     }
 
@@ -196,29 +156,8 @@ impl Pilot {
         targets: &mut [Real],
     ) -> ControllerStep<PAPER_OSCILLATORS> {
         let step = self.step;
-        // Until the reference window closes the controller sees no pitch error, afterwards the
-        // filtered pitch relative to the gait's own mean over the window.
-        if step == self.reference_to && self.reference_to != self.reference_from {
-            let mean =
-                (self.pitch_sum / f64::from(self.reference_to - self.reference_from)) as Real;
-            self.gait_pitch = Some(mean);
-            // Otherwise the stand pose's pitch, still in a slow filter, would be an error that
-            // pose control corrects for seconds after it starts.
-            self.pitch.restart(mean);
-        }
-        let filtered = self.pitch.update(sensors.trunk_pitch_rad);
-        let trunk_pitch_rad = match self.gait_pitch {
-            Some(mean) => self.theta_ref + (filtered - mean),
-            None if self.reference_to == self.reference_from => filtered,
-            None => {
-                if step >= self.reference_from {
-                    self.pitch_sum += f64::from(sensors.trunk_pitch_rad);
-                }
-                self.theta_ref
-            }
-        };
         let input = Sensors {
-            trunk_pitch_rad,
+            trunk_pitch_rad: self.pitch.pitch(sensors.trunk_pitch_rad),
             ..*sensors
         };
         let out = self.cpg.step(self.dt, &input);

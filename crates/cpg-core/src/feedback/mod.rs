@@ -10,6 +10,6 @@ mod trigger;
 
 pub use gyro::{GYRO_LIMIT_RAD, GyroFeedback};
 pub use phase_reset::{PhaseResetConfig, PhaseResetter, ResetStep};
-pub use pose::{INTEGRAL_LIMIT_RAD, PoseControl, PoseController, PoseCorrection};
+pub use pose::{INTEGRAL_LIMIT_RAD, PitchReference, PoseControl, PoseController, PoseCorrection};
 pub use support::{Leg, SupportDetector};
 pub use trigger::{ResetTrigger, ResetTriggerConfig, SupportChange, Verdict};

@@ -2,8 +2,11 @@
 //! with an optional integral term beyond the paper.
 //!
 //! Its gains are a [`PoseController`]; a [`PoseControl`] runs them, holding
-//! the integral term's state.
+//! the integral term's state; a [`PitchReference`] conditions the pitch
+//! eq. 7 is given on a walk, low-pass filtered and measured against the
+//! gait's own mean pitch.
 
+use crate::oscillator::TimeStep;
 use crate::{CpgError, Real};
 
 /// The integral term's bound, rad of BIAS1: a third of BIAS1's gene range
@@ -177,5 +180,173 @@ impl PoseControl {
         self.accumulated = self.gains.integrate(self.accumulated, theta_trunk, dt_s);
         self.gains
             .correct_with(bias1, theta_trunk, self.accumulated)
+    }
+}
+
+/// The trunk pitch eq. 7 is given on a walk, one reading per control step.
+///
+/// Low-pass filtered, so that eq. 7 acts on the pitch averaged over about a
+/// step rather than turning its oscillation within each step into a swing
+/// of BIAS1. And, with a reference window, measured against the gait's own
+/// mean pitch: a gait walks with its own lean, which against the stand
+/// pose's pitch eq. 7 would correct as if it were a disturbance. Until the
+/// window closes eq. 7 is given its reference, so it sees no error;
+/// afterwards `θ̂_trunk + (θ_filtered − mean)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PitchReference {
+    /// Eq. 7's `θ̂_trunk`, rad.
+    theta_ref: Real,
+    filter: LowPass,
+    /// Control steps seen.
+    step: u32,
+    /// The window, in steps: from `from` until `to`; empty for none.
+    from: u32,
+    to: u32,
+    /// The raw pitch summed over the window so far, rad.
+    sum: f64,
+    /// The window's mean pitch, once it closed, rad.
+    gait_pitch: Option<Real>,
+}
+
+impl PitchReference {
+    /// The pitch for eq. 7 with the reference `theta_ref` (rad) at the
+    /// control period `dt`: filtered with the time constant `filter_s`
+    /// (0: none), and measured against
+    /// the mean over the `window_steps` readings from step `window_from`
+    /// on (none: the reading against `theta_ref`).
+    ///
+    /// Fails unless `filter_s` is a finite time >= 0 s. In `f64` so that
+    /// every target computes the filter's factor with the same bits.
+    pub fn new(
+        theta_ref: Real,
+        dt: TimeStep,
+        filter_s: f64,
+        window_from: u32,
+        window_steps: u32,
+    ) -> Result<Self, CpgError> {
+        if !(filter_s.is_finite() && filter_s >= 0.0) {
+            return Err(CpgError::InvalidControllerParameter {
+                name: "pitch_filter_s",
+                value: filter_s as Real,
+                requirement: "must be a finite time >= 0 s",
+            });
+        }
+        Ok(Self {
+            theta_ref,
+            filter: LowPass::new(f64::from(dt.seconds()), filter_s),
+            step: 0,
+            from: window_from,
+            to: window_from.saturating_add(window_steps),
+            sum: 0.0,
+            gait_pitch: None,
+        })
+    }
+
+    /// The gait's mean pitch over the window, rad, once it closed.
+    pub fn gait_pitch(&self) -> Option<Real> {
+        self.gait_pitch
+    }
+
+    /// The pitch to give eq. 7 this control step, rad, from the raw reading
+    /// `theta_trunk`.
+    pub fn pitch(&mut self, theta_trunk: Real) -> Real {
+        let step = self.step;
+        self.step = self.step.saturating_add(1);
+        if step == self.to && self.to != self.from {
+            let mean = (self.sum / f64::from(self.to - self.from)) as Real;
+            self.gait_pitch = Some(mean);
+            // Otherwise the stand pose's pitch, still in a slow filter, would
+            // be an error that eq. 7 corrects for seconds after it starts.
+            self.filter.restart(mean);
+        }
+        let filtered = self.filter.update(theta_trunk);
+        match self.gait_pitch {
+            Some(mean) => self.theta_ref + (filtered - mean),
+            None if self.to == self.from => filtered,
+            None => {
+                if step >= self.from {
+                    self.sum += f64::from(theta_trunk);
+                }
+                self.theta_ref
+            }
+        }
+    }
+}
+
+/// A first-order low-pass filter.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct LowPass {
+    alpha: Real,
+    value: Option<Real>,
+}
+
+impl LowPass {
+    fn new(dt_s: f64, time_constant_s: f64) -> Self {
+        let alpha = if time_constant_s > 0.0 {
+            (dt_s / (dt_s + time_constant_s)) as Real
+        } else {
+            1.0
+        };
+        Self { alpha, value: None }
+    }
+
+    /// Starts over from `value`, as if it had been the input all along.
+    fn restart(&mut self, value: Real) {
+        self.value = Some(value);
+    }
+
+    fn update(&mut self, x: Real) -> Real {
+        let v = match self.value {
+            Some(v) => v + self.alpha * (x - v),
+            None => x,
+        };
+        self.value = Some(v);
+        v
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Unfiltered, with a window of four readings after two: eq. 7 sees its
+    /// reference until the window closes, then the reading's offset from
+    /// the window's mean added to the reference. (Readings in 64ths, so
+    /// that the mean is exact.)
+    #[test]
+    fn the_reference_is_the_windows_mean_pitch() {
+        let dt = TimeStep::new(0.01).unwrap();
+        let theta_ref = 0.03;
+        let mut r = PitchReference::new(theta_ref, dt, 0.0, 2, 4).unwrap();
+        for raw in [0.5, -0.5, 1.0 / 64.0, 2.0 / 64.0, 3.0 / 64.0, 4.0 / 64.0] {
+            assert_eq!(r.pitch(raw), theta_ref, "reading {raw}");
+        }
+        assert_eq!(r.gait_pitch(), None);
+        let mean = 2.5 / 64.0;
+        assert_eq!(r.pitch(mean), theta_ref);
+        assert_eq!(r.gait_pitch(), Some(mean));
+        let moved = r.pitch(mean + 0.1) - theta_ref;
+        assert!((moved - 0.1).abs() < 1e-6, "{moved}");
+    }
+
+    /// Without a window the reading is passed through, filtered: a step
+    /// of the reading is followed by `1 − (1 − α)^n`, α = dt / (dt + T).
+    #[test]
+    fn without_a_window_the_filtered_reading_is_passed() {
+        let dt = TimeStep::new(0.01).unwrap();
+        let mut r = PitchReference::new(0.0, dt, 0.09, 0, 0).unwrap();
+        assert_eq!(r.pitch(0.0), 0.0);
+        let alpha = 0.01 / (0.01 + 0.09);
+        for n in 1..=20 {
+            let expected = 0.2 * (1.0 - (1.0 - alpha) * (1.0f64 - alpha).powi(n - 1));
+            let got = f64::from(r.pitch(0.2));
+            assert!(
+                (got - expected).abs() < 1e-6,
+                "step {n}: {got} vs {expected}"
+            );
+        }
+        assert_eq!(r.gait_pitch(), None);
+        assert!(PitchReference::new(0.0, dt, -1.0, 0, 0).is_err());
+        assert!(PitchReference::new(0.0, dt, f64::NAN, 0, 0).is_err());
     }
 }
