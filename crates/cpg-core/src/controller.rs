@@ -1,19 +1,14 @@
 //! The closed loop in one place: sensors → feedback → network → joint targets.
 
+pub use crate::feedback::ResetMethod;
 use crate::feedback::{
     GyroFeedback, PhaseResetConfig, PhaseResetter, PoseControl, PoseController, PoseCorrection,
-    ResetStep, ResetTrigger, ResetTriggerConfig, SupportChange, SupportDetector,
+    ResetStep, ResetTrigger, ResetTriggerConfig, SupportChange, SupportDetector, jump, jump_shift,
 };
 use crate::network::{Gene, Joint, Network, NetworkInputs, NetworkOutput};
 use crate::oscillator::{Coupling, TimeStep};
 use crate::phase::{PhaseSample, PhaseTracker};
 use crate::{CpgError, Real};
-
-/// `⌊x⌋` for the phase arithmetic (`core` has no `floor` for `f32`).
-fn floor(x: Real) -> Real {
-    let t = (x as i32) as Real;
-    if t > x { t - 1.0 } else { t }
-}
 
 /// Which feedback is on, and how each is tuned.
 #[derive(Clone, Copy, PartialEq)]
@@ -87,28 +82,6 @@ impl ControllerConfig {
             ..Self::default()
         }
     }
-}
-
-/// How a phase reset brings the pattern to the phase a touchdown asks for.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
-pub enum ResetMethod {
-    /// The paper's way (§3.1, Fig. 5): the pacemaker's neurons are held by
-    /// feedback and released so that its next zero phase falls when asked,
-    /// at least [`PhaseResetConfig::min_lead_fraction`] of a period later;
-    /// the slaves follow it within a period. While it is held the pattern
-    /// does not advance as it would.
-    #[default]
-    Hold,
-    /// The whole network is advanced, open loop, by the phase difference
-    /// (`(φ_asked − φ) mod 1` periods, in control steps) within the step
-    /// that saw the touchdown: every oscillator lands on the network's own
-    /// cycle at the asked phase at once, and the joint targets jump there.
-    /// That control step costs up to a period's worth of extra network steps
-    /// (`T / dt`: about 100 at Table 4's genes, T = 1.0 s, and 10 ms), which a firmware's
-    /// control period must allow for.
-    Jump,
 }
 
 /// The sensor readings the feedback uses.
@@ -234,22 +207,6 @@ impl<const N: usize> CpgController<N> {
         })
     }
 
-    /// Advances the network open loop by `seconds` (rounded to whole steps
-    /// of `dt`), the phase tracker with it, so that it keeps counting in the
-    /// pattern's own time: a [`ResetMethod::Jump`].
-    fn jump(&mut self, dt: TimeStep, seconds: Real, bias1: Option<Real>) -> NetworkOutput<N> {
-        let pacemaker = self.network.topology().pacemaker();
-        let steps = (seconds / dt.seconds() + 0.5) as u32;
-        let mut inputs = NetworkInputs::<N>::OPEN_LOOP;
-        inputs.bias1 = bias1;
-        let mut out = self.network.current(bias1);
-        for _ in 0..steps {
-            out = self.network.step(dt, &inputs);
-            self.tracker.update(dt, out.output(pacemaker));
-        }
-        out
-    }
-
     /// One control step of `dt` with the latest sensor readings.
     pub fn step(&mut self, dt: TimeStep, sensors: &Sensors) -> ControllerStep<N> {
         let pacemaker = self.network.topology().pacemaker();
@@ -277,7 +234,7 @@ impl<const N: usize> CpgController<N> {
 
         self.trigger.advance(dt.seconds());
         let mut reset_started = false;
-        let mut jump = None;
+        let mut shift = None;
         let support_change = self
             .support
             .update(sensors.left_foot_n, sensors.right_foot_n)
@@ -299,15 +256,8 @@ impl<const N: usize> CpgController<N> {
                             ok
                         }
                         ResetMethod::Jump => {
-                            jump = phase.map(|now| {
-                                // The lead puts the next zero phase `lead`
-                                // from now: the phase asked for now is
-                                // 1 - lead / T (mod 1).
-                                let asked = 1.0 - lead / period;
-                                let shift = asked - now;
-                                shift - floor(shift)
-                            });
-                            jump.is_some()
+                            shift = phase.map(|now| jump_shift(now, lead, period));
+                            shift.is_some()
                         }
                     };
                     if reset_started {
@@ -316,9 +266,16 @@ impl<const N: usize> CpgController<N> {
                 }
                 change
             });
-        let (mut network, phase) = match jump {
+        let (mut network, phase) = match shift {
             Some(shift) => {
-                let out = self.jump(dt, shift * self.period(), inputs.bias1);
+                let seconds = shift * self.period();
+                let out = jump(
+                    &mut self.network,
+                    &mut self.tracker,
+                    dt,
+                    seconds,
+                    inputs.bias1,
+                );
                 (out, self.tracker.phase_with(self.period()))
             }
             None => (network, phase),

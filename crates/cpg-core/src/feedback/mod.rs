@@ -9,7 +9,7 @@ mod support;
 mod trigger;
 
 pub use gyro::{GYRO_LIMIT_RAD, GyroFeedback};
-pub use phase_reset::{PhaseResetConfig, PhaseResetter, ResetStep};
+pub use phase_reset::{PhaseResetConfig, PhaseResetter, ResetMethod, ResetStep, jump, jump_shift};
 pub use pose::{INTEGRAL_LIMIT_RAD, PitchReference, PoseControl, PoseController, PoseCorrection};
 pub use support::{Leg, SupportDetector};
 pub use trigger::{ResetTrigger, ResetTriggerConfig, SupportChange, Verdict};

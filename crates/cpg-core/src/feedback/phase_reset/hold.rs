@@ -1,5 +1,6 @@
-//! Phase resetting of the pacemaker through its feedback inputs `f1`, `f2`
-//! (paper §3.1, Fig. 5).
+//! [`ResetMethod::Hold`](super::ResetMethod::Hold): the pacemaker held
+//! through its feedback inputs `f1`, `f2` and released at zero phase (paper
+//! §3.1, Fig. 5).
 //!
 //! The paper switches the pacemaker's neurons off with negative feedback
 //! for a controlled time and then on again, so that its output restarts at
