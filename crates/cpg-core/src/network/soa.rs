@@ -1,11 +1,14 @@
 //! The network's state laid out as one array per variable, and its
 //! integration: eqs. 1–2 and the Runge–Kutta (or Euler) update over all
 //! oscillators at once, four at a time, which the compiler turns into vector
-//! operations (on targets that have them) with the same bits as the scalar
-//! per-oscillator code.
+//! operations (on targets that have them) with the same bits as one
+//! oscillator alone, since both run the same lane-generic equations.
 
 use crate::Real;
-use crate::oscillator::{OscillatorParams, OscillatorState, TimeConstants, firing};
+use crate::oscillator::{
+    Integrator, LaneInputs, Lanes, OscillatorParams, OscillatorState, TimeConstants, Update,
+    derivative_lanes,
+};
 use core::array::from_fn;
 
 /// `u1, v1, u2, v2` of `N` oscillators, one array each.
@@ -22,11 +25,8 @@ pub(crate) struct NetworkState<const N: usize> {
 /// coupling gain `a·w` (see [`Drive::coupling`]), and the feedback.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Drive<'a, const N: usize> {
-    pub w0: Real,
-    pub beta: Real,
-    pub ue: Real,
-    pub inv_tau: Real,
-    pub inv_tau_adapt: Real,
+    pub params: OscillatorParams,
+    pub tc: TimeConstants,
     /// Each node's master (itself for a root), clamped to the network
     /// (they are valid anyway) so that the gathers need no bounds checks.
     pub master: [usize; N],
@@ -49,11 +49,8 @@ impl<'a, const N: usize> Drive<'a, N> {
         [f1, f2]: [&'a [Real; N]; 2],
     ) -> Self {
         Self {
-            w0: p.w0,
-            beta: p.beta,
-            ue: p.ue,
-            inv_tau: tc.inv_tau,
-            inv_tau_adapt: tc.inv_tau_adapt,
+            params: *p,
+            tc,
             master: master.map(|j| j.min(N.saturating_sub(1))),
             coupling,
             f1,
@@ -61,36 +58,18 @@ impl<'a, const N: usize> Drive<'a, N> {
         }
     }
 
-    /// Eqs. 1–2 for oscillators `i..i + L` at `x = [u1, v1, u2, v2]` whose
-    /// masters have potentials `m = [u1, u2]`: element by element exactly
-    /// [`crate::oscillator::derivative`], term for term in the same order,
-    /// so the same bits (a test below holds it to that).
+    /// Eqs. 1–2 ([`derivative_lanes`]) for oscillators `i..i + L` at
+    /// `x = [u1, v1, u2, v2]` whose masters have potentials `m = [u1, u2]`.
     #[inline(always)]
-    fn rate<const L: usize>(&self, i: usize, x: Lanes<L>, [m1, m2]: [[Real; L]; 2]) -> Lanes<L> {
-        let (w0, beta, ue) = (self.w0, self.beta, self.ue);
-        let (inv_tau, inv_tau_adapt) = (self.inv_tau, self.inv_tau_adapt);
-        let [u1, v1, u2, v2] = x;
-        let c: [Real; L] = ld(self.coupling, i);
-        let f1: [Real; L] = ld(self.f1, i);
-        let f2: [Real; L] = ld(self.f2, i);
-        let y1 = u1.map(firing);
-        let y2 = u2.map(firing);
-        // Eq. 1 for either neuron `(u, v)`, inhibited by the other's `y`,
-        // with feedback `f` and its master's potential `m`.
-        let du = |u: Real, y: Real, v: Real, f: Real, c: Real, m: Real| {
-            (-u - w0 * y - beta * v + ue + f + c * m) * inv_tau
+    fn rate<const L: usize>(&self, i: usize, x: Lanes<L>, m: [[Real; L]; 2]) -> Lanes<L> {
+        let inputs = LaneInputs {
+            feedback: [ld(self.f1, i), ld(self.f2, i)],
+            gain: ld(self.coupling, i),
+            coupled: m,
         };
-        [
-            from_fn(|l| du(u1[l], y2[l], v1[l], f1[l], c[l], m1[l])),
-            from_fn(|l| (-v1[l] + y1[l]) * inv_tau_adapt),
-            from_fn(|l| du(u2[l], y1[l], v2[l], f2[l], c[l], m2[l])),
-            from_fn(|l| (-v2[l] + y2[l]) * inv_tau_adapt),
-        ]
+        derivative_lanes(&self.params, self.tc, x, &inputs)
     }
 }
-
-/// `[u1, v1, u2, v2]` of `L` consecutive oscillators.
-type Lanes<const L: usize> = [[Real; L]; 4];
 
 /// Elements `i..i + L` of `a`.
 #[inline(always)]
@@ -215,47 +194,39 @@ impl<const N: usize> NetworkState<N> {
         });
     }
 
-    /// One forward-Euler step of `h` seconds: `x + h·f(x)`, as
-    /// [`crate::Integrator::ForwardEuler`] computes it.
-    pub fn euler(&mut self, d: &Drive<'_, N>, h: Real) {
-        // Into a fresh buffer and copied back, rather than from a copy of
-        // `self`: the pass's vector loads of a just-copied state would wait
-        // on the copy's stores (perf showed a sixth of the step there).
-        let mut next = Self::ZERO;
-        pass(d, self, (self, h, &mut next), None);
-        *self = next;
+    /// One step of `h` seconds by `integrator`'s own scheme (see
+    /// `Integrator::run`) with each of its passes fused over the arrays:
+    /// every stage's coupling comes from the masters' stage state, and each
+    /// stage's derivative goes straight into the running sum and the next
+    /// stage.
+    #[inline]
+    pub fn step(&mut self, integrator: Integrator, d: &Drive<'_, N>, h: Real) {
+        // Zeroed buffers rather than copies of `self`: the passes' vector
+        // loads of a just-copied state would wait on the copy's stores.
+        integrator.run(
+            self,
+            h,
+            Self::ZERO,
+            #[inline(always)]
+            |at, sum, stage| pass(d, at, sum, stage),
+        );
     }
 
-    /// One classical Runge–Kutta step of `h` seconds, every stage's coupling
-    /// from the masters' stage state, with exactly the arithmetic of
-    /// [`crate::Integrator::RungeKutta4`] (a test below holds it to that),
-    /// but fused: each stage's derivative goes straight into the running
-    /// sum and the next stage. Sums and stages alternate between two
-    /// buffers each, so that no pass writes what it reads.
+    /// One forward-Euler step, `x + h·f(x)`.
+    #[cfg(test)]
+    pub fn euler(&mut self, d: &Drive<'_, N>, h: Real) {
+        self.step(Integrator::ForwardEuler, d, h);
+    }
+
+    /// One classical Runge–Kutta step.
+    #[cfg(test)]
     pub fn rk4(&mut self, d: &Drive<'_, N>, h: Real) {
-        let (h6, h3, h2) = (h / 6.0, h / 3.0, 0.5 * h);
-        let (mut sum_a, mut sum_b) = (Self::ZERO, Self::ZERO);
-        let (mut stage_a, mut stage_b) = (Self::ZERO, Self::ZERO);
-        let x0 = &*self;
-        pass(d, x0, (x0, h6, &mut sum_a), Some((x0, h2, &mut stage_a)));
-        pass(
-            d,
-            &stage_a,
-            (&sum_a, h3, &mut sum_b),
-            Some((x0, h2, &mut stage_b)),
-        );
-        pass(
-            d,
-            &stage_b,
-            (&sum_b, h3, &mut sum_a),
-            Some((x0, h, &mut stage_a)),
-        );
-        pass(d, &stage_a, (&sum_a, h6, self), None);
+        self.step(Integrator::RungeKutta4, d, h);
     }
 }
 
 /// One evaluation of the derivative `k` at `at` and the updates that use
-/// it: `sum_out = sum + c·k` and, if asked, `stage_out = x0 + c'·k`.
+/// it (see `Integrator::run`), chunk by chunk.
 // Inlined where four `f32` lanes are one vector (see `LANES`), so that each
 // pass is specialised to its arguments; elsewhere the four passes share one
 // copy, which keeps the firmware small.
@@ -267,15 +238,15 @@ impl<const N: usize> NetworkState<N> {
 fn pass<const N: usize>(
     d: &Drive<'_, N>,
     at: &NetworkState<N>,
-    (sum, c, sum_out): (&NetworkState<N>, Real, &mut NetworkState<N>),
-    mut stage: Option<(&NetworkState<N>, Real, &mut NetworkState<N>)>,
+    sum: Update<'_, NetworkState<N>>,
+    mut stage: Option<Update<'_, NetworkState<N>>>,
 ) {
     let [m1, m2] = at.masters(&d.master);
     chunked!(N, |i, L| {
         let k = d.rate(i, at.lanes::<L>(i), [ld(&m1, i), ld(&m2, i)]);
-        sum_out.put(i, axpy(&sum.lanes(i), &k, c));
-        if let Some((x0, c, stage_out)) = &mut stage {
-            stage_out.put(i, axpy(&x0.lanes(i), &k, *c));
+        sum.into.put(i, axpy(&sum.from.lanes(i), &k, sum.by));
+        if let Some(stage) = &mut stage {
+            stage.into.put(i, axpy(&stage.from.lanes(i), &k, stage.by));
         }
     });
 }
