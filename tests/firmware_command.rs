@@ -32,6 +32,8 @@ fn walk_with_the_firmware_is_the_host_walk_and_reports_the_mcu() {
     let dir = tempfile::tempdir().unwrap();
     let walk = [
         "walk",
+        "--preset",
+        "table4",
         "--seconds",
         "4",
         "--obstacles",
@@ -64,7 +66,7 @@ fn walk_with_the_firmware_is_the_host_walk_and_reports_the_mcu() {
         f["protocol_version"].as_u64(),
         Some(u64::from(cpg_link::VERSION))
     );
-    assert_eq!(f["controller_bytes"].as_u64(), Some(976), "{f}");
+    assert_eq!(f["controller_bytes"].as_u64(), Some(988), "{f}");
     let median = f["instructions_per_step"]["median"].as_u64().unwrap();
     let max = f["instructions_per_step"]["max"].as_u64().unwrap();
     assert!((1_000..1_000_000).contains(&median) && max >= median, "{f}");

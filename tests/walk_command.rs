@@ -271,4 +271,12 @@ fn print_spec_shows_the_walk_and_the_options_override_it() {
     assert_eq!(changed["walk"]["ground"]["kind"], "random");
     assert_eq!(changed["walk"]["ground"]["seed"], 7);
     assert_eq!(spec(&["--open-loop"])["walk"]["feedback"]["gyro"], 0.0);
+    // --closed-loop adds the paper's feedback to the gait's own (its gyro kept).
+    let closed = spec(&["--closed-loop", "--no-pose-control"]);
+    let fb = &closed["walk"]["feedback"];
+    assert_eq!(
+        (&fb["phase_reset"], &fb["pose_control"]),
+        (&true.into(), &false.into())
+    );
+    assert!(fb["gyro"].as_f64().unwrap() > 0.05);
 }

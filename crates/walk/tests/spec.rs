@@ -92,7 +92,7 @@ fn bad_specs_are_named() {
         )
         .contains("ga")
     );
-    assert!(spec_error("[1, 2").contains("EOF"));
+    assert!(spec_error("[1, 2").starts_with("invalid spec"));
 }
 
 #[test]

@@ -29,8 +29,9 @@ fn walk_spec(args: &WalkArgs, gait: &GaitFile) -> Result<WalkSpec> {
     if args.open_loop {
         *fb = Feedback::OPEN_LOOP;
     } else {
-        if args.closed_loop && !fb.is_closed_loop() {
-            *fb = Feedback::PAPER;
+        if args.closed_loop {
+            fb.phase_reset = true;
+            fb.pose_control = true;
         }
         let defaults = f.feedback();
         for (id, on) in [

@@ -252,7 +252,7 @@ def _walk_of(d: dict[str, Any]) -> WalkSpec:
         feedback=Feedback(**d["feedback"]),
         ground=ground,
         pushes=[
-            Push(p["at_s"], tuple(p["impulse_n_s"]), p.get("duration_s", 0.0))  # type: ignore[arg-type]
+            Push(p["at_s"], _vector(p["impulse_n_s"]), p.get("duration_s", 0.0))
             for p in d["pushes"]
         ],
         physics=Physics(**d["physics"]),
@@ -260,6 +260,11 @@ def _walk_of(d: dict[str, Any]) -> WalkSpec:
         ramp_s=d["ramp_s"],
         stop_on_fall=d["stop_on_fall"],
     )
+
+
+def _vector(v: list[float]) -> tuple[float, float, float]:
+    x, y, z = v
+    return (x, y, z)
 
 
 def _search_of(d: dict[str, Any]) -> SearchSpec:

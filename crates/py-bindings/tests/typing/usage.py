@@ -6,6 +6,7 @@ import numpy.typing as npt
 
 import nao_cpg
 from nao_cpg import ga
+from nao_cpg.spec import Experiment, Feedback, RandomCourse, SearchSpec, WalkSpec
 
 
 def fitness(genes: npt.NDArray[np.float64], seed: int) -> float:
@@ -95,6 +96,15 @@ def main() -> None:
 
     print(output, t, state, targets, names, correction, resets, phase, best, history, values, seed)
     print(torso, fsr, fell, fall_time, walk_values, evolved, len(urdf))
+
+
+
+def typed_spec() -> float:
+    walk = WalkSpec(seconds=2.0, feedback=Feedback(gyro=0.06), ground=RandomCourse(seed=1))
+    spec = Experiment(walk=walk, search=SearchSpec())
+    back: Experiment = Experiment.from_json(spec.to_json())
+    result = nao_cpg.walk(spec=back.walk)
+    return result.distance_m
 
 
 if __name__ == "__main__":
