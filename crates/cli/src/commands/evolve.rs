@@ -10,7 +10,7 @@ use ga::{Ask, Bounds, Ga, GenerationStats, Outcome, Progress, Search};
 use indicatif::{ProgressBar, ProgressStyle};
 use nao_cpg_plots::{FitnessHistory, Size, fitness_history};
 use nao_sim::RobotModel;
-use nao_walk::spec::Experiment;
+use nao_walk::spec::{Experiment, Figures};
 use nao_walk::{WalkFitness, gene_bounds, params_from_genes, walk};
 use serde_json::json;
 
@@ -352,15 +352,7 @@ fn finish(
     }
     let m = &replays[0];
     let metrics = json!({
-        "metrics": {
-            "distance_m": m.distance_m,
-            "velocity_mps": m.velocity_mps,
-            "lateral_deviation_m": m.lateral_deviation_m,
-            "fell": m.fell,
-            "strongly_oscillates": m.strongly_oscillates,
-            "swing_clearance_m": m.swing_clearance_m,
-            "swings": m.swings,
-        },
+        "metrics": Figures::from(m),
         "courses": replays.iter().map(|m| json!({
             "distance_m": m.distance_m,
             "velocity_mps": m.velocity_mps,

@@ -137,12 +137,12 @@ fn output_context(path: Option<&Path>) -> String {
 pub fn run(args: &WalkArgs) -> Result<()> {
     let (gait, source) = gait(args)?;
     let params = gait.params;
-    let model = body::model(&args.body)?;
+    let spec = walk_spec(args, &gait)?;
     if args.print_spec {
-        println!("{}", Experiment::walk(walk_spec(args, &gait)?).to_json());
+        println!("{}", Experiment::walk(spec).to_json());
         return Ok(());
     }
-    let spec = walk_spec(args, &gait)?;
+    let model = body::model(&args.body)?;
     let config = spec
         .config()
         .context("invalid walk settings")

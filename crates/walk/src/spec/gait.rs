@@ -78,7 +78,7 @@ impl GaitFile {
                 spec.validate()?;
             }
             if let Some(replay) = &gait.replay {
-                replay.config()?.sim.validate()?;
+                replay.validate()?;
             }
             gait
         } else {

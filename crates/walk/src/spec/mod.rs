@@ -121,7 +121,7 @@ impl Experiment {
                 ),
             });
         }
-        self.walk.config()?.sim.validate()?;
+        self.walk.validate()?;
         if let Some(search) = &self.search {
             search.validate()?;
         }

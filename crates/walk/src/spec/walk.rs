@@ -69,6 +69,11 @@ impl WalkSpec {
         config.validate()?;
         Ok(config)
     }
+
+    /// Checks every setting, the simulation's included; the first bad one is named.
+    pub fn validate(&self) -> Result<(), WalkError> {
+        Ok(self.config()?.sim.validate()?)
+    }
 }
 
 /// The feedback around the CPG: phase resetting (§3.1), pose control (eq. 7) and the gyro
