@@ -15,11 +15,12 @@
 //!   how many of the runs it stayed within ±[`STEADY_BAND_RAD`]; "none" is
 //!   the same measure without a push, the gait's own wander.
 //!
-//! Run: `cargo run --release -p nao-walk --example push_recovery [GAIT.json ...]`
-//! (default: the gaits in docs/, from the repository root).
+//! Run: `cargo run --release -p nao-cpg-experiments --bin push_recovery [GAIT.json ...]`
+//! (default: four of the gaits in gaits/, from the repository root).
 
 use cpg_core::feedback::PoseController;
 use cpg_core::{ControllerConfig, CpgParams, ResetMethod};
+use nao_cpg_experiments::gait_params;
 use nao_walk::{Push, WalkConfig, walk};
 
 const BLOW_AT_S: f64 = 8.0;
@@ -49,7 +50,7 @@ fn run(
     pose: Option<(f32, f32)>,
     push: Option<Push>,
     seconds: f64,
-) -> Result<Run, Box<dyn std::error::Error>> {
+) -> anyhow::Result<Run> {
     let (k1, ki) = pose.unwrap_or((0.0, 0.0));
     let control = ControllerConfig {
         pose_control: pose.is_some(),
@@ -113,7 +114,7 @@ impl Run {
     }
 }
 
-fn main() -> Result<(), Box<dyn std::error::Error>> {
+fn main() -> anyhow::Result<()> {
     let mut paths: Vec<String> = std::env::args().skip(1).collect();
     if paths.is_empty() {
         paths = [
@@ -127,9 +128,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let model = nao_sim::nao::model()?;
     for path in &paths {
-        let value: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path)?)?;
-        let params: CpgParams =
-            serde_json::from_value(value.get("params").cloned().unwrap_or(value))?;
+        let params = gait_params(path)?;
         let jump = path.contains("jump");
         println!("\n{path}{}", if jump { " (jump resets)" } else { "" });
         println!(

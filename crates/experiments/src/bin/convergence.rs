@@ -1,0 +1,92 @@
+//! The convergence study: each gait given, walked open loop 7 times (nominal + six small pushes)
+//! at each physics setting given as `dt_ms:substeps:pgs`, one line per gait and setting.
+//!
+//! `cargo run --release -p nao-cpg-experiments --bin convergence -- 1:1:4 5:1:4 -- gaits/*.json table4`
+//! (`RUNS=N` for another ensemble size). docs/experiments/fidelity.md holds its tables.
+
+use std::time::Instant;
+
+use anyhow::{Context, bail};
+use cpg_core::ControllerConfig;
+use nao_cpg_experiments::gait_params;
+use nao_walk::WalkConfig;
+use nao_walk::ensemble::{EnsembleSummary, walk_perturbed};
+
+/// One physics setting of the study.
+#[derive(Debug, Clone, Copy)]
+struct Setting {
+    dt_s: f32,
+    substeps: usize,
+    pgs_iterations: usize,
+}
+
+impl Setting {
+    /// `dt_ms[:substeps[:pgs]]`, e.g. `2:1:4`; substeps default to 1, PGS iterations to 4.
+    fn parse(text: &str) -> anyhow::Result<Self> {
+        let mut parts = text.split(':');
+        let field = |part: Option<&str>, default: &str| part.unwrap_or(default).to_owned();
+        let (dt, substeps, pgs) = (
+            field(parts.next(), ""),
+            field(parts.next(), "1"),
+            field(parts.next(), "4"),
+        );
+        if parts.next().is_some() {
+            bail!("setting {text:?} has more than dt_ms:substeps:pgs");
+        }
+        let context = || format!("setting {text:?} is not dt_ms:substeps:pgs");
+        Ok(Setting {
+            dt_s: dt.parse::<f32>().with_context(context)? / 1000.0,
+            substeps: substeps.parse().with_context(context)?,
+            pgs_iterations: pgs.parse().with_context(context)?,
+        })
+    }
+}
+
+fn main() -> anyhow::Result<()> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let Some(split) = args.iter().position(|a| a == "--") else {
+        bail!("usage: convergence SETTING... -- GAIT...   (SETTING: dt_ms:substeps:pgs)");
+    };
+    let settings: Vec<Setting> = args[..split]
+        .iter()
+        .map(|s| Setting::parse(s))
+        .collect::<anyhow::Result<_>>()?;
+    let runs: usize = match std::env::var("RUNS") {
+        Ok(r) => r
+            .parse()
+            .with_context(|| format!("RUNS={r} is not a count"))?,
+        Err(_) => 7,
+    };
+    let model = nao_sim::nao::model()?;
+    for gait in &args[split + 1..] {
+        let params = gait_params(gait)?;
+        for s in &settings {
+            let mut config = WalkConfig {
+                control: ControllerConfig::open_loop(),
+                ..WalkConfig::default()
+            };
+            config.sim.dt = s.dt_s;
+            config.sim.substeps = s.substeps;
+            config.sim.pgs_iterations = s.pgs_iterations;
+            let t = Instant::now();
+            let out = walk_perturbed(&model, params, &config, runs)?;
+            let summary = EnsembleSummary::of(&out);
+            let sim_s: f64 = out.iter().map(|o| o.metrics.duration_s).sum();
+            println!(
+                "{gait:32} dt {:4.1} ms x{} pgs {:2}: falls {}/{} median {:.3} m swings {:4.0} clearance {:5.1} mm lat {:.3} | {:5.0}x rt ({} threads)",
+                s.dt_s * 1000.0,
+                s.substeps,
+                s.pgs_iterations,
+                summary.falls,
+                summary.runs,
+                summary.median_distance_m,
+                summary.median_swings,
+                summary.median_clearance_m * 1000.0,
+                summary.median_lateral_deviation_m,
+                sim_s / t.elapsed().as_secs_f64(),
+                rayon::current_num_threads(),
+            );
+        }
+    }
+    Ok(())
+}
