@@ -3,6 +3,7 @@
 use cpg_core::{CpgParams, GENE_COUNT, Gene};
 use nao_sim::{ObstacleCourse, RobotModel, WalkMetrics};
 
+use crate::spec::Shaping;
 use crate::{WalkConfig, walk};
 
 /// α of eq. 6, weighting the velocity (the paper's 80).
@@ -41,7 +42,8 @@ pub fn params_from_genes(genes: &[f64]) -> Result<CpgParams, String> {
     CpgParams::new(genes.map(|g| g as f32)).map_err(|e| e.to_string())
 }
 
-/// The GA's fitness: a walk with the individual's genes, scored by eq. 6.
+/// The GA's fitness: a walk with the individual's genes, scored by eq. 6 as its
+/// [`Shaping`] has it.
 #[derive(Debug, Clone)]
 pub struct WalkFitness {
     /// The body.
@@ -59,50 +61,11 @@ pub struct WalkFitness {
     /// velocity beats a fall; over several courses with obstacles at
     /// different places only a gait that steps over them scores well.
     pub courses: Vec<ObstacleCourse>,
-    /// What a fall keeps of eq. 6, from 0 (the paper's: a fall scores 0) to
-    /// 1: a fallen walk scores `fall_credit · (α·d/T − γ·dev)`, `d` the
-    /// distance it made before falling and `T` the walk's whole duration,
-    /// never below 0. Why: on obstacle courses every random gait falls at
-    /// the first obstacle, and eq. 6 then gives the search nothing to climb;
-    /// this credits getting further before the fall.
-    pub fall_credit: f64,
-    /// The swing-foot clearance a gait must reach to keep its whole score,
-    /// m (0: no requirement, the paper's). With a target `c*`, a walk's
-    /// score is multiplied by `min(1, c/c*) · min(1, n/T)`: `c` its mean
-    /// swing clearance and `n` its swings (see
-    /// [`WalkMetrics::swing_clearance_m`]), `T` the walk's duration in s, so
-    /// a gait must both lift its feet and step about once a second.
-    ///
-    /// Why: on flat ground the search finds gaits that slide their feet
-    /// (measured: the seed-2 gait walks 0.27 m/s and lifts a foot clear of
-    /// the ground once in 16 s, 5 mm up), and a 5 mm bar trips every one;
-    /// obstacles alone reward nothing until a gait already steps over one.
-    pub clearance_m: f64,
-    /// γ of eq. 6 in this search, per m of lateral deviation ([`GAMMA`],
-    /// the paper's 100, by default). Why another: on obstacle courses the
-    /// obstacles turn the robot, and at γ = 100 a 0.1 m deviation costs
-    /// what 0.125 m/s earns. (Measured, though, the obstacle runs at γ = 10
-    /// found gaits of 0.04–0.07 m/s, little faster than at 100: 0.04.)
-    pub gamma: f64,
-    /// Added to a course's score when the walk traverses it: no fall, and
-    /// the torso past the far edge of the last obstacle, as
-    /// [`crate::robustness`] counts it (0, the paper's: nothing). Why: on
-    /// short courses up to 10 mm eq. 6 ranks a slow gait that survives
-    /// (0.045 m/s, 10–17% falls, but 26–41% traversed in 16 s) above a
-    /// faster one that trips more; the bonus pays for getting across.
-    pub traverse_bonus: f64,
-    /// How many perturbed walks score each course: run 0 nominal, the
-    /// others each with one small push of [`crate::ensemble::perturbation`]
-    /// (1, the paper's: the nominal walk alone). Why: the search finds the
-    /// corners where a simulation is wrong (a shuffle only one trajectory
-    /// survives), and a gait whose score survives a push of 2 mm/s is one
-    /// that walks.
-    pub perturbed_runs: usize,
-    /// How the perturbed walks' scores of a course combine.
-    pub robust: Robust,
+    /// How each walk's metrics become a score (the paper's eq. 6 by default).
+    pub shaping: Shaping,
 }
 
-/// How [`WalkFitness::perturbed_runs`] combine into a course's score.
+/// How [`Shaping::perturbed_runs`] combine into a course's score.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Robust {
@@ -122,7 +85,7 @@ impl Robust {
     }
 }
 
-/// The factor by which [`WalkFitness::clearance_m`] scales a walk's score.
+/// The factor by which [`Shaping::clearance_m`] scales a walk's score.
 pub fn clearance_factor(m: &WalkMetrics, target_m: f64, seconds: f64) -> f64 {
     if target_m <= 0.0 {
         return 1.0;
@@ -140,12 +103,7 @@ impl WalkFitness {
             model,
             config,
             courses: Vec::new(),
-            fall_credit: 0.0,
-            clearance_m: 0.0,
-            gamma: GAMMA,
-            traverse_bonus: 0.0,
-            perturbed_runs: 1,
-            robust: Robust::Mean,
+            shaping: Shaping::default(),
         }
     }
 
@@ -161,12 +119,12 @@ impl WalkFitness {
 
     /// The score of the genes on every course (on the config's terrain if
     /// there are none), in course order: eq. 6, with
-    /// [`fall_credit`](Self::fall_credit) for a fall and
-    /// [`traverse_bonus`](Self::traverse_bonus) for a traversal, combined
-    /// over the [`perturbed_runs`](Self::perturbed_runs).
+    /// [`fall_credit`](Shaping::fall_credit) for a fall and
+    /// [`traverse_bonus`](Shaping::traverse_bonus) for a traversal, combined
+    /// over the [`perturbed_runs`](Shaping::perturbed_runs).
     pub fn per_course(&self, params: CpgParams) -> Result<Vec<f64>, crate::WalkError> {
         let mut config = self.config.clone();
-        let runs = self.perturbed_runs.max(1);
+        let runs = self.shaping.perturbed_runs.max(1);
         self.terrains()
             .iter()
             .map(|course| {
@@ -178,7 +136,7 @@ impl WalkFitness {
                     let out = walk(&self.model, params, &c, &mut |_| {})?;
                     scores.push(self.score(&out.metrics) + self.bonus(&out.metrics, course));
                 }
-                Ok(self.robust.combine(&scores))
+                Ok(self.shaping.robust.combine(&scores))
             })
             .collect()
     }
@@ -187,26 +145,29 @@ impl WalkFitness {
     /// the clearance factor.
     pub fn score(&self, m: &WalkMetrics) -> f64 {
         let seconds = self.config.seconds;
+        let Shaping {
+            fall_credit, gamma, ..
+        } = self.shaping;
         let score = if !m.fell {
             if m.strongly_oscillates {
                 0.0
             } else {
-                ALPHA * m.velocity_mps - self.gamma * m.lateral_deviation_m
+                ALPHA * m.velocity_mps - gamma * m.lateral_deviation_m
             }
-        } else if self.fall_credit == 0.0 {
+        } else if fall_credit == 0.0 {
             0.0
         } else {
             let vel = m.distance_m / seconds;
-            (self.fall_credit * (ALPHA * vel - self.gamma * m.lateral_deviation_m)).max(0.0)
+            (fall_credit * (ALPHA * vel - gamma * m.lateral_deviation_m)).max(0.0)
         };
-        score * clearance_factor(m, self.clearance_m, seconds)
+        score * clearance_factor(m, self.shaping.clearance_m, seconds)
     }
 
-    /// [`traverse_bonus`](Self::traverse_bonus) if the walk `m` traversed
+    /// [`traverse_bonus`](Shaping::traverse_bonus) if the walk `m` traversed
     /// `course`, else 0.
     pub fn bonus(&self, m: &WalkMetrics, course: &ObstacleCourse) -> f64 {
         if crate::robustness::traversed(m, course) {
-            self.traverse_bonus
+            self.shaping.traverse_bonus
         } else {
             0.0
         }
@@ -263,8 +224,11 @@ mod tests {
     #[test]
     fn the_score_is_eq_6_with_the_searchs_gamma_and_the_paper_s_by_default() {
         let search = |gamma, fall_credit| WalkFitness {
-            fall_credit,
-            gamma,
+            shaping: Shaping {
+                fall_credit,
+                gamma,
+                ..Shaping::default()
+            },
             ..WalkFitness::paper(nao_sim::nao::model().unwrap(), WalkConfig::default())
         };
         let mut m = metrics(0.02, 30);
@@ -281,7 +245,10 @@ mod tests {
     #[test]
     fn a_traversal_earns_the_bonus_and_nothing_else_does() {
         let search = WalkFitness {
-            traverse_bonus: 3.0,
+            shaping: Shaping {
+                traverse_bonus: 3.0,
+                ..Shaping::default()
+            },
             ..WalkFitness::paper(nao_sim::nao::model().unwrap(), WalkConfig::default())
         };
         // One obstacle centred at 1 m, 40 mm wide: traversed past 1.02 m.

@@ -1,6 +1,7 @@
 //! The robust fitness: each course scored over perturbed walks, their mean or their worst.
 
 use cpg_core::ControllerConfig;
+use nao_walk::spec::Shaping;
 use nao_walk::{Robust, WalkConfig, WalkFitness, ensemble, walk};
 
 mod common;
@@ -15,9 +16,12 @@ fn perturbed_runs_score_the_mean_or_the_worst_of_the_pushed_walks() {
     };
     let params = common::walking_gait();
     let fitness = |perturbed_runs, robust| WalkFitness {
-        fall_credit: 0.5,
-        perturbed_runs,
-        robust,
+        shaping: Shaping {
+            fall_credit: 0.5,
+            perturbed_runs,
+            robust,
+            ..Shaping::default()
+        },
         ..WalkFitness::paper(model.clone(), config.clone())
     };
     let by_hand: Vec<f64> = (0..3)

@@ -4,7 +4,8 @@
 use cpg_core::{ControllerConfig, CpgParams};
 use ga::Fitness;
 use nao_walk::spec::{
-    Courses, Experiment, Feedback, GaitFile, Ground, Preset, RandomCourse, SearchSpec, WalkSpec,
+    Courses, Experiment, Feedback, GaitFile, Ground, Preset, RandomCourse, SearchSpec, Shaping,
+    WalkSpec,
 };
 use nao_walk::{WalkConfig, WalkFitness};
 
@@ -146,7 +147,10 @@ fn a_specs_fitness_is_the_fitness_built_by_hand() {
     .unwrap();
     let by_spec = spec.fitness(model.clone()).unwrap();
     let by_hand = WalkFitness {
-        gamma: 10.0,
+        shaping: Shaping {
+            gamma: 10.0,
+            ..Shaping::default()
+        },
         ..WalkFitness::paper(
             model,
             WalkConfig {

@@ -44,21 +44,53 @@ impl Courses {
     pub const MOST: usize = 100_000;
 }
 
-/// How each individual's walks are scored: eq. 6 and what this project adds to it.
+/// How each individual's walks are scored: eq. 6 and what this project adds to it. The
+/// default is the paper's: eq. 6 of the nominal walk, γ = 100, a fall scoring 0.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Shaping {
-    /// What a fall keeps of eq. 6, 0 to 1 (0, the paper's).
+    /// What a fall keeps of eq. 6, from 0 (the paper's: a fall scores 0) to
+    /// 1: a fallen walk scores `fall_credit · (α·d/T − γ·dev)`, `d` the
+    /// distance it made before falling and `T` the walk's whole duration,
+    /// never below 0. Why: on obstacle courses every random gait falls at
+    /// the first obstacle, and eq. 6 then gives the search nothing to climb;
+    /// this credits getting further before the fall.
     pub fall_credit: f64,
-    /// The swing clearance a gait must reach for its whole score, m (0: none).
+    /// The swing-foot clearance a gait must reach to keep its whole score,
+    /// m, 0 to 0.1 (0: no requirement, the paper's). With a target `c*`, a
+    /// walk's score is multiplied by `min(1, c/c*) · min(1, n/T)`: `c` its
+    /// mean swing clearance and `n` its swings (see
+    /// [`WalkMetrics::swing_clearance_m`](nao_sim::WalkMetrics::swing_clearance_m)),
+    /// `T` the walk's duration in s, so a gait must both lift its feet and
+    /// step about once a second.
+    ///
+    /// Why: on flat ground the search finds gaits that slide their feet
+    /// (measured: the seed-2 gait walks 0.27 m/s and lifts a foot clear of
+    /// the ground once in 16 s, 5 mm up), and a 5 mm bar trips every one;
+    /// obstacles alone reward nothing until a gait already steps over one.
     pub clearance_m: f64,
-    /// Eq. 6's γ, per m of lateral deviation (the paper's 100).
+    /// γ of eq. 6 in this search, per m of lateral deviation, 0 to 1000
+    /// ([`GAMMA`], the paper's 100, by default). Why another: on obstacle
+    /// courses the obstacles turn the robot, and at γ = 100 a 0.1 m
+    /// deviation costs what 0.125 m/s earns. (Measured, though, the obstacle
+    /// runs at γ = 10 found gaits of 0.04–0.07 m/s, little faster than at
+    /// 100: 0.04.)
     pub gamma: f64,
-    /// Added to a course's score when it is traversed, 0 to 100.
+    /// Added to a course's score when the walk traverses it, 0 to 100: no
+    /// fall, and the torso past the far edge of the last obstacle, as
+    /// [`crate::robustness`] counts it (0, the paper's: nothing). Why: on
+    /// short courses up to 10 mm eq. 6 ranks a slow gait that survives
+    /// (0.045 m/s, 10–17% falls, but 26–41% traversed in 16 s) above a
+    /// faster one that trips more; the bonus pays for getting across.
     pub traverse_bonus: f64,
-    /// Walks per course: the nominal one and pushed ones, 1 to 50.
+    /// How many perturbed walks score each course, 1 to 50: run 0 nominal,
+    /// the others each with one small push of
+    /// [`crate::ensemble::perturbation`] (1, the paper's: the nominal walk
+    /// alone). Why: the search finds the corners where a simulation is wrong
+    /// (a shuffle only one trajectory survives), and a gait whose score
+    /// survives a push of 2 mm/s is one that walks.
     pub perturbed_runs: usize,
-    /// How the perturbed walks' scores combine.
+    /// How the perturbed walks' scores of a course combine.
     pub robust: Robust,
 }
 
@@ -142,17 +174,11 @@ impl SearchSpec {
                 .map(|i| c.course.course(i))
                 .collect::<Result<_, _>>()?,
         };
-        let s = self.fitness;
         Ok(WalkFitness {
             model,
             config,
             courses,
-            fall_credit: s.fall_credit,
-            clearance_m: s.clearance_m,
-            gamma: s.gamma,
-            traverse_bonus: s.traverse_bonus,
-            perturbed_runs: s.perturbed_runs,
-            robust: s.robust,
+            shaping: self.fitness,
         })
     }
 }
