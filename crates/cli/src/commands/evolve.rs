@@ -6,12 +6,12 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
-use ga::{Ask, Bounds, Ga, GenerationStats, Outcome, Progress, Search};
+use ga::{Ask, GenerationStats, Outcome, Progress, Search};
 use indicatif::{ProgressBar, ProgressStyle};
 use nao_cpg_plots::{FitnessHistory, Size, fitness_history};
 use nao_sim::RobotModel;
 use nao_walk::spec::{Experiment, Figures};
-use nao_walk::{WalkFitness, gene_bounds, params_from_genes, walk};
+use nao_walk::{WalkFitness, params_from_genes, walk};
 use serde_json::json;
 
 use super::evolve_live::LiveEvolve;
@@ -62,14 +62,12 @@ impl EvolveJob {
                     .to_vec())
             })
             .collect::<Result<Vec<_>>>()?;
-        let problem = spec.problem(urdf.as_deref().unwrap_or(nao_sim::nao::urdf_string()));
+        let body_text = urdf.as_deref().unwrap_or(nao_sim::nao::urdf_string());
         prepare_folder(&out)?;
         let search = match &args.resume {
-            Some(dir) => Search::resume(&problem, dir)?,
+            Some(dir) => Search::resume(&spec.problem(body_text), dir)?,
             None => {
-                let ga_config = spec.search.as_ref().map(|s| s.ga).unwrap_or_default();
-                let ga = Ga::new(ga_config, Bounds::new(gene_bounds())?, problem)?;
-                let search = ga.start(&initial)?;
+                let search = spec.ga(body_text)?.start(&initial)?;
                 write_atomic(&out, SPEC, (spec.to_json() + "\n").as_bytes())?;
                 search
             }
@@ -238,30 +236,11 @@ pub fn run(args: &EvolveArgs) -> Result<()> {
 }
 
 /// The file holding a run's spec, in its folder.
-const SPEC: &str = "evolve.json";
+const SPEC: &str = Experiment::SEARCH_FILE;
 
 /// The spec of the run in `dir`.
 fn read_spec(dir: &Path) -> Result<Experiment> {
-    let path = dir.join(SPEC);
-    let text = fs::read_to_string(&path).with_context(|| {
-        format!(
-            "cannot resume from {}: no {}",
-            dir.display(),
-            path.display()
-        )
-    })?;
-    let spec = Experiment::from_json(&text).with_context(|| {
-        format!(
-            "cannot resume from {}: {} is not a spec this nao-cpg reads",
-            dir.display(),
-            path.display()
-        )
-    })?;
-    spec.search
-        .is_some()
-        .then_some(())
-        .with_context(|| format!("{} describes no search", path.display()))?;
-    Ok(spec)
+    Ok(Experiment::read_search(dir)?)
 }
 
 /// Creates the output folder and proves it writable before any work.

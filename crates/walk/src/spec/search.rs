@@ -1,11 +1,13 @@
 //! What a search is: the courses each individual walks, how its walks are scored, and the GA.
 
-use ga::GaConfig;
+use std::path::Path;
+
+use ga::{Bounds, Ga, GaConfig};
 use nao_sim::RobotModel;
 use serde::{Deserialize, Serialize};
 
-use super::{RandomCourse, WalkSpec, invalid};
-use crate::{GAMMA, Robust, WalkError, WalkFitness};
+use super::{Experiment, RandomCourse, WalkSpec, invalid};
+use crate::{GAMMA, Robust, WalkError, WalkFitness, gene_bounds};
 
 /// A search over the CPG's genes. `{}` is the paper's: each individual scored by eq. 6 on the
 /// walk's own ground, the GA's defaults.
@@ -180,5 +182,52 @@ impl SearchSpec {
             courses,
             shaping: self.fitness,
         })
+    }
+}
+
+impl Experiment {
+    /// The file a search's folder keeps its spec in, beside the GA's checkpoint, so that a
+    /// resumed run evaluates as the run it continues.
+    pub const SEARCH_FILE: &'static str = "evolve.json";
+
+    /// The GA of this search over Table 3's genes, its checkpoints named by
+    /// [`Self::problem`] of the body `urdf` (the URDF's text); an error if this is a single walk.
+    pub fn ga(&self, urdf: &str) -> Result<Ga, WalkError> {
+        let search = self.search.as_ref().ok_or_else(no_search)?;
+        let ga_error = |e: ga::GaError| WalkError::Spec {
+            reason: format!("ga: {e}"),
+        };
+        let bounds = Bounds::new(gene_bounds()).map_err(ga_error)?;
+        Ga::new(search.ga, bounds, self.problem(urdf)).map_err(ga_error)
+    }
+
+    /// The search whose spec the folder `dir` keeps in [`Self::SEARCH_FILE`].
+    pub fn read_search(dir: &Path) -> Result<Self, WalkError> {
+        let path = dir.join(Self::SEARCH_FILE);
+        let resume_error = |what: String| WalkError::Spec {
+            reason: format!("cannot resume from {}: {what}", dir.display()),
+        };
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| resume_error(format!("no {} ({e})", path.display())))?;
+        let spec = Self::from_json(&text).map_err(|e| {
+            resume_error(format!(
+                "{} is not a spec this nao-cpg reads: {e}",
+                path.display()
+            ))
+        })?;
+        if spec.search.is_none() {
+            return Err(resume_error(format!(
+                "{} describes no search",
+                path.display()
+            )));
+        }
+        Ok(spec)
+    }
+}
+
+/// The error of a search asked of a single walk's spec.
+fn no_search() -> WalkError {
+    WalkError::Spec {
+        reason: "the spec has no \"search\"".into(),
     }
 }
