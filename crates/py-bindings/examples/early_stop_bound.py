@@ -18,13 +18,14 @@ from multiprocessing import Pool
 import numpy as np
 
 import nao_cpg
+from nao_cpg.spec import WalkSpec
 
 SECONDS = 16.0
 MARKS = (2.0, 4.0, 6.0, 8.0)
 
 
 def walk(genes: list[float]) -> dict[str, object]:
-    r = nao_cpg.walk(genes, seconds=SECONDS, open_loop=True)
+    r = nao_cpg.walk(genes, WalkSpec(seconds=SECONDS))
     t, torso, start = np.asarray(r.t), np.asarray(r.torso), np.asarray(r.torso_start)
     marks = {}
     for mark in MARKS:

@@ -12,7 +12,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use crate::errors;
-use crate::walk::{Body, control_config, params_arg};
+use crate::walk::{Body, feedback_arg, gait_arg};
 
 /// The CPG controller of `walk`, stepped by hand: each control period, the
 /// raw sensor readings in, the 12 joint targets (rad) to hold until the
@@ -20,7 +20,8 @@ use crate::walk::{Body, control_config, params_arg};
 /// the start-up ramp from the stand pose, the pitch filter and eq. 7's
 /// reference (set from the first reading).
 ///
-/// `params` and the controller keywords are `walk`'s.
+/// `params` is `walk`'s; `feedback` (a `nao_cpg.spec.Feedback`) replaces the
+/// feedback of the walk `walk(params)` replays (for bare genes the paper's).
 #[pyclass(name = "Pilot", module = "nao_cpg")]
 #[derive(Debug)]
 pub struct PyPilot {
@@ -33,40 +34,24 @@ pub struct PyPilot {
 #[pymethods]
 impl PyPilot {
     #[new]
-    #[pyo3(signature = (params=None, *, open_loop=false, reset_method="hold", phase_reset=true, pose_control=true, pose=None, pose_reference=0.0, gyro=0.0))]
-    #[allow(clippy::too_many_arguments)]
+    #[pyo3(signature = (params=None, feedback=None))]
     fn new(
         params: Option<&Bound<'_, PyAny>>,
-        open_loop: bool,
-        reset_method: &str,
-        phase_reset: bool,
-        pose_control: bool,
-        pose: Option<PyRef<'_, crate::feedback::PyPoseController>>,
-        pose_reference: f64,
-        gyro: f32,
+        feedback: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
-        let config = WalkConfig {
-            control: control_config(
-                open_loop,
-                reset_method,
-                phase_reset,
-                pose_control,
-                pose,
-                gyro,
-            )?,
-            pose_reference_s: pose_reference,
-            ..WalkConfig::default()
-        };
-        config
-            .validate()
-            .map_err(|e| errors::invalid(e.to_string()))?;
+        let gait = gait_arg(params)?;
+        let mut walk = gait.replay_walk();
+        if let Some(feedback) = feedback {
+            walk.feedback = feedback_arg(feedback)?;
+        }
+        let config = walk.config().map_err(|e| errors::invalid(e.to_string()))?;
         let pose: std::collections::HashMap<&str, f32> = nao::STAND_POSE.into_iter().collect();
         let stand = Joint::ALL
             .into_iter()
             .map(|j| (j, pose.get(j.name()).copied().unwrap_or(0.0)))
             .collect();
         Ok(Self {
-            params: params_arg(params)?,
+            params: gait.params,
             config,
             stand,
             pilot: None,

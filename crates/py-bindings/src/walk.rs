@@ -2,36 +2,38 @@
 //! its `WalkResult`, and the GA's built-in walk fitness (`walk_fitness`,
 //! `ga_run_walk`, `ga_resume_walk`).
 //!
+//! # Settings
+//! Every setting is the experiment spec's (`nao_walk::spec`): a walk is a
+//! `nao_cpg.spec.WalkSpec`, a search an `Experiment` with a `search`, read
+//! here through their checked JSON, so that Python walks and scores exactly
+//! what `nao-cpg walk` and `nao-cpg evolve` do for the same spec.
+//!
 //! # Threads
 //! A walk runs with the GIL released. The walk fitness is pure Rust, so a
 //! population is evaluated in parallel on a rayon pool of the caller's size
 //! (see [`crate::parallel`]), the GIL released, Ctrl-C checked every 50 ms.
-//!
-//! # The fitness's evaluation
-//! As the CLI's `evolve` does (and the paper, §2.3): open loop, on flat
-//! ground, `seconds` long, stopping at a fall; the fitness is eq. 6 on the
-//! walk's metrics. It ignores the evaluation seed (a walk is deterministic),
-//! so `walk_fitness` is a pure function of the genes.
+//! It ignores the evaluation seed (a walk is deterministic), so
+//! `walk_fitness` is a pure function of the genes and the experiment.
 
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-use cpg_core::feedback::GyroFeedback;
-use cpg_core::{ControllerConfig, CpgError, CpgParams, GENE_COUNT, Topology};
-use ga::{Bounds, Ga};
-use nao_sim::{CourseSpec, ObstacleCourse, RobotModel, Simulation};
-use nao_walk::spec::{Experiment, SearchSpec, WalkSpec};
-use nao_walk::{Push, StepView, WalkConfig, WalkError, WalkFitness, gene_bounds};
+use cpg_core::{CpgError, CpgParams, GENE_COUNT, Topology};
+use ga::Ga;
+use nao_sim::{RobotModel, Simulation};
+use nao_walk::spec::{Experiment, Feedback, GaitFile, SearchSpec, WalkSpec};
+use nao_walk::{StepView, WalkError, WalkFitness};
 use numpy::{
     AllowTypeChange, IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayLike2, PyArrayMethods,
     PyUntypedArrayMethods,
 };
 use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
 use crate::arrays;
 use crate::errors::{self, Kind};
-use crate::ga::{PyGaResult, Settings, create_checkpoint_dir, result};
+use crate::ga::{PyGaResult, create_checkpoint_dir, result};
 use crate::network::{PyCpgParams, narrow, params_from_genes};
 use crate::parallel::{self, Stop, Stoppable};
 
@@ -55,6 +57,8 @@ pub(crate) struct Body {
     pub(crate) model: RobotModel,
     /// The URDF file, `None` for the built-in NAO.
     path: Option<PathBuf>,
+    /// The URDF's text, `None` for the built-in NAO.
+    text: Option<String>,
 }
 
 /// The built-in NAO, parsed once.
@@ -80,6 +84,7 @@ impl Body {
             return Ok(Self {
                 model: builtin()?,
                 path: None,
+                text: None,
             });
         };
         let text = read_text(py, &path, "robot model (URDF)", Kind::RobotModel)?;
@@ -94,7 +99,22 @@ impl Body {
         Ok(Self {
             model,
             path: Some(path),
+            text: Some(text),
         })
+    }
+
+    /// The URDF's text, which names a search's checkpoints with its spec.
+    fn urdf(&self) -> &str {
+        self.text
+            .as_deref()
+            .unwrap_or_else(|| nao_sim::nao::urdf_string())
+    }
+
+    /// Checks that the simulation of `config` can be built with this body, so that a robot
+    /// that cannot walk is a `RobotModelError` now rather than a failed evaluation later.
+    fn check(&self, py: Python<'_>, sim: &nao_sim::SimOptions) -> PyResult<()> {
+        Simulation::new(&self.model, sim.clone()).map_err(|e| self.sim_error(py, e))?;
+        Ok(())
     }
 
     fn name(&self) -> String {
@@ -136,96 +156,111 @@ impl Body {
     }
 }
 
-/// The obstacle course of a walk: a JSON file, `obstacles` random ones, or
-/// flat ground.
-fn course(
-    py: Python<'_>,
-    obstacles: Option<i64>,
-    seed: u64,
-    terrain: Option<PathBuf>,
-) -> PyResult<ObstacleCourse> {
-    match (terrain, obstacles) {
-        (Some(_), Some(_)) => Err(errors::invalid(
-            "give either terrain (a course file) or obstacles (a random course), not both",
-        )),
-        (Some(path), None) => {
-            let text = read_text(py, &path, "terrain (JSON course)", Kind::Terrain)?;
-            ObstacleCourse::from_json(&text).map_err(|e| {
-                errors::with_path(
-                    py,
-                    Kind::Terrain,
-                    format!("terrain {}: {e}", path.display()),
-                    Some(&path),
-                )
-            })
-        }
-        (None, Some(n)) => {
-            let n = usize::try_from(n)
-                .ok()
-                .filter(|&n| n <= 10_000)
-                .ok_or_else(|| errors::invalid(format!("obstacles = {n} is not in [0, 10000]")))?;
-            Ok(ObstacleCourse::random(seed, n, &CourseSpec::default()))
-        }
-        (None, None) => Ok(ObstacleCourse::flat()),
-    }
-}
-
-/// The genes a `params` argument stands for: a `CpgParams`, a sequence of
-/// 11 numbers, a gait file's path, or Table 4 for `None`.
-pub(crate) fn params_arg(params: Option<&Bound<'_, PyAny>>) -> PyResult<CpgParams> {
+/// The gait a `params` argument stands for, with the walk it replays (as `nao-cpg walk
+/// --params` replays it): a gait file's own, or for bare genes (a `CpgParams`, 11 numbers,
+/// Table 4 for `None`) the paper's feedback for 16 s on flat ground.
+pub(crate) fn gait_arg(params: Option<&Bound<'_, PyAny>>) -> PyResult<GaitFile> {
     let Some(params) = params else {
-        return Ok(CpgParams::TABLE_4);
+        return Ok(GaitFile::bare(CpgParams::TABLE_4));
     };
     if let Ok(p) = params.cast::<PyCpgParams>() {
-        return Ok(p.get().inner);
+        return Ok(GaitFile::bare(p.get().inner));
     }
     if let Ok(path) = params.extract::<PathBuf>() {
         return gait_file(params.py(), &path);
     }
     let genes: Vec<f64> = params.extract().map_err(|_| {
-        let ty = params
-            .get_type()
-            .name()
-            .map_or_else(|_| "?".to_owned(), |n| n.to_string());
         PyTypeError::new_err(format!(
             "params must be a CpgParams, a sequence of {GENE_COUNT} floats or a gait file's \
-             path, got {ty}"
+             path, got {}",
+            type_name(params)
         ))
     })?;
-    params_from_genes(&genes)
+    Ok(GaitFile::bare(params_from_genes(&genes)?))
 }
 
-/// The genes of a gait file (`best.json`, or any JSON object whose
-/// `params` maps the 11 gene names to values).
-fn gait_file(py: Python<'_>, path: &Path) -> PyResult<CpgParams> {
+/// The name of `obj`'s type, for an error message.
+fn type_name(obj: &Bound<'_, PyAny>) -> String {
+    obj.get_type()
+        .name()
+        .map_or_else(|_| "?".to_owned(), |n| n.to_string())
+}
+
+/// A gait file (`best.json`, or any JSON object whose `params` maps the 11 gene names to
+/// values), read as `nao-cpg walk --params` reads it.
+fn gait_file(py: Python<'_>, path: &Path) -> PyResult<GaitFile> {
     let text = read_text(py, path, "gait file", Kind::Invalid)?;
-    let bad = |detail: String| {
+    GaitFile::from_json(&text).map_err(|e| {
         errors::with_path(
             py,
             Kind::Invalid,
-            format!("gait file {}: {detail}", path.display()),
+            format!("gait file {}: {e}", path.display()),
             Some(path),
         )
-    };
-    let value: serde_json::Value =
-        serde_json::from_str(&text).map_err(|e| bad(format!("not JSON: {e}")))?;
-    let params = value
-        .get("params")
-        .ok_or_else(|| bad("no `params` object".to_owned()))?;
-    serde_json::from_value(params.clone()).map_err(|e| bad(format!("`params`: {e}")))
+    })
 }
 
-/// The walk settings of the GA's fitness: open loop, flat ground, checked.
-fn fitness_config(seconds: f64) -> PyResult<WalkConfig> {
-    let config = WalkConfig {
-        seconds,
-        control: ControllerConfig::open_loop(),
-        ..WalkConfig::default()
+/// The JSON text a spec argument stands for: an instance of `nao_cpg.spec.<class>` (its
+/// checked `to_json()`), or JSON text as is; a `TypeError` naming `name` for anything else.
+fn spec_json(arg: &Bound<'_, PyAny>, name: &str, class: &str) -> PyResult<String> {
+    let spec = arg.py().import("nao_cpg.spec")?;
+    if arg.is_instance(&spec.getattr(class)?)? {
+        return arg.call_method0("to_json")?.extract();
+    }
+    arg.extract::<String>().map_err(|_| {
+        PyTypeError::new_err(format!(
+            "{name} must be a nao_cpg.spec.{class} or a spec's JSON text, got {}",
+            type_name(arg)
+        ))
+    })
+}
+
+/// The experiment of JSON text, checked: an `InvalidParameterError` names the first bad
+/// setting.
+fn experiment_of_json(text: &str) -> PyResult<Experiment> {
+    Experiment::from_json(text).map_err(|e| errors::invalid(e.to_string()))
+}
+
+/// The walk a `spec` argument stands for: a `nao_cpg.spec.WalkSpec`, or an experiment's JSON
+/// text (its walk).
+fn walk_arg(spec: &Bound<'_, PyAny>) -> PyResult<WalkSpec> {
+    Ok(experiment_of_json(&spec_json(spec, "spec", "WalkSpec")?)?.walk)
+}
+
+/// The search an `experiment` argument stands for: a `nao_cpg.spec.Experiment` or its JSON
+/// text; `None` is the paper's search (eq. 6 on a 16 s open-loop walk on flat ground, the
+/// GA's defaults). One without a search is an `InvalidParameterError`.
+fn experiment_arg(experiment: Option<&Bound<'_, PyAny>>) -> PyResult<Experiment> {
+    let Some(arg) = experiment else {
+        return Ok(Experiment::search(
+            WalkSpec::default(),
+            SearchSpec::default(),
+        ));
     };
-    config
-        .validate()
-        .map_err(|e| errors::invalid(e.to_string()))?;
-    Ok(config)
+    let experiment = experiment_of_json(&spec_json(arg, "experiment", "Experiment")?)?;
+    if experiment.search.is_none() {
+        return Err(errors::invalid(
+            "the experiment has no search: give it one (search=SearchSpec() is the paper's)",
+        ));
+    }
+    Ok(experiment)
+}
+
+/// The feedback a `feedback` argument stands for: a `nao_cpg.spec.Feedback`, checked as a
+/// walk's feedback is.
+pub(crate) fn feedback_arg(feedback: &Bound<'_, PyAny>) -> PyResult<Feedback> {
+    let py = feedback.py();
+    let spec = py.import("nao_cpg.spec")?;
+    if !feedback.is_instance(&spec.getattr("Feedback")?)? {
+        return Err(PyTypeError::new_err(format!(
+            "feedback must be a nao_cpg.spec.Feedback, got {}",
+            type_name(feedback)
+        )));
+    }
+    let kwargs = PyDict::new(py);
+    kwargs.set_item("feedback", feedback)?;
+    let walk = spec.getattr("WalkSpec")?.call((), Some(&kwargs))?;
+    Ok(walk_arg(&walk)?.feedback)
 }
 
 /// The most control steps (`seconds / dt`) a `walk` may record: each keeps
@@ -304,12 +339,13 @@ pub struct PyWalkResult {
     phase_resets: u32,
     /// Duration of the measured walk, s (up to the fall if it fell).
     duration_s: f64,
-    /// Whether the feedback (phase resetting, pose control) was off.
+    /// Whether the feedback (phase resetting, pose control, the gyro
+    /// feedback) was all off.
     open_loop: bool,
     /// How many obstacles the course had.
     obstacles: usize,
-    /// The course walked, as JSON (the `terrain` file format): a random
-    /// course (`obstacles=`, `seed=`) written out to walk it again.
+    /// The course walked, as JSON (nao-sim's terrain format, the obstacles of
+    /// `spec.Course`): a random course written out to walk it again.
     course: String,
     /// The time between two rows of the trajectories, s: the control
     /// period (10 ms), whatever the physics step.
@@ -366,116 +402,47 @@ impl PyWalkResult {
 }
 
 /// Walks the simulated NAO (or the robot of `urdf`) with the CPG's genes
-/// `params` (a `CpgParams` or 11 numbers; Table 4 by default), the GIL
-/// released, and returns a `WalkResult`: the metrics and one row of
-/// trajectories after each control step.
+/// `params`, the GIL released, and returns a `WalkResult`: the metrics and
+/// one row of trajectories after each control step.
 ///
-/// - `seconds`: the walk's length, in (0, 3600] (default 16, the paper's).
-/// - `open_loop`: no feedback (phase resetting, pose control and the gyro
-///   feedback off), as the GA's fitness walks; default closed loop.
-/// - `obstacles`, `seed`: a random course of that many obstacles drawn
-///   from `seed`; or `terrain`: a course file (JSON); flat by default.
+/// - `params`: a `CpgParams`, 11 numbers, or a gait file's path (a
+///   `best.json`); Table 4 by default.
+/// - `spec`: the walk, a `nao_cpg.spec.WalkSpec` (or an experiment's JSON
+///   text): its duration, feedback, ground, pushes and physics. By default
+///   the walk the gait replays, as `nao-cpg walk --params` replays it: a
+///   gait file's own (its `replay`, or its evaluation on its first course),
+///   and for bare genes the paper's closed loop (phase resetting and eq. 7,
+///   `Feedback.paper()`) for 16 s on flat ground. `WalkSpec()` itself is the
+///   paper's evaluation: open loop, as the GA's fitness walks.
 /// - `urdf`: a robot description file instead of the built-in NAO.
-/// - `stop_on_fall`: end the walk at a fall (default); if false it runs
-///   on, but the metrics stay those up to the fall.
-/// - `dt`: the physics step, s, in (0, 0.05], a whole number of them in
-///   the 10 ms control period (default 0.002).
-/// - `reset_method`: how a phase reset reaches its phase, `"hold"` (the
-///   paper's, default) or `"jump"` (see `CpgController`).
-/// - `phase_reset`, `pose_control`: each feedback on (default) or off.
-/// - `pose`: eq. 7's gains, a `PoseController` (default K1 = 10, no
-///   integral term); its `theta_ref` is replaced by the stand pose's pitch,
-///   or with `pose_reference` > 0 by the gait's own mean pitch over that
-///   many seconds after the start-up ramp (pose control starts after them).
-/// - `pushes`: pushes on the torso, each `(at_s, impulse)` (a blow of
-///   `impulse`, three numbers in N s, world x forward, y left, z up) or
-///   `(at_s, impulse, duration_s)` (spread over `duration_s` as a steady
-///   force).
-/// - `gyro`: the gyro feedback's gain K_G, s, from 0 to 1 (beyond the
-///   paper: both ankle pitch targets take K_G times the trunk pitch rate,
-///   bounded to 0.25 rad); default 0, off.
 #[pyfunction]
-#[pyo3(signature = (params=None, *, spec=None, seconds=16.0, open_loop=false, obstacles=None, seed=0, terrain=None, urdf=None, stop_on_fall=true, dt=None, reset_method="hold", phase_reset=true, pose_control=true, pose=None, pose_reference=0.0, pushes=None, gyro=0.0))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (params=None, spec=None, *, urdf=None))]
 pub fn walk(
     py: Python<'_>,
     params: Option<&Bound<'_, PyAny>>,
     spec: Option<&Bound<'_, PyAny>>,
-    seconds: f64,
-    open_loop: bool,
-    obstacles: Option<i64>,
-    seed: u64,
-    terrain: Option<PathBuf>,
     urdf: Option<PathBuf>,
-    stop_on_fall: bool,
-    dt: Option<f64>,
-    reset_method: &str,
-    phase_reset: bool,
-    pose_control: bool,
-    pose: Option<PyRef<'_, crate::feedback::PyPoseController>>,
-    pose_reference: f64,
-    pushes: Option<&Bound<'_, PyAny>>,
-    gyro: f32,
 ) -> PyResult<PyWalkResult> {
-    let params = params_arg(params)?;
-    let keywords_given = seconds != 16.0
-        || open_loop
-        || obstacles.is_some()
-        || terrain.is_some()
-        || !stop_on_fall
-        || dt.is_some()
-        || reset_method != "hold"
-        || !phase_reset
-        || !pose_control
-        || pose_reference != 0.0
-        || pushes.is_some()
-        || gyro != 0.0;
-    let by_keywords = |py| -> PyResult<WalkConfig> {
-        let mut config = WalkConfig {
-            seconds,
-            stop_on_fall,
-            pose_reference_s: pose_reference,
-            pushes: pushes.map(push_list).transpose()?.unwrap_or_default(),
-            ..WalkConfig::default()
-        };
-        config.control = control_config(
-            open_loop,
-            reset_method,
-            phase_reset,
-            pose_control,
-            pose,
-            gyro,
-        )?;
-        if let Some(dt) = dt {
-            config.sim.dt = narrow(dt);
-        }
-        config.sim.terrain = course(py, obstacles, seed, terrain)?;
-        Ok(config)
+    let gait = gait_arg(params)?;
+    let walk = match spec {
+        Some(spec) => walk_arg(spec)?,
+        None => gait.replay_walk(),
     };
-    let mut config = match spec {
-        Some(_) if keywords_given => {
-            return Err(errors::invalid(
-                "give the walk either as spec or as keyword settings, not both",
-            ));
-        }
-        Some(spec) => walk_of_spec(spec)?,
-        None => by_keywords(py)?,
-    };
-    config
-        .validate()
-        .map_err(|e| errors::invalid(e.to_string()))?;
+    let config = walk.config().map_err(|e| errors::invalid(e.to_string()))?;
     let step = f64::from(config.sim.dt);
     // The simulation checks dt (0, 0.05] itself; here only the count.
-    if step.is_finite() && step > 0.0 && seconds / step > MAX_WALK_STEPS {
+    if step.is_finite() && step > 0.0 && config.seconds / step > MAX_WALK_STEPS {
         return Err(errors::invalid(format!(
-            "seconds / dt = {seconds} / {step} is more than the {MAX_WALK_STEPS} steps a walk may \
-             record"
+            "seconds / dt = {} / {step} is more than the {MAX_WALK_STEPS} steps a walk may \
+             record",
+            config.seconds
         )));
     }
     let body = Body::load(py, urdf)?;
     let pacemaker = Topology::paper().pacemaker();
     let mut trace = Trace::default();
     let model = &body.model;
+    let params = gait.params;
     let outcome = py
         .detach(|| nao_walk::walk(model, params, &config, &mut |v| trace.record(v, pacemaker)))
         .map_err(|e| body.error(py, e))?;
@@ -506,13 +473,7 @@ pub fn walk(
         fitness: outcome.fitness,
         phase_resets: outcome.phase_resets,
         duration_s: m.duration_s,
-        open_loop: if spec.is_some() {
-            !(config.control.phase_reset
-                || config.control.pose_control
-                || config.control.gyro.is_on())
-        } else {
-            open_loop
-        },
+        open_loop: !walk.feedback.is_closed_loop(),
         obstacles: config.sim.terrain.obstacles.len(),
         course: config.sim.terrain.to_json(),
         dt: f64::from(config.sim.control_period_s),
@@ -528,82 +489,6 @@ pub fn walk(
         pacemaker: trace.pacemaker.into_pyarray(py).unbind(),
         resets: trace.resets.into_pyarray(py).unbind(),
     })
-}
-
-/// The controller `walk`'s (and `Pilot`'s) keywords ask for.
-pub(crate) fn control_config(
-    open_loop: bool,
-    reset_method: &str,
-    phase_reset: bool,
-    pose_control: bool,
-    pose: Option<PyRef<'_, crate::feedback::PyPoseController>>,
-    gyro: f32,
-) -> PyResult<ControllerConfig> {
-    let mut control = ControllerConfig {
-        reset_method: crate::feedback::parse_reset_method(reset_method)?,
-        phase_reset,
-        pose_control,
-        gyro: GyroFeedback::new(gyro).map_err(errors::cpg)?,
-        ..ControllerConfig::default()
-    };
-    if let Some(pose) = pose {
-        control.pose = pose.controller();
-    }
-    if open_loop {
-        control = ControllerConfig::open_loop();
-    }
-    Ok(control)
-}
-
-/// `walk`'s `pushes`: a sequence of `(at_s, impulse)` or `(at_s, impulse,
-/// duration_s)`, `impulse` any three numbers (a list, a tuple, a numpy
-/// array). The walk checks the values; here only the shapes and types.
-fn push_list(obj: &Bound<'_, PyAny>) -> PyResult<Vec<Push>> {
-    let shape = |i: usize, why: &str| {
-        PyTypeError::new_err(format!(
-            "pushes[{i}] must be (at_s, impulse) or (at_s, impulse, duration_s) with impulse \
-             three numbers in N s: {why}"
-        ))
-    };
-    let mut out = Vec::new();
-    for (i, item) in obj
-        .try_iter()
-        .map_err(|e| PyTypeError::new_err(format!("pushes must be a sequence: {e}")))?
-        .enumerate()
-    {
-        let item = item?;
-        let fields: Vec<Bound<'_, PyAny>> = item
-            .try_iter()
-            .map_err(|e| shape(i, &e.to_string()))?
-            .collect::<PyResult<_>>()?;
-        if !(2..=3).contains(&fields.len()) {
-            return Err(shape(i, &format!("it has {} items", fields.len())));
-        }
-        let at_s = fields[0]
-            .extract::<f64>()
-            .map_err(|e| shape(i, &e.to_string()))?;
-        let impulse: Vec<f64> = fields[1]
-            .try_iter()
-            .map_err(|e| shape(i, &e.to_string()))?
-            .map(|v| v?.extract::<f64>())
-            .collect::<PyResult<_>>()
-            .map_err(|e| shape(i, &e.to_string()))?;
-        let [x, y, z] = impulse[..] else {
-            return Err(shape(
-                i,
-                &format!("the impulse has {} numbers", impulse.len()),
-            ));
-        };
-        let duration_s: f64 = match fields.get(2) {
-            Some(d) => d.extract::<f64>().map_err(|e| shape(i, &e.to_string()))?,
-            None => 0.0,
-        };
-        out.push(Push {
-            duration_s,
-            ..Push::blow(at_s, [narrow(x), narrow(y), narrow(z)])
-        });
-    }
-    Ok(out)
 }
 
 /// `v` as an (n, cols) array (cols may be 0).
@@ -653,52 +538,36 @@ fn population_rows(
         .collect()
 }
 
-/// The walk fitness of every row of `genes` (an (n, 11) array-like), as
-/// the GA computes it (eq. 6 on an open-loop walk of `seconds` on flat
-/// ground, stopped at a fall), in parallel on `threads` threads (default:
-/// one per CPU), the GIL released. A pure function of the genes (and
-/// `seconds`, `urdf`): the same values wherever it runs.
+/// The walk fitness of every row of `genes` (an (n, 11) array-like), as the
+/// search of `experiment` scores it (`Experiment::fitness`: its walk, its
+/// courses, its shaping; by default the paper's, eq. 6 on a 16 s open-loop
+/// walk on flat ground, stopped at a fall), in parallel on `threads` threads
+/// (default: one per CPU), the GIL released. A pure function of the genes
+/// (and the experiment, `urdf`): the same values wherever it runs.
 #[pyfunction]
-#[pyo3(signature = (genes, *, seconds=16.0, threads=None, urdf=None))]
+#[pyo3(signature = (genes, experiment=None, *, threads=None, urdf=None))]
 pub fn walk_fitness<'py>(
     py: Python<'py>,
     genes: &Bound<'py, PyAny>,
-    seconds: f64,
+    experiment: Option<&Bound<'py, PyAny>>,
     threads: Option<usize>,
     urdf: Option<PathBuf>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     let rows = genome_rows(py, genes)?;
-    let fitness = walk_fitness_of(py, seconds, urdf)?;
+    let experiment = experiment_arg(experiment)?;
+    let body = Body::load(py, urdf)?;
+    let fitness = search_fitness(py, &experiment, &body)?;
     let values = parallel::evaluate_walks(py, &fitness, &rows, threads)?;
     Ok(PyArray1::from_vec(py, values))
 }
 
-/// The walk fitness of the GA: the built-in NAO or the URDF's robot,
-/// evaluated as the CLI's `evolve` does. The body is built once here, so
-/// that a robot that cannot walk is a `RobotModelError` now rather than a
-/// failed evaluation later.
-fn walk_fitness_of(py: Python<'_>, seconds: f64, urdf: Option<PathBuf>) -> PyResult<WalkFitness> {
-    let config = fitness_config(seconds)?;
-    let body = Body::load(py, urdf)?;
-    Simulation::new(&body.model, config.sim.clone()).map_err(|e| body.sim_error(py, e))?;
-    Ok(WalkFitness::paper(body.model, config))
-}
-
-/// The checkpoint name of the walk search `walk_fitness_of` evaluates: its spec's, as the
-/// CLI's `evolve` names a run of the same spec and body.
-fn walk_problem(py: Python<'_>, seconds: f64, urdf: Option<&Path>) -> PyResult<String> {
-    let spec = Experiment::search(
-        WalkSpec {
-            seconds,
-            ..WalkSpec::default()
-        },
-        SearchSpec::default(),
-    );
-    let text = match urdf {
-        Some(path) => read_text(py, path, "robot model (URDF)", Kind::RobotModel)?,
-        None => nao_sim::nao::urdf_string().to_owned(),
-    };
-    Ok(spec.problem(&text))
+/// The fitness of `experiment`'s search on `body`, the body's simulation built once here.
+fn search_fitness(py: Python<'_>, experiment: &Experiment, body: &Body) -> PyResult<WalkFitness> {
+    let fitness = experiment
+        .fitness(body.model.clone())
+        .map_err(|e| body.error(py, e))?;
+    body.check(py, &fitness.config.sim)?;
+    Ok(fitness)
 }
 
 /// Runs the GA with `fitness` on `threads` threads, the callback called per
@@ -730,94 +599,68 @@ fn drive_walk(
     result(py, outcome.map_err(errors::ga)?)
 }
 
-/// The paper's GA over Table 3's bounds with the built-in walk fitness
-/// (`walk_fitness`), evaluated on `threads` Rust threads with the GIL
-/// released; `callback(GenerationStats)` is called on the calling thread
-/// after each generation. The settings are `ga.run`'s; the result is the
-/// same at any thread count.
+/// Runs the search of `experiment` (by default the paper's: eq. 6 on a 16 s
+/// open-loop walk on flat ground, the GA's defaults) as `nao-cpg evolve
+/// --spec` runs it: the same fitness, the GA of `experiment.search.ga` over
+/// Table 3's bounds, the same bits. Evaluated on `threads` Rust threads with
+/// the GIL released; `callback(GenerationStats)` is called on the calling
+/// thread after each generation. With `checkpoint_dir`, the experiment is
+/// written there as `evolve.json` and a checkpoint after each generation, so
+/// that `ga_resume_walk(checkpoint_dir)` (or `nao-cpg evolve --resume`)
+/// continues the run.
 #[pyfunction]
-#[pyo3(signature = (*, population=200, generations=50, seed=0, seconds=16.0, threads=None, checkpoint_dir=None, callback=None, urdf=None, crossover_probability=0.8, mutation_probability=0.1, elites=1, crossover="blend", blend_alpha=0.5, mutation="uniform", mutation_sigma=0.1, negative_fitness="clamp", convergence_epsilon=0.01, convergence_window=25))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (experiment=None, *, threads=None, checkpoint_dir=None, callback=None, urdf=None))]
 pub fn ga_run_walk(
     py: Python<'_>,
-    population: usize,
-    generations: usize,
-    seed: u64,
-    seconds: f64,
+    experiment: Option<&Bound<'_, PyAny>>,
     threads: Option<usize>,
     checkpoint_dir: Option<PathBuf>,
     callback: Option<Bound<'_, PyAny>>,
     urdf: Option<PathBuf>,
-    crossover_probability: f64,
-    mutation_probability: f64,
-    elites: usize,
-    crossover: &str,
-    blend_alpha: f64,
-    mutation: &str,
-    mutation_sigma: f64,
-    negative_fitness: &str,
-    convergence_epsilon: f64,
-    convergence_window: usize,
 ) -> PyResult<PyGaResult> {
-    let config = Settings {
-        population,
-        generations,
-        crossover_probability,
-        mutation_probability,
-        elites,
-        crossover,
-        blend_alpha,
-        mutation,
-        mutation_sigma,
-        negative_fitness,
-        convergence_epsilon,
-        convergence_window,
-        seed,
-    }
-    .config()?;
-    let problem = walk_problem(py, seconds, urdf.as_deref())?;
-    let fitness = walk_fitness_of(py, seconds, urdf)?;
-    let bounds = Bounds::new(gene_bounds()).map_err(errors::ga)?;
-    let ga = Ga::new(config, bounds, problem).map_err(errors::ga)?;
+    let experiment = experiment_arg(experiment)?;
+    let body = Body::load(py, urdf)?;
+    let fitness = search_fitness(py, &experiment, &body)?;
+    let ga = experiment
+        .ga(body.urdf())
+        .map_err(|e| errors::invalid(e.to_string()))?;
     create_checkpoint_dir(checkpoint_dir.as_deref())?;
+    if let Some(dir) = &checkpoint_dir {
+        let path = dir.join(Experiment::SEARCH_FILE);
+        std::fs::write(&path, experiment.to_json() + "\n").map_err(|e| {
+            errors::ga(ga::GaError::Io {
+                action: "write",
+                path,
+                source: e,
+            })
+        })?;
+    }
     let dir: Option<&Path> = checkpoint_dir.as_deref();
     drive_walk(py, &fitness, threads, callback.as_ref(), |f, observer| {
         ga.run(f, dir, observer)
     })
 }
 
-/// Continues a `ga_run_walk` run checkpointed in `checkpoint_dir`; `seconds`
-/// and `urdf` must be the run's own.
+/// Continues the `ga_run_walk` (or `nao-cpg evolve`) run checkpointed in
+/// `checkpoint_dir`, evaluating as the experiment its `evolve.json` holds;
+/// `urdf` must be the run's own.
 #[pyfunction]
-#[pyo3(signature = (checkpoint_dir, *, seconds=16.0, threads=None, callback=None, urdf=None))]
+#[pyo3(signature = (checkpoint_dir, *, threads=None, callback=None, urdf=None))]
 pub fn ga_resume_walk(
     py: Python<'_>,
     checkpoint_dir: PathBuf,
-    seconds: f64,
     threads: Option<usize>,
     callback: Option<Bound<'_, PyAny>>,
     urdf: Option<PathBuf>,
 ) -> PyResult<PyGaResult> {
-    let problem = walk_problem(py, seconds, urdf.as_deref())?;
-    let fitness = walk_fitness_of(py, seconds, urdf)?;
+    let experiment = Experiment::read_search(&checkpoint_dir)
+        .map_err(|e| errors::raise(py, Kind::Checkpoint, e.to_string(), None))?;
+    let body = Body::load(py, urdf)?;
+    let fitness = search_fitness(py, &experiment, &body)?;
+    let problem = experiment.problem(body.urdf());
     drive_walk(py, &fitness, threads, callback.as_ref(), |f, observer| {
         Ga::resume(&problem, f, &checkpoint_dir, observer)
     })
-}
-
-/// The walk of a spec: a `nao_cpg.spec.WalkSpec` or `Experiment` (anything with `to_json()`),
-/// or its JSON text.
-fn walk_of_spec(spec: &Bound<'_, PyAny>) -> PyResult<WalkConfig> {
-    let text: String = if spec.hasattr("to_json")? {
-        spec.call_method0("to_json")?.extract()?
-    } else {
-        spec.extract().map_err(|_| {
-            errors::invalid("spec must be a nao_cpg.spec.WalkSpec or Experiment, or its JSON")
-        })?
-    };
-    Experiment::from_json(&text)
-        .and_then(|e| e.walk.config())
-        .map_err(|e| errors::invalid(e.to_string()))
 }
 
 /// The canonical form of an experiment spec's JSON: every setting checked (the first bad one

@@ -14,6 +14,24 @@ import pytest
 
 import nao_cpg
 from nao_cpg import ga
+from nao_cpg.spec import (
+    Course,
+    Experiment,
+    Feedback,
+    GaSettings,
+    GaussianMutation,
+    Physics,
+    Push,
+    RandomCourse,
+    SearchSpec,
+    WalkSpec,
+)
+
+SMALL = Experiment(search=SearchSpec(ga=GaSettings(population=4, generations=1)))
+
+
+def search(**ga_settings: object) -> Experiment:
+    return Experiment(search=SearchSpec(ga=GaSettings(**ga_settings)))  # type: ignore[arg-type]
 
 
 def fitness(genes: npt.NDArray[np.float64], seed: int) -> float:
@@ -153,18 +171,24 @@ TABLE_4 = nao_cpg.CpgParams.table_4().genes.astype(float)
         lambda: nao_cpg.walk({"eleven", "genes"}),  # type: ignore[arg-type]
         lambda: nao_cpg.walk({"kf": 0.3}),  # type: ignore[arg-type]
         lambda: nao_cpg.walk(np.zeros((2, 11))),
-        lambda: nao_cpg.walk(seconds="long"),  # type: ignore[arg-type]
-        lambda: nao_cpg.walk(obstacles="many"),  # type: ignore[arg-type]
+        lambda: nao_cpg.walk(None, WalkSpec(seconds="long")),  # type: ignore[arg-type]
+        lambda: nao_cpg.walk(None, WalkSpec(ground=RandomCourse(obstacles="many"))),  # type: ignore[arg-type]
         lambda: nao_cpg.walk(urdf=3),  # type: ignore[arg-type]
-        lambda: nao_cpg.walk(terrain=["course.json"]),  # type: ignore[arg-type]
-        lambda: nao_cpg.walk(pushes=5),  # type: ignore[arg-type]
-        lambda: nao_cpg.walk(pushes=[(1.0,)]),  # type: ignore[list-item]
-        lambda: nao_cpg.walk(pushes=[(1.0, [0.5, 0.0])]),  # type: ignore[list-item]
-        lambda: nao_cpg.walk(pushes=[("soon", [0.5, 0.0, 0.0])]),  # type: ignore[list-item]
-        lambda: nao_cpg.walk(pose=0.5),  # type: ignore[arg-type]
+        lambda: nao_cpg.walk(None, WalkSpec(ground="flat")),  # type: ignore[arg-type]
+        lambda: nao_cpg.walk(None, WalkSpec(pushes=5)),  # type: ignore[arg-type]
+        lambda: nao_cpg.walk(None, WalkSpec(pushes=[(1.0,)])),  # type: ignore[list-item]
+        lambda: nao_cpg.walk(None, WalkSpec(pushes=[Push(1.0, (0.5, 0.0))])),  # type: ignore[arg-type]
+        lambda: nao_cpg.walk(None, WalkSpec(pushes=[Push("soon", (0.5, 0.0, 0.0))])),  # type: ignore[arg-type]
+        lambda: nao_cpg.walk(None, WalkSpec(feedback=Feedback(k1="big"))),  # type: ignore[arg-type]
+        lambda: nao_cpg.walk(None, 3),  # type: ignore[arg-type]
+        lambda: nao_cpg.walk(None, Experiment()),  # type: ignore[arg-type]
+        lambda: nao_cpg.Pilot(None, WalkSpec()),  # type: ignore[arg-type]
         lambda: nao_cpg.walk_fitness("abc"),
         lambda: nao_cpg.walk_fitness(TABLE_4),
-        lambda: ga.run_walk(population=4, generations=1, callback=5),  # type: ignore[arg-type]
+        lambda: nao_cpg.walk_fitness([TABLE_4], WalkSpec()),  # type: ignore[arg-type]
+        lambda: ga.run_walk(SMALL, callback=5),  # type: ignore[arg-type]
+        lambda: ga.run_walk(3),  # type: ignore[arg-type]
+        lambda: ga.run_walk(search(crossover="two_point")),
         lambda: ga.run(fitness, "bounds"),
         lambda: ga.evaluate_population(fitness, [1.0, 2.0], 0, 0),
     ],
@@ -193,25 +217,31 @@ def test_walk_nan_and_out_of_range_genes_are_named(gene: str) -> None:
     ("call", "match"),
     [
         (lambda: nao_cpg.walk([0.3] * 3), "11 genes"),
-        (lambda: nao_cpg.walk(seconds=float("nan")), "seconds"),
-        (lambda: nao_cpg.walk(seconds=0.0), "seconds"),
-        (lambda: nao_cpg.walk(seconds=1e6), "seconds"),
-        (lambda: nao_cpg.walk(dt=0.1), "dt"),
-        (lambda: nao_cpg.walk(dt=float("inf")), "dt"),
-        (lambda: nao_cpg.walk(dt=1e-6), "steps a walk may record"),
-        (lambda: nao_cpg.walk(obstacles=-1), "obstacles"),
-        (lambda: nao_cpg.walk(pushes=[(1.0, [np.nan, 0.0, 0.0])]), "push impulse_n_s"),
-        (lambda: nao_cpg.walk(pushes=[(1.0, [1.0, 0.0, 0.0], -2.0)]), "push duration_s"),
-        (lambda: nao_cpg.walk(pose_reference=-1.0), "pose_reference_s"),
-        (lambda: nao_cpg.walk(obstacles=2, terrain="course.json"), "not both"),
+        (lambda: nao_cpg.walk(None, WalkSpec(seconds=float("nan"))), "seconds"),
+        (lambda: nao_cpg.walk(None, WalkSpec(seconds=0.0)), "seconds"),
+        (lambda: nao_cpg.walk(None, WalkSpec(seconds=1e6)), "seconds"),
+        (lambda: nao_cpg.walk(None, WalkSpec(physics=Physics(dt=0.1))), "dt"),
+        (lambda: nao_cpg.walk(None, WalkSpec(physics=Physics(dt=float("inf")))), "dt"),
+        (lambda: nao_cpg.walk(None, WalkSpec(seconds=3000.0, physics=Physics(dt=0.001))),
+         "steps a walk may record"),
+        (lambda: nao_cpg.walk(None, WalkSpec(ground=RandomCourse(obstacles=-1))), "-1"),
+        (lambda: nao_cpg.walk(None, WalkSpec(pushes=[Push(1.0, (np.nan, 0.0, 0.0))])), "impulse_n_s"),
+        (lambda: nao_cpg.walk(None, WalkSpec(pushes=[Push(1.0, (1.0, 0.0, 0.0), -2.0)])),
+         "push duration_s"),
+        (lambda: nao_cpg.walk(None, WalkSpec(feedback=Feedback(pose_reference_s=-1.0))),
+         "pose_reference_s"),
+        (lambda: nao_cpg.walk(None, '{"version": 1, "walk": {"secnds": 3}}'), "secnds"),
+        (lambda: nao_cpg.Pilot(None, Feedback(gyro=-0.1)), "k_g"),
         (lambda: nao_cpg.walk_fitness(np.zeros((2, 3))), "shape"),
         (lambda: nao_cpg.walk_fitness([TABLE_4], threads=0), "threads"),
-        (lambda: nao_cpg.walk_fitness([TABLE_4], seconds=-1.0), "seconds"),
-        (lambda: ga.run_walk(population=1), "at least 2 individuals"),
-        (lambda: ga.run_walk(population=10**9), "population"),
-        (lambda: ga.run_walk(seconds=float("inf")), "seconds"),
-        (lambda: ga.run_walk(crossover="two_point"), "crossover"),  # type: ignore[arg-type]
-        (lambda: ga.run_walk(mutation_sigma=float("nan")), "sigma"),
+        (lambda: nao_cpg.walk_fitness([TABLE_4], Experiment(walk=WalkSpec(seconds=-1.0), search=SearchSpec())),
+         "seconds"),
+        (lambda: nao_cpg.walk_fitness([TABLE_4], Experiment()), "no search"),
+        (lambda: ga.run_walk(search(population=1)), "at least 2 individuals"),
+        (lambda: ga.run_walk(search(population=10**9)), "population"),
+        (lambda: ga.run_walk(Experiment(walk=WalkSpec(seconds=float("inf")), search=SearchSpec())),
+         "seconds"),
+        (lambda: ga.run_walk(search(mutation=GaussianMutation(float("nan")))), "sigma"),
     ],
 )
 def test_walk_bad_values_raise_invalid_parameter_error(call: object, match: str) -> None:
@@ -224,9 +254,8 @@ def test_missing_and_unreadable_files(tmp_path: pathlib.Path) -> None:
     missing = tmp_path / "missing.urdf"
     for call in (
         lambda: nao_cpg.walk(urdf=missing),
-        lambda: nao_cpg.walk(terrain=missing),
         lambda: nao_cpg.walk_fitness([TABLE_4], urdf=missing),
-        lambda: ga.run_walk(population=4, generations=1, urdf=missing),
+        lambda: ga.run_walk(SMALL, urdf=missing),
     ):
         with pytest.raises(nao_cpg.InputFileNotFoundError, match="No such file") as e:
             call()
@@ -259,23 +288,23 @@ def test_bad_urdf_raises_robot_model_error(tmp_path: pathlib.Path, text: str | b
     else:
         path.write_text(text)
     with pytest.raises(nao_cpg.RobotModelError, match=match) as e:
-        nao_cpg.walk(urdf=path, seconds=0.1)
+        nao_cpg.walk(None, WalkSpec(seconds=0.1), urdf=path)
     assert e.value.path == str(path)
     assert isinstance(e.value, ValueError) and isinstance(e.value, nao_cpg.InvalidParameterError)
     with pytest.raises(nao_cpg.RobotModelError, match=match):
-        ga.run_walk(population=4, generations=1, urdf=path)
+        ga.run_walk(SMALL, urdf=path)
     # A built-in NAO whose URDF lost a joint it walks with.
     broken = nao_cpg.nao_urdf().replace('name="LKneePitch"', 'name="LKnee"')
     path.write_text(broken)
     with pytest.raises(nao_cpg.RobotModelError, match="LKneePitch"):
-        nao_cpg.walk(urdf=path, seconds=0.1)
+        nao_cpg.walk(None, WalkSpec(seconds=0.1), urdf=path)
 
 
 @pytest.mark.parametrize(
     ("text", "match"),
     [
         ("{ obstacles", "cannot parse the terrain"),
-        ('{"obstacles": [{"shape": "square", "x": 0.3, "height": 0.01}]}', "cannot parse"),
+        ('{"obstacles": [{"shape": "square", "x": 0.3, "height": 0.01}]}', "square"),
         ('{"obstacles": [{"shape": "round", "x": 0.3, "height": -1}]}', "obstacle 0: `height`"),
     ],
 )
@@ -283,17 +312,24 @@ def test_bad_terrain_raises_terrain_error(tmp_path: pathlib.Path, text: str, mat
     path = tmp_path / "course.json"
     path.write_text(text)
     with pytest.raises(nao_cpg.TerrainError, match=match) as e:
-        nao_cpg.walk(terrain=path, seconds=0.1)
+        Course.from_file(path)
     assert e.value.path == str(path) and isinstance(e.value, ValueError)
 
 
 def test_walk_checkpoints(tmp_path: pathlib.Path) -> None:
-    with pytest.raises(nao_cpg.CheckpointError, match="cannot read"):
+    with pytest.raises(nao_cpg.CheckpointError, match="no .*evolve.json"):
         ga.resume_walk(tmp_path / "missing")
+    (tmp_path / "evolve.json").write_text('{"version": 1}')
+    with pytest.raises(nao_cpg.CheckpointError, match="describes no search"):
+        ga.resume_walk(tmp_path)
+    (tmp_path / "evolve.json").write_text(SMALL.to_json())
+    with pytest.raises(nao_cpg.CheckpointError, match="cannot read"):
+        ga.resume_walk(tmp_path)
     (tmp_path / "checkpoint.json").write_text("{ not json")
     with pytest.raises(nao_cpg.CheckpointError, match="corrupt"):
         ga.resume_walk(tmp_path)
     # A Python fitness's checkpoint is another run.
     ga.run(fitness, nao_cpg.CpgParams.bounds(), population=4, generations=1, checkpoint_dir=tmp_path / "py")
+    (tmp_path / "py" / "evolve.json").write_text(SMALL.to_json())
     with pytest.raises(nao_cpg.CheckpointError, match="another run"):
         ga.resume_walk(tmp_path / "py")

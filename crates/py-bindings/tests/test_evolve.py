@@ -17,6 +17,17 @@ from conftest import kill_one_ray_worker
 
 import nao_cpg
 from nao_cpg import ga
+from nao_cpg.spec import (
+    Courses,
+    Experiment,
+    Feedback,
+    GaSettings,
+    GaussianMutation,
+    RandomCourse,
+    SearchSpec,
+    Shaping,
+    WalkSpec,
+)
 
 # A small search: 8 genomes, a few generations of short walks.
 SMALL = ["--population", "8", "--seed", "3", "--quiet"]
@@ -52,7 +63,8 @@ def test_the_module_runs_the_search_of_the_in_process_ga(tmp_path: pathlib.Path)
     evolve(tmp_path, *SMALL, "--generations", "3", "--seconds", "2")
     for name in ["best.json", "history.csv", "fitness.png", "fitness.svg", "checkpoint.json", "evolve.json"]:
         assert (tmp_path / name).is_file(), name
-    reference = ga.run_walk(population=8, generations=3, seed=3, seconds=2.0, threads=2)
+    small = SearchSpec(ga=GaSettings(population=8, generations=3, seed=3))
+    reference = ga.run_walk(Experiment(walk=WalkSpec(seconds=2.0), search=small), threads=2)
     best = json.loads((tmp_path / "best.json").read_text())
     assert best["fitness"] == reference.best_fitness
     assert [best["params"][name] for name in nao_cpg.GENE_NAMES] == pytest.approx(
@@ -63,6 +75,31 @@ def test_the_module_runs_the_search_of_the_in_process_ga(tmp_path: pathlib.Path)
     assert [float(r[2]) for r in history] == [s.mean for s in reference.history]
     # Genomes known from the generation before (the elite at least) are not walked again.
     assert all(int(r[6]) < 8 for r in history[1:]), history
+
+
+def test_any_experiment_runs_in_process_as_the_command_runs_it(tmp_path: pathlib.Path) -> None:
+    # Closed loop, on two courses, shaped, with another mutation: the command's search of the
+    # spec file and ga.run_walk of the same Experiment find the same genes, bit for bit.
+    experiment = Experiment(
+        walk=WalkSpec(seconds=1.5, feedback=Feedback.paper()),
+        search=SearchSpec(
+            courses=Courses(count=2, course=RandomCourse(seed=5, obstacles=2, max_height_m=0.004)),
+            fitness=Shaping(fall_credit=0.5, gamma=20.0),
+            ga=GaSettings(population=6, generations=2, seed=9, mutation=GaussianMutation(0.2)),
+        ),
+    )
+    spec = tmp_path / "spec.json"
+    spec.write_text(experiment.to_json())
+    evolve(tmp_path / "cli", "--spec", str(spec), "--quiet")
+    mine = ga.run_walk(experiment, checkpoint_dir=tmp_path / "py", threads=2)
+    cli = json.loads((tmp_path / "cli" / "checkpoint.json").read_text())
+    py = json.loads((tmp_path / "py" / "checkpoint.json").read_text())
+    assert py["problem"] == cli["problem"] and py["population"] == cli["population"]
+    assert cli["best"]["fitness"] == mine.best_fitness
+    # The folder ga.run_walk wrote is one the command resumes (here: already finished).
+    assert (tmp_path / "py" / "evolve.json").read_text() == (tmp_path / "cli" / "evolve.json").read_text()
+    resumed = ga.resume_walk(tmp_path / "cli")
+    assert resumed.best_fitness == mine.best_fitness
 
 
 def test_ray_gives_the_in_process_result_bit_for_bit(tmp_path: pathlib.Path, ray_cluster: ModuleType) -> None:

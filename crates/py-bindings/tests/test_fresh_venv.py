@@ -17,13 +17,15 @@ import json, pathlib, sys
 import numpy as np
 import nao_cpg
 from nao_cpg import ga
+from nao_cpg.spec import Experiment, GaSettings, SearchSpec, WalkSpec
 
 osc = nao_cpg.Oscillator(kf=0.2).run(20_000, dt=0.001)
 x = osc.output.astype(np.float64)
 i = np.nonzero((x[:-1] < 0) & (x[1:] >= 0))[0]
 up = osc.t[i] - x[i] / (x[i + 1] - x[i]) * (osc.t[i + 1] - osc.t[i])
-walked = nao_cpg.walk(seconds=4.0, open_loop=True)
-evolved = ga.run_walk(population=6, generations=2, seconds=1.0, seed=1, threads=1)
+walked = nao_cpg.walk(None, WalkSpec(seconds=4.0))
+small = SearchSpec(ga=GaSettings(population=6, generations=2, seed=1))
+evolved = ga.run_walk(Experiment(walk=WalkSpec(seconds=1.0), search=small), threads=1)
 print(json.dumps({
     "module": nao_cpg.__file__,
     "prefix": sys.prefix,

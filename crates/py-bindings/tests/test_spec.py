@@ -1,5 +1,7 @@
 """The experiment spec from Python: typed classes that read and write the same JSON as the
-CLI, checked by the Rust side, and a walk given as a spec is the walk given as keywords."""
+CLI, checked by the Rust side (a field of the wrong type named in a TypeError), the GA's
+settings nested as ga::GaConfig's JSON nests them, and a walk given as a spec is the walk
+its settings describe."""
 
 import json
 import pathlib
@@ -11,8 +13,12 @@ from nao_cpg.spec import (
     Courses,
     Experiment,
     Feedback,
+    BlendCrossover,
+    Convergence,
     GaSettings,
+    GaussianMutation,
     RandomCourse,
+    SinglePointCrossover,
     SearchSpec,
     Shaping,
     WalkSpec,
@@ -28,7 +34,7 @@ def test_a_spec_reads_back_what_it_writes() -> None:
         search=SearchSpec(
             courses=Courses(count=2, course=RandomCourse(obstacles=3, length_m=0.8)),
             fitness=Shaping(perturbed_runs=3, robust="worst"),
-            ga=GaSettings(population=40, mutation="gaussian", mutation_sigma=0.2),
+            ga=GaSettings(population=40, mutation=GaussianMutation(sigma=0.2)),
         ),
     )
     back = Experiment.from_json(e.to_json())
@@ -58,17 +64,40 @@ def test_a_bad_setting_is_named() -> None:
         check('{"version": 1, "walk": {"secnds": 3}}')
 
 
-def test_a_walk_given_as_a_spec_is_the_walk_given_as_keywords() -> None:
+def test_the_ga_settings_nest_as_the_rust_json_does() -> None:
+    g = GaSettings(crossover=SinglePointCrossover(), mutation=GaussianMutation(sigma=0.3),
+                   convergence=Convergence(epsilon=0.0, window=5))
+    d = Experiment(search=SearchSpec(ga=g)).to_dict()["search"]["ga"]
+    assert d["crossover"] == {"kind": "single_point"}
+    assert d["mutation"] == {"kind": "gaussian", "sigma": 0.3}
+    assert d["convergence"] == {"epsilon": 0.0, "window": 5}
+    # The canonical form (Rust's) is the same object, and reads back as the same classes.
+    canonical = json.loads(check(json.dumps(Experiment(search=SearchSpec(ga=g)).to_dict())))
+    assert canonical["search"]["ga"] == d
+    assert Experiment.from_json(json.dumps(canonical)).search == SearchSpec(ga=g)
+    assert GaSettings().crossover == BlendCrossover(alpha=0.5)
+
+
+def test_a_field_of_the_wrong_type_is_named() -> None:
+    with pytest.raises(TypeError, match=r"walk\.seconds must be float, got str"):
+        WalkSpec(seconds="long").to_json()  # type: ignore[arg-type]
+    with pytest.raises(TypeError, match=r"search\.ga\.crossover must be BlendCrossover"):
+        Experiment(search=SearchSpec(ga=GaSettings(crossover="blend"))).to_json()  # type: ignore[arg-type]
+    with pytest.raises(TypeError, match=r"walk\.ground must be Flat or Course or RandomCourse"):
+        WalkSpec(ground=3).to_json()  # type: ignore[arg-type]
+    with pytest.raises(nao_cpg.InvalidParameterError, match=r"feedback\.gyro must be finite"):
+        WalkSpec(feedback=Feedback(gyro=float("nan"))).to_json()
+
+
+def test_a_walk_given_as_a_spec_is_the_walk_its_settings_describe() -> None:
     gait = str(GAITS / "gyro-gait.json")
-    by_spec = nao_cpg.walk(gait, spec=WalkSpec(seconds=4.0, feedback=Feedback(gyro=0.06)))
-    by_keywords = nao_cpg.walk(
-        gait, seconds=4.0, phase_reset=False, pose_control=False, gyro=0.06
-    )
-    assert by_spec.distance_m == by_keywords.distance_m
-    assert (by_spec.joint_targets == by_keywords.joint_targets).all()
-    assert not by_spec.open_loop
-    # Both at once is ambiguous: refused.
-    with pytest.raises(nao_cpg.InvalidParameterError, match="either"):
-        nao_cpg.walk(gait, spec=WalkSpec(), seconds=3.0)
+    spec = WalkSpec(seconds=4.0, feedback=Feedback(gyro=0.06))
+    by_spec = nao_cpg.walk(gait, spec)
+    by_text = nao_cpg.walk(gait, spec.to_json())
+    assert by_spec.distance_m == by_text.distance_m
+    assert (by_spec.joint_targets == by_text.joint_targets).all()
+    assert not by_spec.open_loop and len(by_spec) == 400
+    with pytest.raises(TypeError, match="spec must be a nao_cpg.spec.WalkSpec"):
+        nao_cpg.walk(gait, 3)  # type: ignore[arg-type]
     with pytest.raises(nao_cpg.InvalidParameterError, match="spec"):
-        nao_cpg.walk(gait, spec=3)  # type: ignore[arg-type]
+        nao_cpg.walk(gait, "{not json")

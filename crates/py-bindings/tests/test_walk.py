@@ -1,8 +1,8 @@
 """A simulated walk from Python: its metrics agree with its numpy
 trajectories, open loop its pacemaker is exactly the free network's, it is
 the walk fitness the GA uses, it is reproducible, it takes the course, the
-time step, the URDF, the feedback and the pushes it is given, and it
-releases the GIL."""
+time step, the URDF, the feedback and the pushes its spec gives, by default
+the walk the gait replays, and it releases the GIL."""
 
 import json
 import re
@@ -13,13 +13,14 @@ import numpy as np
 import pytest
 
 import nao_cpg
+from nao_cpg.spec import Course, Experiment, Feedback, Physics, RandomCourse, WalkSpec
 
 TABLE_4 = nao_cpg.CpgParams.table_4()
 
 
 @pytest.fixture(scope="module")
 def open_walk() -> nao_cpg.WalkResult:
-    return nao_cpg.walk(TABLE_4, seconds=16.0, open_loop=True)
+    return nao_cpg.walk(TABLE_4, WalkSpec())  # the paper's evaluation: 16 s, open loop
 
 
 def test_metrics_agree_with_the_trajectories(open_walk: nao_cpg.WalkResult) -> None:
@@ -84,7 +85,7 @@ def test_open_loop_the_pacemaker_is_the_free_network(open_walk: nao_cpg.WalkResu
     np.testing.assert_array_equal(r.pacemaker, free.pacemaker[warmup:])
     # And the joints are driven at the CPG's frequency (over 16 s: Table 4's gait falls within
     # 3 s, and open loop the targets do not depend on the body).
-    full = nao_cpg.walk(TABLE_4, open_loop=True, stop_on_fall=False)
+    full = nao_cpg.walk(TABLE_4, WalkSpec(stop_on_fall=False))
     hip = full.joint_targets[:, full.joint_names.index("LHipPitch")]
     spectrum = np.abs(np.fft.rfft(hip - hip.mean()))
     peak = np.fft.rfftfreq(len(full), full.dt)[np.argmax(spectrum)]
@@ -93,14 +94,14 @@ def test_open_loop_the_pacemaker_is_the_free_network(open_walk: nao_cpg.WalkResu
 
 
 def test_the_walk_is_the_ga_fitness_and_reproducible(open_walk: nao_cpg.WalkResult) -> None:
-    [fitness] = nao_cpg.walk_fitness([TABLE_4.genes], seconds=16.0)
+    [fitness] = nao_cpg.walk_fitness([TABLE_4.genes])
     assert fitness == open_walk.fitness
-    again = nao_cpg.walk(list(TABLE_4.genes.astype(float)), open_loop=True)
+    again = nao_cpg.walk(list(TABLE_4.genes.astype(float)), WalkSpec())
     np.testing.assert_array_equal(again.torso, open_walk.torso)
     np.testing.assert_array_equal(again.joint_angles, open_walk.joint_angles)
     # The closed loop (phase resetting, pose control) is another walk.
-    closed = nao_cpg.walk(TABLE_4, seconds=4.0)
-    assert not closed.open_loop
+    closed = nao_cpg.walk(TABLE_4, WalkSpec(seconds=4.0, feedback=Feedback.paper()))
+    assert not closed.open_loop and open_walk.open_loop
     assert closed.phase_resets == int(closed.resets.sum())
     assert not np.array_equal(closed.joint_targets[:50], open_walk.joint_targets[:50])
 
@@ -108,11 +109,11 @@ def test_the_walk_is_the_ga_fitness_and_reproducible(open_walk: nao_cpg.WalkResu
 def test_a_fall_stops_the_walk_unless_told_otherwise() -> None:
     # Table 3's upper bounds throw the robot over at once.
     upper = nao_cpg.CpgParams.bounds()[:, 1]
-    r = nao_cpg.walk(upper, seconds=4.0, open_loop=True)
+    r = nao_cpg.walk(upper, WalkSpec(seconds=4.0))
     assert r.fell and r.fitness == 0.0
     assert r.fall_time_s == pytest.approx(r.t[-1])
     assert len(r) < round(4.0 / r.dt)
-    on = nao_cpg.walk(upper, seconds=4.0, open_loop=True, stop_on_fall=False)
+    on = nao_cpg.walk(upper, WalkSpec(seconds=4.0, stop_on_fall=False))
     assert len(on) == round(4.0 / on.dt)
     assert on.fall_time_s == r.fall_time_s and on.distance_m == r.distance_m
     np.testing.assert_array_equal(on.torso[: len(r)], r.torso)
@@ -123,18 +124,20 @@ JUMP_GAIT = pathlib.Path(__file__).parents[3] / "gaits/jump-gait.json"
 
 def test_obstacles_and_course_files(tmp_path: pathlib.Path, open_walk: nao_cpg.WalkResult) -> None:
     # Obstacles from 0.2 m on, which the jump gait reaches (0.9 m in 16 s on flat ground).
-    flat = nao_cpg.walk(JUMP_GAIT, open_loop=True)
-    rough = nao_cpg.walk(JUMP_GAIT, open_loop=True, obstacles=10, seed=1)
+    flat = nao_cpg.walk(JUMP_GAIT, WalkSpec())
+    rough = nao_cpg.walk(JUMP_GAIT, WalkSpec(ground=RandomCourse(seed=1, obstacles=10)))
     assert rough.obstacles == 10 and flat.distance_m > 0.2
     course = json.loads(rough.course)
     assert len(course["obstacles"]) == 10
     assert not np.array_equal(rough.torso, flat.torso[: len(rough)])
-    other = nao_cpg.walk(JUMP_GAIT, open_loop=True, obstacles=10, seed=2, seconds=0.1)
+    other = nao_cpg.walk(
+        JUMP_GAIT, WalkSpec(seconds=0.1, ground=RandomCourse(seed=2, obstacles=10))
+    )
     assert other.course != rough.course
     # The same course from a file is the same walk.
     path = tmp_path / "course.json"
     path.write_text(rough.course)
-    from_file = nao_cpg.walk(JUMP_GAIT, open_loop=True, terrain=path)
+    from_file = nao_cpg.walk(JUMP_GAIT, WalkSpec(ground=Course.from_file(path)))
     np.testing.assert_array_equal(from_file.torso, rough.torso)
     assert json.loads(open_walk.course) == {"obstacles": []}
 
@@ -142,20 +145,18 @@ def test_obstacles_and_course_files(tmp_path: pathlib.Path, open_walk: nao_cpg.W
 def test_a_gait_file_is_its_genes(tmp_path: pathlib.Path) -> None:
     gait = json.loads(JUMP_GAIT.read_text())
     genes = nao_cpg.CpgParams.from_dict(gait["params"])
-    by_path = nao_cpg.walk(JUMP_GAIT, seconds=1.0, open_loop=True)
-    np.testing.assert_array_equal(
-        by_path.torso, nao_cpg.walk(genes, seconds=1.0, open_loop=True).torso
-    )
+    by_path = nao_cpg.walk(JUMP_GAIT, WalkSpec(seconds=1.0))
+    np.testing.assert_array_equal(by_path.torso, nao_cpg.walk(genes, WalkSpec(seconds=1.0)).torso)
     with pytest.raises(nao_cpg.InputFileNotFoundError, match="missing.json"):
         nao_cpg.walk(str(tmp_path / "missing.json"))
     bad = tmp_path / "bad.json"
     bad.write_text('{"params": {"kf": 0.3}}')
-    with pytest.raises(nao_cpg.InvalidParameterError, match="params"):
+    with pytest.raises(nao_cpg.InvalidParameterError, match="missing field `GAIN1`"):
         nao_cpg.Pilot(bad)
 
 
 def test_time_step_and_urdf(tmp_path: pathlib.Path) -> None:
-    r = nao_cpg.walk(seconds=1.0, dt=0.01)
+    r = nao_cpg.walk(None, WalkSpec(seconds=1.0, physics=Physics(dt=0.01)))
     assert len(r) == 100 and r.dt == pytest.approx(0.01)
     np.testing.assert_allclose(r.t, 0.01 * np.arange(1, 101), rtol=1e-6)
     # The built-in URDF written to a file is the built-in NAO...
@@ -163,13 +164,14 @@ def test_time_step_and_urdf(tmp_path: pathlib.Path) -> None:
     assert "<robot" in urdf and "LHipPitch" in urdf
     path = tmp_path / "nao.urdf"
     path.write_text(urdf)
-    builtin = nao_cpg.walk(seconds=1.0)
-    np.testing.assert_array_equal(nao_cpg.walk(seconds=1.0, urdf=path).torso, builtin.torso)
+    one_second = WalkSpec(seconds=1.0)
+    builtin = nao_cpg.walk(None, one_second)
+    np.testing.assert_array_equal(nao_cpg.walk(None, one_second, urdf=path).torso, builtin.torso)
     # ...and a heavier torso is another robot.
     heavy = tmp_path / "heavy.urdf"
     heavy.write_text(re.sub(r'<mass value="[^"]+"', '<mass value="2.0"', urdf, count=1))
     assert heavy.read_text() != urdf
-    assert not np.array_equal(nao_cpg.walk(seconds=1.0, urdf=heavy).torso, builtin.torso)
+    assert not np.array_equal(nao_cpg.walk(None, one_second, urdf=heavy).torso, builtin.torso)
 
 
 def test_a_walk_releases_the_gil() -> None:
@@ -185,7 +187,7 @@ def test_a_walk_releases_the_gil() -> None:
     thread.start()
     try:
         before = ticks
-        nao_cpg.walk(seconds=60.0, stop_on_fall=False, open_loop=True)
+        nao_cpg.walk(None, WalkSpec(seconds=60.0, stop_on_fall=False))
         during = ticks - before
     finally:
         stop.set()
@@ -205,17 +207,30 @@ def _departure(w: nao_cpg.WalkResult, start: float, end: float) -> float:
     return float(np.abs(mean[(t >= start + 2.0) & (t <= end)] - base).max())
 
 
-def test_gyro_feedback_reaches_the_walk_and_open_loop_turns_it_off() -> None:
+def test_gyro_feedback_reaches_the_walk() -> None:
     gait = json.loads((pathlib.Path(__file__).parents[3] / "gaits/gyro-gait.json").read_text())
     params = nao_cpg.CpgParams.from_dict(gait["params"])
-    plain = nao_cpg.walk(params, seconds=4.0, phase_reset=False, pose_control=False)
-    gyro = nao_cpg.walk(params, seconds=4.0, phase_reset=False, pose_control=False, gyro=0.06)
+    plain = nao_cpg.walk(params, WalkSpec(seconds=4.0))
+    gyro = nao_cpg.walk(params, WalkSpec(seconds=4.0, feedback=Feedback(gyro=0.06)))
     # The ankle targets move with the trunk's pitch rate: the walks part.
     ankle = plain.joint_names.index("LAnklePitch")
     assert not np.array_equal(plain.joint_targets[:, ankle], gyro.joint_targets[:, ankle])
-    # Open loop means no feedback at all, the gyro's included.
-    a = nao_cpg.walk(params, seconds=4.0, open_loop=True)
-    b = nao_cpg.walk(params, seconds=4.0, open_loop=True, gyro=0.06)
-    np.testing.assert_array_equal(a.joint_targets, b.joint_targets)
+    assert plain.open_loop and not gyro.open_loop
     with pytest.raises(nao_cpg.InvalidParameterError, match="k_g"):
-        nao_cpg.walk(params, seconds=1.0, gyro=-0.1)
+        nao_cpg.walk(params, WalkSpec(seconds=1.0, feedback=Feedback(gyro=-0.1)))
+
+
+def test_by_default_a_walk_is_the_walk_its_gait_replays() -> None:
+    # Bare genes: the paper's feedback on flat ground, 16 s, as `nao-cpg walk --params` has it.
+    paper = nao_cpg.walk(TABLE_4, WalkSpec(feedback=Feedback.paper()))
+    default = nao_cpg.walk(TABLE_4)
+    assert not default.open_loop
+    np.testing.assert_array_equal(default.joint_targets, paper.joint_targets)
+    assert np.array_equal(nao_cpg.walk().torso, default.torso)
+    # A gait file: its own replay (the gyro gait's gyro feedback alone).
+    gait = pathlib.Path(__file__).parents[3] / "gaits/gyro-gait.json"
+    replay = json.loads(gait.read_text())["replay"]
+    own = nao_cpg.walk(gait)
+    spec = Experiment.from_json(json.dumps({"version": 1, "walk": replay})).walk
+    assert spec.feedback == Feedback(gyro=0.06)
+    assert own.distance_m == nao_cpg.walk(gait, spec).distance_m

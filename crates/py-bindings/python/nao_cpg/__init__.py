@@ -9,19 +9,22 @@
 - :class:`PoseController` (eq. 7), :class:`PhaseResetter` (section 3.1),
   :class:`CpgController`: the closed loop, stepped from sensor arrays.
 - :func:`walk`: the CPG walking the simulated NAO (Rapier physics, built from
-  URDF), closed or open loop, on flat ground or an obstacle course; a
-  :class:`WalkResult` with the walk's metrics and numpy trajectories.
+  URDF) as a :class:`nao_cpg.spec.WalkSpec` describes the walk (feedback,
+  ground, pushes, physics); a :class:`WalkResult` with the walk's metrics
+  and numpy trajectories.
 - :mod:`nao_cpg.spec`: the experiment spec as typed classes (what a walk is,
   what a search is), the JSON of ``nao-cpg`` gait files and run folders.
-- :func:`walk_fitness`: the paper's fitness (eq. 6) of a population of genes,
-  evaluated in parallel in Rust, the GIL released (one call per Ray task);
+- :func:`walk_fitness`: the fitness of a population of genes as an
+  experiment's search scores it (by default the paper's eq. 6), evaluated in
+  parallel in Rust, the GIL released (one call per Ray task);
   :func:`nao_urdf`: the built-in NAO's URDF, to edit and walk with.
 - :class:`Pilot`: the walk's controller stepped by hand, to drive another
   physics engine (:mod:`nao_cpg.crosscheck` drives MuJoCo with it);
   :func:`servo_model`, :func:`locked_joints`, :func:`stand_pose`,
   :func:`perturbations`: what that engine needs to build the same robot.
 - :mod:`nao_cpg.ga`: the paper's genetic algorithm with a Python fitness, or
-  with the built-in walk fitness (:func:`nao_cpg.ga.run_walk`).
+  an experiment's search with the built-in walk fitness
+  (:func:`nao_cpg.ga.run_walk`).
 - :class:`EvolveJob`: ``nao-cpg evolve`` itself (its options, its output
   folder) as ask and tell; :mod:`nao_cpg.evolve` runs it on this machine or
   on a Ray cluster (``python -m nao_cpg.evolve --ray auto ...``), where each

@@ -2,10 +2,12 @@
 
 from collections.abc import Callable, Mapping, Sequence
 from os import PathLike
-from typing import Any, Literal, Protocol, final
+from typing import Any, Literal, final
 
 import numpy as np
 import numpy.typing as npt
+
+from .spec import Experiment, Feedback, WalkSpec
 
 _F32 = npt.NDArray[np.float32]
 _F64 = npt.NDArray[np.float64]
@@ -536,28 +538,13 @@ class WalkResult:
     def resets(self) -> npt.NDArray[np.bool_]: ...
     def __len__(self) -> int: ...
 
-class _ToJson(Protocol):
-    def to_json(self) -> str: ...
+_Params = CpgParams | Sequence[float] | npt.NDArray[np.floating[Any]] | str | PathLike[str]
 
 def walk(
-    params: CpgParams | Sequence[float] | npt.NDArray[np.floating[Any]] | str | PathLike[str] | None = None,
+    params: _Params | None = None,
+    spec: WalkSpec | str | None = None,
     *,
-    spec: _ToJson | str | None = None,
-    seconds: float = 16.0,
-    open_loop: bool = False,
-    obstacles: int | None = None,
-    seed: int = 0,
-    terrain: _Path | None = None,
     urdf: _Path | None = None,
-    stop_on_fall: bool = True,
-    dt: float | None = None,
-    reset_method: _ResetMethod = "hold",
-    phase_reset: bool = True,
-    pose_control: bool = True,
-    pose: PoseController | None = None,
-    pose_reference: float = 0.0,
-    pushes: Sequence[tuple[float, npt.ArrayLike] | tuple[float, npt.ArrayLike, float]] | None = None,
-    gyro: float = 0.0,
 ) -> WalkResult: ...
 def nao_urdf() -> str: ...
 def spec_canonical(text: str) -> str: ...
@@ -565,15 +552,8 @@ def spec_canonical(text: str) -> str: ...
 class Pilot:
     def __new__(
         cls,
-        params: CpgParams | Sequence[float] | npt.NDArray[np.floating[Any]] | str | PathLike[str] | None = None,
-        *,
-        open_loop: bool = False,
-        reset_method: str = "hold",
-        phase_reset: bool = True,
-        pose_control: bool = True,
-        pose: PoseController | None = None,
-        pose_reference: float = 0.0,
-        gyro: float = 0.0,
+        params: _Params | None = None,
+        feedback: Feedback | None = None,
     ) -> Pilot: ...
     @property
     def joint_names(self) -> list[str]: ...
@@ -597,36 +577,22 @@ def stand_pose() -> dict[str, float]: ...
 def perturbations(n: int) -> list[list[tuple[float, tuple[float, float, float]]]]: ...
 def walk_fitness(
     genes: npt.ArrayLike,
+    experiment: Experiment | str | None = None,
     *,
-    seconds: float = 16.0,
     threads: int | None = None,
     urdf: _Path | None = None,
 ) -> _F64: ...
 def ga_run_walk(
+    experiment: Experiment | str | None = None,
     *,
-    population: int = 200,
-    generations: int = 50,
-    seed: int = 0,
-    seconds: float = 16.0,
     threads: int | None = None,
     checkpoint_dir: _Path | None = None,
     callback: Callable[[GenerationStats], Any] | None = None,
     urdf: _Path | None = None,
-    crossover_probability: float = 0.8,
-    mutation_probability: float = 0.1,
-    elites: int = 1,
-    crossover: Literal["blend", "arithmetic", "uniform", "single_point"] = "blend",
-    blend_alpha: float = 0.5,
-    mutation: Literal["gaussian", "uniform"] = "uniform",
-    mutation_sigma: float = 0.1,
-    negative_fitness: Literal["clamp", "shift"] = "clamp",
-    convergence_epsilon: float = 0.01,
-    convergence_window: int = 25,
 ) -> GaResult: ...
 def ga_resume_walk(
     checkpoint_dir: _Path,
     *,
-    seconds: float = 16.0,
     threads: int | None = None,
     callback: Callable[[GenerationStats], Any] | None = None,
     urdf: _Path | None = None,

@@ -26,7 +26,6 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 
 import nao_cpg
 from nao_cpg import mujoco_nao
@@ -186,9 +185,10 @@ def crosscheck(
     pushes = perturbations(runs)
     rapier_runs = []
     for p in pushes:
-        walk_pushes = [(at, np.asarray(j, dtype=np.float32)) for at, j in p]
-        r = nao_cpg.walk(genes, seconds=seconds, pushes=walk_pushes or None,
-                         **options.walk_kwargs())
+        walk_pushes = [nao_cpg.spec.Push(at, (float(j[0]), float(j[1]), float(j[2])))
+                       for at, j in p]
+        r = nao_cpg.walk(genes, nao_cpg.spec.WalkSpec(
+            seconds=seconds, feedback=options.feedback(), pushes=walk_pushes))
         rapier_runs.append(_rapier_metrics(r))
     rapier = _summary(rapier_runs)
     out: dict[str, Any] = {

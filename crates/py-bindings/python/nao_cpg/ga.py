@@ -16,13 +16,21 @@ the fitness, the genes, the seed and the generation::
     values = [v if math.isfinite(v) else 0.0 for v in values]
     assert values == list(evaluate_population(fitness, genes, seed, generation))
 
-:func:`run_walk` runs the GA with the built-in walk fitness instead (the
-paper's eq. 6 on an open-loop walk of the simulated NAO, as the CLI's
-``nao-cpg evolve`` does), in parallel on ``threads`` Rust threads with the
-GIL released; :func:`resume_walk` continues such a run from its checkpoint.
-:func:`nao_cpg.walk_fitness` evaluates a population with that fitness, a
-pure function of the genes: ``examples/ray_evaluate.py`` spreads it over a
-Ray cluster and gets exactly the in-process values.
+:func:`run_walk` runs the search of a :class:`nao_cpg.spec.Experiment`
+instead, exactly as ``nao-cpg evolve --spec`` runs it (its walk, courses,
+shaping and ``search.ga`` settings; by default the paper's: eq. 6 on an
+open-loop walk of the simulated NAO), in parallel on ``threads`` Rust
+threads with the GIL released; :func:`resume_walk` continues such a run
+from its checkpoint folder, which keeps the experiment as ``evolve.json``::
+
+    from nao_cpg.spec import Experiment, GaSettings, SearchSpec, WalkSpec
+    search = Experiment(walk=WalkSpec(seconds=4.0),
+                        search=SearchSpec(ga=GaSettings(population=20, generations=5)))
+    best = run_walk(search, checkpoint_dir="runs/short").best_genes
+
+:func:`nao_cpg.walk_fitness` evaluates a population with an experiment's
+fitness, a pure function of the genes: ``examples/ray_evaluate.py`` spreads
+it over a Ray cluster and gets exactly the in-process values.
 
 Exceptions raised by the fitness or the callback stop the run and propagate
 unchanged; bad settings raise :class:`nao_cpg.InvalidParameterError`, bad

@@ -30,6 +30,7 @@ import numpy as np
 import numpy.typing as npt
 
 import nao_cpg
+from nao_cpg.spec import Feedback
 
 try:
     import mujoco  # type: ignore[import-untyped, import-not-found, unused-ignore]
@@ -702,7 +703,8 @@ class Controller(Protocol):
 
 @dataclass(frozen=True)
 class ControlOptions:
-    """The closed-loop keywords of ``nao_cpg.walk`` (and ``nao_cpg.Pilot``)."""
+    """The controller of a cross-check, as its command line gives it: its :meth:`feedback`
+    is what ``nao_cpg.walk`` and ``nao_cpg.Pilot`` take."""
 
     open_loop: bool = False
     reset_method: str = "hold"
@@ -714,21 +716,21 @@ class ControlOptions:
     k1: float | None = None
     ki: float | None = None
 
-    def pose(self) -> Any:
-        """The ``PoseController`` of k1 and ki, or ``None`` for the default one."""
-        if self.k1 is None and self.ki is None:
-            return None
-        k1 = self.k1 if self.k1 is not None else 10.0
-        return nao_cpg.PoseController(k1=k1, ki=self.ki or 0.0)
-
-    def walk_kwargs(self) -> dict[str, Any]:
-        """The keywords of ``nao_cpg.walk`` and ``nao_cpg.Pilot``."""
-        kwargs = self.describe()
-        del kwargs["k1"], kwargs["ki"]
-        pose = self.pose()
-        if pose is not None:
-            kwargs["pose"] = pose
-        return kwargs
+    def feedback(self) -> Feedback:
+        """The feedback of ``nao_cpg.walk``'s ``WalkSpec`` and of ``nao_cpg.Pilot``."""
+        if self.reset_method not in ("hold", "jump"):
+            raise ValueError(f"reset_method must be hold or jump, got {self.reset_method!r}")
+        if self.open_loop:
+            return Feedback(pose_reference_s=self.pose_reference)
+        return Feedback(
+            phase_reset=self.phase_reset,
+            reset_method="jump" if self.reset_method == "jump" else "hold",
+            pose_control=self.pose_control,
+            k1=self.k1 if self.k1 is not None else 10.0,
+            ki=self.ki if self.ki is not None else 0.0,
+            pose_reference_s=self.pose_reference,
+            gyro=self.gyro,
+        )
 
     def describe(self) -> dict[str, Any]:
         """The options as plain JSON values."""
@@ -803,7 +805,7 @@ def walk_mujoco(
     nao = sim if sim is not None else NaoMujoco(contact=contact, dt=dt)
     nao.reset()
     s = nao.sensors()
-    controller: Controller = nao_cpg.Pilot(genes, **options.walk_kwargs())
+    controller: Controller = nao_cpg.Pilot(genes, options.feedback())
     # The controller may also name the locked joints: their targets have no joint here.
     driven = [(k, nao.joint_names.index(n)) for k, n in enumerate(controller.joint_names)
               if n in nao.joint_names]

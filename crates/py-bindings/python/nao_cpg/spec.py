@@ -4,19 +4,27 @@ They mirror ``nao_walk::spec`` field for field and serialise to the same version
 ``nao-cpg evolve --spec``, gait files and run folders (``evolve.json``) hold; the Rust side
 checks every setting (:func:`check`). A field left at its default is the paper's choice::
 
-    from nao_cpg.spec import Experiment, Feedback, WalkSpec
+    from nao_cpg.spec import Experiment, Feedback, SearchSpec, WalkSpec
     spec = Experiment(walk=WalkSpec(seconds=8.0, feedback=Feedback(gyro=0.06)))
-    nao_cpg.walk("gaits/gyro-gait.json", spec=spec.walk)
+    nao_cpg.walk("gaits/gyro-gait.json", spec.walk)
+    nao_cpg.ga.run_walk(Experiment(search=SearchSpec()))   # the paper's search
+
+A field of the wrong type is a ``TypeError`` naming it (``WalkSpec.seconds must be a float,
+got str``), raised when the spec is written.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import json
+import math
+import os
+import types
+import typing
 from dataclasses import dataclass, field
-from typing import Any, Literal, Union
+from typing import Any, ClassVar, Literal, Union
 
-from ._nao_cpg import spec_canonical
+from ._nao_cpg import InvalidParameterError, TerrainError, spec_canonical
 
 VERSION = 1
 """The spec format's version."""
@@ -51,6 +59,7 @@ class Feedback:
 class RandomCourse:
     """A seeded random obstacle course."""
 
+    KIND: ClassVar[str] = "random"
     seed: int = 0
     obstacles: int = 8
     max_height_m: float = 0.012
@@ -61,12 +70,40 @@ class RandomCourse:
 class Flat:
     """Flat ground, the paper's."""
 
+    KIND: ClassVar[str] = "flat"
+
 
 @dataclass
 class Course:
     """Given obstacles, as nao-sim's terrain JSON has them."""
 
+    KIND: ClassVar[str] = "course"
     obstacles: list[dict[str, Any]] = field(default_factory=list)
+
+    @staticmethod
+    def from_file(path: str | os.PathLike[str]) -> Course:
+        """The course of a terrain file (nao-sim's JSON, ``{"obstacles": [...]}``), checked: a
+        :class:`nao_cpg.TerrainError` (its ``path`` the file) names what is wrong."""
+
+        def bad(why: str) -> TerrainError:
+            e = TerrainError(f"terrain {os.fspath(path)}: {why}")
+            e.path = os.fspath(path)
+            return e
+
+        with open(path, encoding="utf-8") as f:
+            text = f.read()
+        try:
+            doc = json.loads(text)
+        except ValueError as e:
+            raise bad(f"cannot parse the terrain: {e}") from None
+        if not isinstance(doc, dict) or not isinstance(doc.get("obstacles"), list):
+            raise bad('cannot parse the terrain: no "obstacles" list')
+        course = Course(obstacles=doc["obstacles"])
+        try:
+            WalkSpec(ground=course).to_json()
+        except InvalidParameterError as e:
+            raise bad(str(e)) from None
+        return course
 
 
 Ground = Union[Flat, Course, RandomCourse]
@@ -111,7 +148,7 @@ class WalkSpec:
     stop_on_fall: bool = True
 
     def to_json(self) -> str:
-        """This walk as a checked spec's JSON (what ``nao_cpg.walk(spec=...)`` reads)."""
+        """This walk as a checked spec's JSON (what ``nao_cpg.walk(params, spec)`` reads)."""
         return Experiment(walk=self).to_json()
 
 
@@ -136,21 +173,78 @@ class Shaping:
 
 
 @dataclass
+class BlendCrossover:
+    """Blend crossover BLX-α (the default): each child gene drawn from the parents' interval
+    widened by ``alpha`` times its length on both sides."""
+
+    KIND: ClassVar[str] = "blend"
+    alpha: float = 0.5
+
+
+@dataclass
+class ArithmeticCrossover:
+    """Whole arithmetic crossover: children ``λa + (1-λ)b`` and ``(1-λ)a + λb``."""
+
+    KIND: ClassVar[str] = "arithmetic"
+
+
+@dataclass
+class UniformCrossover:
+    """Each gene swapped between the children with probability ½."""
+
+    KIND: ClassVar[str] = "uniform"
+
+
+@dataclass
+class SinglePointCrossover:
+    """The tails after a random cut swapped."""
+
+    KIND: ClassVar[str] = "single_point"
+
+
+Crossover = Union[BlendCrossover, ArithmeticCrossover, UniformCrossover, SinglePointCrossover]
+
+
+@dataclass
+class UniformMutation:
+    """A mutated gene redrawn uniformly within its bounds (the default)."""
+
+    KIND: ClassVar[str] = "uniform"
+
+
+@dataclass
+class GaussianMutation:
+    """A normal deviate of ``sigma`` times the gene's range added, then clipped."""
+
+    KIND: ClassVar[str] = "gaussian"
+    sigma: float = 0.1
+
+
+Mutation = Union[UniformMutation, GaussianMutation]
+
+
+@dataclass
+class Convergence:
+    """Early stopping: the best fitness of the last ``window`` generations spans less than
+    ``epsilon`` (0: never) and is positive."""
+
+    epsilon: float = 0.01
+    window: int = 25
+
+
+@dataclass
 class GaSettings:
-    """The genetic algorithm's settings (``ga::GaConfig``); operators by name."""
+    """The genetic algorithm's settings, ``ga::GaConfig`` field for field."""
 
     population: int = 200
     generations: int = 50
     crossover_probability: float = 0.8
     mutation_probability: float = 0.1
     elites: int = 1
-    crossover: Literal["blend", "arithmetic", "uniform", "single_point"] = "blend"
-    blend_alpha: float = 0.5
-    mutation: Literal["uniform", "gaussian"] = "uniform"
-    mutation_sigma: float = 0.1
+    crossover: Crossover = field(default_factory=BlendCrossover)
+    mutation: Mutation = field(default_factory=UniformMutation)
     negative_fitness: Literal["clamp", "shift"] = "clamp"
-    convergence_epsilon: float = 0.01
-    convergence_window: int = 25
+    convergence: Convergence = field(default_factory=Convergence)
     seed: int = 0
 
 
@@ -171,10 +265,11 @@ class Experiment:
     search: SearchSpec | None = None
 
     def to_dict(self) -> dict[str, Any]:
-        """The spec's JSON object."""
-        out: dict[str, Any] = {"version": VERSION, "walk": _walk_dict(self.walk)}
+        """The spec's JSON object; a field of the wrong type is a ``TypeError`` naming it."""
+        _check_types(self, "Experiment")
+        out: dict[str, Any] = {"version": VERSION, "walk": _plain(self.walk)}
         if self.search is not None:
-            out["search"] = _search_dict(self.search)
+            out["search"] = _plain(self.search)
         return out
 
     def to_json(self) -> str:
@@ -185,8 +280,8 @@ class Experiment:
     def from_json(text: str) -> Experiment:
         """Reads a spec (checked first), e.g. a run's ``evolve.json``."""
         d = json.loads(check(text))
-        walk = _walk_of(d.get("walk", {}))
-        search = _search_of(d["search"]) if "search" in d else None
+        walk = _read(WalkSpec, d.get("walk", {}))
+        search = _read(SearchSpec, d["search"]) if "search" in d else None
         return Experiment(walk=walk, search=search)
 
 
@@ -196,96 +291,118 @@ def check(text: str) -> str:
     return spec_canonical(text)
 
 
-def _walk_dict(w: WalkSpec) -> dict[str, Any]:
-    d = dataclasses.asdict(w)
-    g = w.ground
-    if isinstance(g, Flat):
-        d["ground"] = {"kind": "flat"}
-    elif isinstance(g, Course):
-        d["ground"] = {"kind": "course", "obstacles": g.obstacles}
-    else:
-        d["ground"] = {"kind": "random", **dataclasses.asdict(g)}
-    d["pushes"] = [
-        {"at_s": p.at_s, "impulse_n_s": list(p.impulse_n_s), "duration_s": p.duration_s}
-        for p in w.pushes
-    ]
-    return d
+def _plain(value: Any, tp: Any = None) -> Any:
+    """``value`` (of type ``tp``) as the spec's JSON has it: a dataclass as an object, with its
+    ``kind`` where it is a variant of a tagged union (a ground, a GA operator); a tuple as a
+    list."""
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        hints = _hints(type(value))
+        out = {f.name: _plain(getattr(value, f.name), hints[f.name])
+               for f in dataclasses.fields(value)}
+        tagged = typing.get_origin(tp) in (Union, types.UnionType) and any(
+            hasattr(a, "KIND") for a in typing.get_args(tp)
+        )
+        return {"kind": type(value).KIND, **out} if tagged else out
+    if isinstance(value, (list, tuple)):
+        args = typing.get_args(tp)
+        return [_plain(v, args[0] if len(args) == 1 else None) for v in value]
+    return value
 
 
-def _search_dict(s: SearchSpec) -> dict[str, Any]:
-    g = s.ga
-    crossover: dict[str, Any] = {"kind": g.crossover}
-    if g.crossover == "blend":
-        crossover["alpha"] = g.blend_alpha
-    mutation: dict[str, Any] = {"kind": g.mutation}
-    if g.mutation == "gaussian":
-        mutation["sigma"] = g.mutation_sigma
-    return {
-        "courses": None if s.courses is None else dataclasses.asdict(s.courses),
-        "fitness": dataclasses.asdict(s.fitness),
-        "ga": {
-            "population": g.population,
-            "generations": g.generations,
-            "crossover_probability": g.crossover_probability,
-            "mutation_probability": g.mutation_probability,
-            "elites": g.elites,
-            "crossover": crossover,
-            "mutation": mutation,
-            "negative_fitness": g.negative_fitness,
-            "convergence": {"epsilon": g.convergence_epsilon, "window": g.convergence_window},
-            "seed": g.seed,
-        },
-    }
+def _hints(cls: type) -> dict[str, Any]:
+    return typing.get_type_hints(cls)
 
 
-def _walk_of(d: dict[str, Any]) -> WalkSpec:
-    g = d["ground"]
-    ground: Ground
-    if g["kind"] == "flat":
-        ground = Flat()
-    elif g["kind"] == "course":
-        ground = Course(obstacles=g["obstacles"])
-    else:
-        ground = RandomCourse(**{k: v for k, v in g.items() if k != "kind"})
-    return WalkSpec(
-        seconds=d["seconds"],
-        feedback=Feedback(**d["feedback"]),
-        ground=ground,
-        pushes=[
-            Push(p["at_s"], _vector(p["impulse_n_s"]), p.get("duration_s", 0.0))
-            for p in d["pushes"]
-        ],
-        physics=Physics(**d["physics"]),
-        cpg_warmup_s=d["cpg_warmup_s"],
-        ramp_s=d["ramp_s"],
-        stop_on_fall=d["stop_on_fall"],
-    )
+def _read(tp: Any, value: Any) -> Any:
+    """The typed form of ``value``, checked JSON of type ``tp``."""
+    origin = typing.get_origin(tp)
+    if origin in (Union, types.UnionType):
+        options = [a for a in typing.get_args(tp) if a is not type(None)]
+        if value is None:
+            return None
+        if isinstance(value, dict) and "kind" in value:
+            for option in options:
+                if getattr(option, "KIND", None) == value["kind"]:
+                    return _read(option, {k: v for k, v in value.items() if k != "kind"})
+        return _read(options[0], value)
+    if dataclasses.is_dataclass(tp) and isinstance(tp, type):
+        hints = _hints(tp)
+        return tp(**{k: _read(hints[k], v) for k, v in value.items() if k != "kind"})
+    if origin is tuple:
+        return tuple(value)
+    if origin is list:
+        (item,) = typing.get_args(tp)
+        return [_read(item, v) for v in value]
+    return value
 
 
-def _vector(v: list[float]) -> tuple[float, float, float]:
-    x, y, z = v
-    return (x, y, z)
+def _describe(tp: Any) -> str:
+    origin = typing.get_origin(tp)
+    if origin in (Union, types.UnionType):
+        return " or ".join(_describe(a) for a in typing.get_args(tp))
+    if origin is Literal:
+        return " or ".join(repr(a) for a in typing.get_args(tp))
+    if tp is type(None):
+        return "None"
+    if origin is not None:
+        return str(tp).replace("typing.", "")
+    return getattr(tp, "__name__", str(tp))
 
 
-def _search_of(d: dict[str, Any]) -> SearchSpec:
-    c = d.get("courses")
-    ga = d["ga"]
-    return SearchSpec(
-        courses=None if c is None else Courses(c["count"], RandomCourse(**c["course"])),
-        fitness=Shaping(**d["fitness"]),
-        ga=GaSettings(
-            population=ga["population"],
-            generations=ga["generations"],
-            crossover_probability=ga["crossover_probability"],
-            mutation_probability=ga["mutation_probability"],
-            elites=ga["elites"],
-            crossover=ga["crossover"]["kind"],
-            blend_alpha=ga["crossover"].get("alpha", 0.5),
-            mutation=ga["mutation"]["kind"],
-            mutation_sigma=ga["mutation"].get("sigma", 0.1),
-            negative_fitness=ga["negative_fitness"],
-            convergence_epsilon=ga["convergence"]["epsilon"],
-            convergence_window=ga["convergence"]["window"],
-            seed=ga["seed"],
-        ),
-    )
+def _fits(tp: Any, value: Any, where: str) -> bool:
+    """Whether ``value`` is of type ``tp``; a nested dataclass is checked field by field (its
+    own error then names the field)."""
+    origin = typing.get_origin(tp)
+    if tp is Any:
+        return True
+    if tp is type(None):
+        return value is None
+    if origin in (Union, types.UnionType):
+        for option in typing.get_args(tp):
+            if dataclasses.is_dataclass(option) and isinstance(value, option):
+                _check_types(value, where)
+                return True
+            if not dataclasses.is_dataclass(option) and _fits(option, value, where):
+                return True
+        return False
+    if origin is Literal:
+        return value in typing.get_args(tp)
+    if dataclasses.is_dataclass(tp) and isinstance(tp, type):
+        if not isinstance(value, tp):
+            return False
+        _check_types(value, where)
+        return True
+    if origin is list:
+        (item,) = typing.get_args(tp)
+        return isinstance(value, list) and all(
+            _fits(item, v, f"{where}[{i}]") for i, v in enumerate(value)
+        )
+    if origin is tuple:
+        items = typing.get_args(tp)
+        return (isinstance(value, (tuple, list)) and len(value) == len(items)
+                and all(_fits(t, v, where) for t, v in zip(items, value)))
+    if origin is dict:
+        return isinstance(value, dict)
+    if tp is float:
+        if not isinstance(value, (int, float)) or isinstance(value, bool):
+            return False
+        if not math.isfinite(value):
+            # JSON holds no NaN or infinity: named here, not as a syntax error in Rust.
+            raise InvalidParameterError(f"{where} must be finite, got {value}")
+        return True
+    if tp is int:
+        return isinstance(value, int) and not isinstance(value, bool)
+    return isinstance(value, tp)
+
+
+def _check_types(obj: Any, where: str) -> None:
+    """A ``TypeError`` naming the first field of ``obj`` (a spec dataclass, ``where``) whose
+    value is not of its declared type."""
+    for f in dataclasses.fields(obj):
+        value = getattr(obj, f.name)
+        name = f"{where}.{f.name}"
+        if not _fits(_hints(type(obj))[f.name], value, name):
+            raise TypeError(
+                f"{name} must be {_describe(_hints(type(obj))[f.name])}, "
+                f"got {type(value).__name__} {value!r}"
+            )

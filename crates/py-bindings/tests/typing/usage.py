@@ -6,7 +6,19 @@ import numpy.typing as npt
 
 import nao_cpg
 from nao_cpg import ga
-from nao_cpg.spec import Experiment, Feedback, RandomCourse, SearchSpec, WalkSpec
+from nao_cpg.spec import (
+    Course,
+    Experiment,
+    Feedback,
+    GaSettings,
+    GaussianMutation,
+    Physics,
+    Push,
+    RandomCourse,
+    SearchSpec,
+    Shaping,
+    WalkSpec,
+)
 
 
 def fitness(genes: npt.NDArray[np.float64], seed: int) -> float:
@@ -49,7 +61,13 @@ def main() -> None:
     seed: int = ga.evaluation_seed(0, 0, 1)
 
     walked: nao_cpg.WalkResult = nao_cpg.walk(
-        params, seconds=2.0, open_loop=True, obstacles=3, seed=1, dt=0.01, stop_on_fall=False
+        params,
+        WalkSpec(
+            seconds=2.0,
+            ground=RandomCourse(seed=1, obstacles=3),
+            physics=Physics(dt=0.01),
+            stop_on_fall=False,
+        ),
     )
     torso: npt.NDArray[np.float64] = walked.torso
     fsr: npt.NDArray[np.float32] = walked.fsr
@@ -57,15 +75,29 @@ def main() -> None:
     fall_time: float | None = walked.fall_time_s
     pushed: nao_cpg.WalkResult = nao_cpg.walk(
         params,
-        seconds=1.0,
-        pose=nao_cpg.PoseController(k1=0.5, ki=2.0),
-        pose_reference=0.3,
-        pushes=[(0.5, [0.2, 0.0, 0.0]), (0.6, np.array([0.0, 1.0, 0.0]), 0.2)],
+        WalkSpec(
+            seconds=1.0,
+            feedback=Feedback(phase_reset=True, pose_control=True, k1=0.5, ki=2.0,
+                              pose_reference_s=0.3),
+            pushes=[Push(0.5, (0.2, 0.0, 0.0)), Push(0.6, (0.0, 1.0, 0.0), 0.2)],
+            ground=Course(obstacles=[]),
+        ),
+        urdf=None,
     )
+    pilot = nao_cpg.Pilot("gaits/gyro-gait.json", Feedback(gyro=0.06))
+    step: npt.NDArray[np.float32] = pilot.step(10.0, 10.0, 0.0, 0.0)
     pitch: npt.NDArray[np.float32] = pushed.trunk_pitch
     population = np.tile(params.genes.astype(np.float64), (2, 1))
-    walk_values: npt.NDArray[np.float64] = nao_cpg.walk_fitness(population, seconds=1.0, threads=1)
-    evolved: ga.GaResult = ga.run_walk(population=4, generations=1, seconds=0.5, threads=1)
+    small = Experiment(
+        walk=WalkSpec(seconds=0.5),
+        search=SearchSpec(
+            fitness=Shaping(fall_credit=0.5),
+            ga=GaSettings(population=4, generations=1, mutation=GaussianMutation(0.2)),
+        ),
+    )
+    walk_values: npt.NDArray[np.float64] = nao_cpg.walk_fitness(population, small, threads=1)
+    evolved: ga.GaResult = ga.run_walk(small, threads=1, checkpoint_dir="/tmp/typing-walk-ga")
+    resumed: ga.GaResult = ga.resume_walk("/tmp/typing-walk-ga", threads=1)
     urdf: str = nao_cpg.nao_urdf()
 
     try:
@@ -95,7 +127,7 @@ def main() -> None:
     job.finish()
 
     print(output, t, state, targets, names, correction, resets, phase, best, history, values, seed)
-    print(torso, fsr, fell, fall_time, walk_values, evolved, len(urdf))
+    print(torso, fsr, fell, fall_time, walk_values, evolved, resumed, step, len(urdf))
 
 
 
@@ -103,7 +135,7 @@ def typed_spec() -> float:
     walk = WalkSpec(seconds=2.0, feedback=Feedback(gyro=0.06), ground=RandomCourse(seed=1))
     spec = Experiment(walk=walk, search=SearchSpec())
     back: Experiment = Experiment.from_json(spec.to_json())
-    result = nao_cpg.walk(spec=back.walk)
+    result = nao_cpg.walk(None, back.walk)
     return result.distance_m
 
 
