@@ -61,13 +61,6 @@ impl PyPoseCorrection {
     }
 }
 
-impl PyPoseController {
-    /// The controller itself.
-    pub(crate) fn controller(&self) -> PoseController {
-        self.inner
-    }
-}
-
 #[pymethods]
 impl PyPoseController {
     #[new]
