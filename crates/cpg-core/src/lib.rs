@@ -5,7 +5,8 @@
 //! - [`oscillator`]: Matsuoka's oscillator (eqs. 1–5, Table 1).
 //! - [`network`]: the pacemaker/slave network of Fig. 3 as data, the 11
 //!   genes with Table 3's bounds and Table 4's values, and the mapping of
-//!   oscillator outputs to the NAO's joint targets (Table 2 for the rest).
+//!   oscillator outputs to the NAO's joint targets: [`PAPER_DRIVEN_JOINTS`]
+//!   from the network, [`PAPER_HELD_JOINTS`] at Table 2's angles.
 //! - [`phase`]: the pacemaker's phase from its zero crossings.
 //! - [`feedback`]: phase resetting from support-leg changes (§3.1), the
 //!   pose controller of eq. 7, and (beyond the paper) gyro feedback to the
@@ -72,7 +73,8 @@ pub use controller::{ControllerConfig, ControllerStep, CpgController, ResetMetho
 pub use error::CpgError;
 pub use network::{
     CpgParams, GENE_COUNT, Gene, JOINT_COUNT, Joint, JointAngles, Network, NetworkInputs,
-    NetworkOutput, PAPER_OSCILLATORS, PaperNetwork, Topology,
+    NetworkOutput, PAPER_DRIVEN_JOINTS, PAPER_HELD_JOINTS, PAPER_OSCILLATORS, PaperNetwork,
+    Topology,
 };
 pub use oscillator::{
     Coupling, Feedback, Integrator, LimitCycle, Oscillator, OscillatorParams, OscillatorState,

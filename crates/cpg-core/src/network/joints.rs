@@ -76,6 +76,25 @@ impl fmt::Display for Joint {
     }
 }
 
+/// The joints the paper holds still while the CPG walks, at their Table 2
+/// angles, rad: head, `HipYawPitch`, shoulder roll, elbows, and the wrists,
+/// which the paper does not list, at 0. They are the joints
+/// [`PAPER_DRIVEN_JOINTS`](super::PAPER_DRIVEN_JOINTS) leaves out.
+pub const PAPER_HELD_JOINTS: [(Joint, Real); 12] = [
+    (Joint::HeadYaw, 0.0),
+    (Joint::HeadPitch, 0.0),
+    (Joint::LHipYawPitch, 0.0),
+    (Joint::RHipYawPitch, 0.0),
+    (Joint::LShoulderRoll, 0.23),
+    (Joint::RShoulderRoll, -0.23),
+    (Joint::LElbowYaw, -1.51),
+    (Joint::RElbowYaw, 1.51),
+    (Joint::LElbowRoll, -0.5),
+    (Joint::RElbowRoll, 0.5),
+    (Joint::LWristYaw, 0.0),
+    (Joint::RWristYaw, 0.0),
+];
+
 /// One angle per [`Joint`], in radians, in the NAO's sign conventions.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
@@ -102,21 +121,16 @@ impl JointAngles {
         Joint::ALL.into_iter().zip(self.0.iter().copied())
     }
 
-    /// The paper's Table 2: the angles of the joints the CPG does not drive
-    /// (head, shoulder roll, elbows, `HipYawPitch`); the wrists, which the
-    /// paper does not list, at 0. The CPG-driven joints are 0 here.
+    /// The paper's Table 2: the angles of [`PAPER_HELD_JOINTS`], the joints
+    /// the CPG does not drive; the CPG-driven joints are 0 here.
     pub const fn table_2() -> Self {
         let mut a = [0.0; JOINT_COUNT];
-        a[Joint::HeadPitch.index()] = 0.0;
-        a[Joint::HeadYaw.index()] = 0.0;
-        a[Joint::LShoulderRoll.index()] = 0.23;
-        a[Joint::RShoulderRoll.index()] = -0.23;
-        a[Joint::LElbowYaw.index()] = -1.51;
-        a[Joint::RElbowYaw.index()] = 1.51;
-        a[Joint::LElbowRoll.index()] = -0.5;
-        a[Joint::RElbowRoll.index()] = 0.5;
-        a[Joint::LHipYawPitch.index()] = 0.0;
-        a[Joint::RHipYawPitch.index()] = 0.0;
+        let mut i = 0;
+        while i < PAPER_HELD_JOINTS.len() {
+            let (joint, angle) = PAPER_HELD_JOINTS[i];
+            a[joint.index()] = angle;
+            i += 1;
+        }
         Self(a)
     }
 }

@@ -7,8 +7,8 @@ mod joints;
 mod topology;
 
 pub use genes::{CpgParams, GENE_COUNT, Gene};
-pub use joints::{JOINT_COUNT, Joint, JointAngles};
-pub use topology::{Bias, Gain, Node, PAPER_OSCILLATORS, Topology, Weight};
+pub use joints::{JOINT_COUNT, Joint, JointAngles, PAPER_HELD_JOINTS};
+pub use topology::{Bias, Gain, Node, PAPER_DRIVEN_JOINTS, PAPER_OSCILLATORS, Topology, Weight};
 
 mod soa;
 

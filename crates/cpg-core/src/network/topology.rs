@@ -120,7 +120,42 @@ impl<const N: usize> Topology<N> {
     pub fn node_of(&self, joint: Joint) -> Option<usize> {
         self.nodes.iter().position(|n| n.joint == Some(joint))
     }
+
+    /// Whether an oscillator drives `joint`.
+    pub const fn drives(&self, joint: Joint) -> bool {
+        let mut i = 0;
+        while i < N {
+            if let Some(driven) = self.nodes[i].joint
+                && driven.index() == joint.index()
+            {
+                return true;
+            }
+            i += 1;
+        }
+        false
+    }
+
+    /// The joints its oscillators drive, in [`Joint::ALL`] order (the order of a walk's
+    /// targets). `M` must be their number: anything else panics, at compile time in a const.
+    pub const fn driven_joints<const M: usize>(&self) -> [Joint; M] {
+        let mut out = [Joint::HeadYaw; M];
+        let (mut i, mut k) = (0, 0);
+        while i < Joint::ALL.len() {
+            if self.drives(Joint::ALL[i]) {
+                assert!(k < M, "more driven joints than M");
+                out[k] = Joint::ALL[i];
+                k += 1;
+            }
+            i += 1;
+        }
+        assert!(k == M, "fewer driven joints than M");
+        out
+    }
 }
+
+/// The 12 joints the paper's network drives (Fig. 3, Table 2), in [`Joint::ALL`] order: the
+/// order of a walk's targets. The others are [`PAPER_HELD_JOINTS`](super::PAPER_HELD_JOINTS).
+pub const PAPER_DRIVEN_JOINTS: [Joint; PAPER_OSCILLATORS - 1] = Topology::paper().driven_joints();
 
 impl Topology<PAPER_OSCILLATORS> {
     /// The paper's network (Fig. 3) in the reading of DESIGN §3: a pacemaker
@@ -223,6 +258,7 @@ impl Default for Topology<PAPER_OSCILLATORS> {
 
 #[cfg(test)]
 mod tests {
+    use super::super::{JointAngles, PAPER_HELD_JOINTS};
     use super::*;
 
     #[test]
@@ -230,6 +266,22 @@ mod tests {
         let t = Topology::paper();
         assert_eq!(Topology::new(*t.nodes(), 0), Ok(t));
         assert_eq!(t.node_of(Joint::RAnkleRoll), Some(10));
+    }
+
+    #[test]
+    fn the_paper_drives_twelve_joints_and_holds_the_other_twelve() {
+        for joint in Joint::ALL {
+            let held = PAPER_HELD_JOINTS
+                .iter()
+                .filter(|(j, _)| *j == joint)
+                .count();
+            let driven = PAPER_DRIVEN_JOINTS.iter().filter(|j| **j == joint).count();
+            assert_eq!(held + driven, 1, "{joint}");
+            assert_eq!(driven == 1, Topology::paper().drives(joint), "{joint}");
+        }
+        assert!(PAPER_DRIVEN_JOINTS.is_sorted());
+        assert_eq!(JointAngles::table_2()[Joint::LElbowYaw], -1.51);
+        assert_eq!(JointAngles::table_2()[Joint::LHipPitch], 0.0);
     }
 
     #[test]
