@@ -10,7 +10,7 @@ mod common;
 use std::path::Path;
 
 use cpg_core::CpgParams;
-use nao_sim::{ObstacleCourse, RobotModel, SimOptions, Simulation};
+use nao_sim::{ObstacleCourse, RobotModel, Simulation};
 use proptest::prelude::*;
 
 /// What a mutation may write in place of a number.
@@ -192,8 +192,8 @@ proptest! {
         let text = apply(nao_sim::nao::urdf_string(), &e);
         match RobotModel::from_str(&String::from_utf8_lossy(&text)) {
             Err(err) => named(&err)?,
-            // Whatever the reader accepts, the simulation builds or refuses by name.
-            Ok(model) => match Simulation::new(&model, SimOptions::default()) {
+            // Whatever the reader accepts, the walks' simulation builds or refuses by name.
+            Ok(model) => match Simulation::new(&model, nao_walk::cpg_sim_options()) {
                 Err(err) => named(&err)?,
                 Ok(mut sim) => {
                     for _ in 0..5 {

@@ -1,6 +1,8 @@
-//! The real-time factor of a 16 s open-loop walk of the built-in NAO at the default settings,
-//! on one core: simulated seconds per wall-clock second. Also times the unreduced model and
-//! the reduced model at the convergence study's reference step (1 ms) and at 10 ms.
+//! The real-time factor of a 16 s open-loop walk of the built-in NAO at the default physics,
+//! reduced to the 13 bodies the walks simulate ([`OpenLoopGait::sim_options`]), on one core:
+//! simulated seconds per wall-clock second. Also times the unreduced model
+//! ([`SimOptions::default`]) and the reduced model at the convergence study's reference step
+//! (1 ms) and at 10 ms.
 //!
 //! `cargo bench -p nao-sim --bench realtime_factor`
 
@@ -12,7 +14,9 @@ use nao_sim::{SimOptions, Simulation, WalkRecorder, nao};
 fn walk(options: SimOptions, seconds: f64) -> (f64, f64, usize) {
     let model = nao::model().expect("built-in model");
     let mut sim = Simulation::new(&model, options).expect("simulation");
-    let ids = sim.joint_ids(&nao::WALKING_JOINTS).expect("walking joints");
+    let ids = sim
+        .joint_ids(&OpenLoopGait::JOINTS)
+        .expect("walking joints");
     let gait = OpenLoopGait::default();
     let mut recorder = WalkRecorder::new();
     let start = Instant::now();
@@ -40,12 +44,12 @@ fn main() {
     let repeats = if full { 5 } else { 1 };
     let at = |dt: f32| SimOptions {
         dt,
-        ..SimOptions::default()
+        ..OpenLoopGait::sim_options()
     };
     let cases: [(&str, SimOptions); 4] = [
         (
-            "default (reduced, dt 2 ms, 1 substep, 4 PGS iterations, 10 ms control)",
-            SimOptions::default(),
+            "default physics, reduced as the walks are (dt 2 ms, 1 substep, 4 PGS iterations, 10 ms control)",
+            OpenLoopGait::sim_options(),
         ),
         (
             "reduced, dt 1 ms (the convergence study's reference)",
@@ -53,8 +57,8 @@ fn main() {
         ),
         ("reduced, dt 10 ms (fails the convergence study)", at(0.01)),
         (
-            "unreduced (all 24 revolute joints)",
-            SimOptions::unreduced(),
+            "unreduced (SimOptions::default(), all 24 revolute joints)",
+            SimOptions::default(),
         ),
     ];
     for (name, options) in cases {

@@ -1,9 +1,11 @@
-//! A fixed open-loop sinusoidal gait: a stand-in controller for tests and the benchmark, and
-//! the `--open-loop` baseline. It is not the CPG: it moves the 12 walking joints as sines of
-//! one frequency about the stand pose, legs in anti-phase, arms opposite to the legs, with a
-//! lateral sway of the hip and ankle rolls.
+//! A fixed open-loop sinusoidal gait: a stand-in controller for this crate's tests and
+//! benchmark. It is not the CPG: it moves [`OpenLoopGait::JOINTS`] as sines of one frequency
+//! about the stand pose, legs in anti-phase, arms opposite to the legs, with a lateral sway of
+//! the hip and ankle rolls, and holds [`OpenLoopGait::HELD`] still.
 
 use std::f32::consts::TAU;
+
+use crate::SimOptions;
 
 /// Amplitudes (rad) and frequency of the open-loop gait.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -33,8 +35,48 @@ impl Default for OpenLoopGait {
 }
 
 impl OpenLoopGait {
-    /// Targets of [`crate::nao::WALKING_JOINTS`] (same order) at time `t` s. The amplitudes ramp
-    /// up over the first second so the gait starts from the stand pose.
+    /// The joints the gait moves, in the order of [`Self::targets`]: those the paper's CPG
+    /// drives, so that the tests and the benchmark simulate the walks' 13-body model.
+    pub const JOINTS: [&str; 12] = [
+        "LShoulderPitch",
+        "RShoulderPitch",
+        "LHipPitch",
+        "RHipPitch",
+        "LKneePitch",
+        "RKneePitch",
+        "LAnklePitch",
+        "RAnklePitch",
+        "LHipRoll",
+        "RHipRoll",
+        "LAnkleRoll",
+        "RAnkleRoll",
+    ];
+
+    /// The joints the gait holds still and their angles, rad: where the paper holds them (its
+    /// Table 2; nao-walk's tests check that they agree with cpg-core's).
+    pub const HELD: [(&str, f32); 12] = [
+        ("HeadYaw", 0.0),
+        ("HeadPitch", 0.0),
+        ("LHipYawPitch", 0.0),
+        ("RHipYawPitch", 0.0),
+        ("LShoulderRoll", 0.23),
+        ("RShoulderRoll", -0.23),
+        ("LElbowYaw", -1.51),
+        ("RElbowYaw", 1.51),
+        ("LElbowRoll", -0.5),
+        ("RElbowRoll", 0.5),
+        ("LWristYaw", 0.0),
+        ("RWristYaw", 0.0),
+    ];
+
+    /// The default simulation reduced for this gait: [`Self::JOINTS`] required,
+    /// [`Self::HELD`] locked.
+    pub fn sim_options() -> SimOptions {
+        SimOptions::reduced(&Self::JOINTS, &Self::HELD)
+    }
+
+    /// Targets of [`Self::JOINTS`] (same order) at time `t` s. The amplitudes ramp up over the
+    /// first second so the gait starts from the stand pose.
     pub fn targets(&self, t: f32) -> [f32; 12] {
         let ramp = t.clamp(0.0, 1.0);
         let phase = TAU * self.frequency_hz * t;

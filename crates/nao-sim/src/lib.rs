@@ -13,7 +13,7 @@
 //!   JSON or from a seed.
 //! - [`metrics`]: forward progress, velocity, lateral deviation, falls, strong oscillation.
 //! - [`walk::walk`]: a controller in the loop, the walk measured, stopped at a fall.
-//! - [`gait::OpenLoopGait`]: a fixed sinusoidal gait, a stand-in for the CPG.
+//! - [`gait::OpenLoopGait`]: a fixed sinusoidal gait, a stand-in controller for the tests.
 //!
 //! The same model, options and targets give a bit-identical trajectory (Rapier runs
 //! single-threaded here; no feature enables its parallel solver).

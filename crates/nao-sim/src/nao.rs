@@ -1,5 +1,6 @@
-//! The built-in NAO H25 V5: its URDF, its stand pose, the joints the CPG drives, the joints the
-//! default reduction locks, and the foot force sensor (FSR) and inertial unit positions.
+//! The built-in NAO H25 V5: its URDF, its stand pose, its motors' stall torques, and the foot
+//! force sensor (FSR) and inertial unit positions. Which joints a controller drives and which
+//! it holds still is the controller's to say (nao-walk hands in cpg-core's).
 //!
 //! All figures come from the NAO H25 V5 documentation and the public NAO V5 URDFs (masses,
 //! centres of mass and inertias of the 25 massive links, joint origins, axes and limits), written
@@ -17,40 +18,6 @@ pub fn urdf_string() -> &'static str {
 pub fn model() -> Result<RobotModel> {
     RobotModel::from_str(urdf_string())
 }
-
-/// The 12 joints the CPG drives (paper Table 2), in the order of [`crate::JointTargets`] slots
-/// used by the CPG: shoulders, hip pitch, knees, ankle pitch, hip roll, ankle roll.
-pub const WALKING_JOINTS: [&str; 12] = [
-    "LShoulderPitch",
-    "RShoulderPitch",
-    "LHipPitch",
-    "RHipPitch",
-    "LKneePitch",
-    "RKneePitch",
-    "LAnklePitch",
-    "RAnklePitch",
-    "LHipRoll",
-    "RHipRoll",
-    "LAnkleRoll",
-    "RAnkleRoll",
-];
-
-/// The joints the default model reduction holds still, at the paper's Table 2 angles (rad):
-/// head, HipYawPitch, shoulder roll, elbows, wrists.
-pub const LOCKED_JOINTS: [(&str, f32); 12] = [
-    ("HeadYaw", 0.0),
-    ("HeadPitch", 0.0),
-    ("LHipYawPitch", 0.0),
-    ("RHipYawPitch", 0.0),
-    ("LShoulderRoll", 0.23),
-    ("RShoulderRoll", -0.23),
-    ("LElbowYaw", -1.51),
-    ("RElbowYaw", 1.51),
-    ("LElbowRoll", -0.5),
-    ("RElbowRoll", 0.5),
-    ("LWristYaw", 0.0),
-    ("RWristYaw", 0.0),
-];
 
 /// The stand pose (rad): knees bent, arms down, Table 2's fixed angles for the other joints.
 pub const STAND_POSE: [(&str, f32); 20] = [

@@ -3,7 +3,8 @@
 //! joints, standing with its soles on the ground.
 mod common;
 
-use nao_sim::{JointKind, SimOptions, nao};
+use nao_sim::gait::OpenLoopGait;
+use nao_sim::{JointKind, nao};
 
 #[test]
 fn the_model_has_the_naoqi_joints_and_the_nao_mass() {
@@ -20,9 +21,9 @@ fn the_model_has_the_naoqi_joints_and_the_nao_mass() {
         .map(|j| j.name.as_str())
         .collect();
     assert_eq!(revolute.len(), 24);
-    for name in nao::WALKING_JOINTS
+    for name in OpenLoopGait::JOINTS
         .iter()
-        .chain(nao::LOCKED_JOINTS.iter().map(|(n, _)| n))
+        .chain(OpenLoopGait::HELD.iter().map(|(n, _)| n))
     {
         assert!(revolute.contains(name), "{name} missing");
     }
@@ -42,12 +43,12 @@ fn the_model_has_the_naoqi_joints_and_the_nao_mass() {
 }
 
 #[test]
-fn the_default_reduction_gives_thirteen_bodies_and_twelve_driven_joints() {
-    let sim = common::nao_sim(SimOptions::default());
+fn the_gaits_reduction_gives_thirteen_bodies_and_twelve_driven_joints() {
+    let sim = common::nao_sim(OpenLoopGait::sim_options());
     assert_eq!(sim.body_count(), 13);
     let mut names: Vec<&str> = sim.joint_names().collect();
     names.sort_unstable();
-    let mut walking = nao::WALKING_JOINTS.to_vec();
+    let mut walking = OpenLoopGait::JOINTS.to_vec();
     walking.sort_unstable();
     assert_eq!(names, walking);
     assert!(

@@ -11,7 +11,6 @@
 
 mod common;
 
-use nao_sim::SimOptions;
 use nao_sim::gait::OpenLoopGait;
 use nao_sim::rapier3d::math::Vector;
 use nao_sim::rapier3d::prelude::*;
@@ -89,7 +88,7 @@ fn factorised_mass_matrix(mb: &Multibody) -> Vec<Vec<f64>> {
 
 #[test]
 fn the_mass_matrix_is_the_sum_of_the_links_quadratic_forms_at_random_states() {
-    let mut sim = common::nao_sim(SimOptions::default());
+    let mut sim = common::nao_sim(OpenLoopGait::sim_options());
     // Start from a state of a walk rather than the initial stance.
     common::run(&mut sim, Some(&OpenLoopGait::default()), 0.5);
     let (mb, bodies) = sim.rapier_multibody_mut().expect("the NAO's multibody");

@@ -10,6 +10,7 @@
 mod common;
 
 use nao_sim::SimOptions;
+use nao_sim::gait::OpenLoopGait;
 use nao_sim::rapier3d::math::Vector;
 
 /// Momentum of the whole body along x from the centre of mass's displacement over one step.
@@ -25,7 +26,7 @@ fn a_push_gives_momentum_along_it_in_proportion_to_it() {
     for impulse in [0.3_f32, 0.6] {
         let mut sim = common::nao_sim(SimOptions {
             friction: 0.0,
-            ..SimOptions::default()
+            ..OpenLoopGait::sim_options()
         });
         for _ in 0..60 {
             sim.step();
@@ -51,7 +52,7 @@ fn a_push_gives_momentum_along_it_in_proportion_to_it() {
 #[test]
 fn a_strong_push_topples_the_standing_robot_and_a_weak_one_does_not() {
     let pitch_after = |impulse: f32| {
-        let mut sim = common::nao_sim(SimOptions::default());
+        let mut sim = common::nao_sim(OpenLoopGait::sim_options());
         sim.push(Vector::new(impulse, 0.0, 0.0)).unwrap();
         let metrics = common::run(&mut sim, None, 3.0);
         println!("impulse {impulse} N s: fell {}", metrics.fell);
@@ -63,7 +64,7 @@ fn a_strong_push_topples_the_standing_robot_and_a_weak_one_does_not() {
 
 #[test]
 fn a_push_that_is_not_finite_is_refused() {
-    let mut sim = common::nao_sim(SimOptions::default());
+    let mut sim = common::nao_sim(OpenLoopGait::sim_options());
     let err = sim.push(Vector::new(f32::NAN, 0.0, 0.0)).unwrap_err();
     assert!(err.to_string().contains("push"), "{err}");
 }

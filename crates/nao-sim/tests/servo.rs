@@ -2,6 +2,7 @@
 //! joint faster than its no-load speed, and the gyrometer reads the step it follows.
 mod common;
 
+use nao_sim::gait::OpenLoopGait;
 use nao_sim::{JointId, SimOptions, Simulation};
 
 /// LShoulderPitch's angle every 10 ms for 0.4 s after its target jumps by 0.3 rad, standing.
@@ -22,7 +23,7 @@ fn at(dt: f32, motor_damping: f32) -> SimOptions {
     SimOptions {
         dt,
         motor_damping,
-        ..SimOptions::default()
+        ..OpenLoopGait::sim_options()
     }
 }
 
@@ -35,7 +36,7 @@ fn max_gap(a: &[f32], b: &[f32]) -> f32 {
 
 #[test]
 fn a_joint_feels_the_configured_damping_at_any_time_step() {
-    let kd = SimOptions::default().motor_damping;
+    let kd = OpenLoopGait::sim_options().motor_damping;
     let reference = arm_step(at(0.0005, kd));
     // What the backward-Euler spring alone would add at 10 ms: kp·dt = 0.6 N m s/rad.
     let doubled = max_gap(&reference, &arm_step(at(0.0005, 2.0 * kd)));
@@ -61,7 +62,7 @@ fn top_speed(speed_limited: bool) -> (f32, f32) {
         dt: 0.001,
         control_period_s: 0.001,
         speed_limited,
-        ..SimOptions::default()
+        ..OpenLoopGait::sim_options()
     });
     let arm = sim.joint_index("LShoulderPitch").unwrap();
     let mut q = sim.joint_angles()[arm.0];
@@ -101,9 +102,9 @@ fn a_motor_does_not_drive_its_joint_past_the_no_load_speed() {
 
 #[test]
 fn the_gyrometer_reads_the_step_it_follows() {
-    let mut sim = common::nao_sim(SimOptions::default());
-    let gait = nao_sim::gait::OpenLoopGait::default();
-    let ids = sim.joint_ids(&nao_sim::nao::WALKING_JOINTS).unwrap();
+    let mut sim = common::nao_sim(OpenLoopGait::sim_options());
+    let gait = OpenLoopGait::default();
+    let ids = sim.joint_ids(&OpenLoopGait::JOINTS).unwrap();
     let dt = f64::from(sim.options().dt);
     let (mut pitch, mut rate) = (Vec::new(), Vec::new());
     for k in 0..3000 {

@@ -6,7 +6,7 @@ use nao_sim::SimOptions;
 
 #[test]
 fn the_unreduced_nao_couples_hip_yaw_pitch_and_stands() {
-    let mut sim = common::nao_sim(SimOptions::unreduced());
+    let mut sim = common::nao_sim(SimOptions::default());
     assert_eq!(sim.body_count(), 25);
     assert_eq!(sim.joint_names().count(), 24);
     let z0 = sim.torso_pose().translation.z;

@@ -4,8 +4,8 @@
 
 use std::path::PathBuf;
 
-use cpg_core::{CpgParams, Joint, Sensors};
-use nao_sim::{SimOptions, nao};
+use cpg_core::{CpgParams, Joint, PAPER_HELD_JOINTS, Sensors};
+use nao_sim::nao;
 use nao_walk::{Pilot, WalkConfig};
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
@@ -158,7 +158,7 @@ impl PyPilot {
 #[pyo3(signature = (urdf=None))]
 pub fn servo_model(py: Python<'_>, urdf: Option<PathBuf>) -> PyResult<Bound<'_, PyList>> {
     let body = Body::load(py, urdf)?;
-    let options = SimOptions::default();
+    let options = nao_walk::cpg_sim_options();
     let locked: Vec<&str> = options
         .locked_joints
         .iter()
@@ -196,7 +196,7 @@ pub fn servo_model(py: Python<'_>, urdf: Option<PathBuf>) -> PyResult<Bound<'_, 
 /// The joints the simulation holds still, name -> angle (rad).
 #[pyfunction]
 pub fn locked_joints(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
-    angles(py, &nao::LOCKED_JOINTS)
+    angles(py, &PAPER_HELD_JOINTS.map(|(joint, q)| (joint.name(), q)))
 }
 
 /// The stand pose the walks start from, name -> angle (rad).

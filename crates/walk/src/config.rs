@@ -1,6 +1,6 @@
 //! How a walk is run.
 
-use cpg_core::ControllerConfig;
+use cpg_core::{ControllerConfig, Joint, PAPER_DRIVEN_JOINTS, PAPER_HELD_JOINTS};
 use nao_sim::SimOptions;
 
 use crate::WalkError;
@@ -15,7 +15,8 @@ pub struct WalkConfig {
     /// once per control period (`sim.control_period_s`, 10 ms: the NAO's
     /// motion board's 100 Hz), whatever the physics step.
     pub control: ControllerConfig,
-    /// The body's simulation settings, terrain included.
+    /// The body's simulation settings, terrain included. Default
+    /// [`cpg_sim_options`].
     pub sim: SimOptions,
     /// Seconds the CPG runs on its own before the walk, so that it starts
     /// on its limit cycle rather than in its start-up transient. Default 3.
@@ -99,12 +100,20 @@ impl Push {
     }
 }
 
+/// The simulation the CPG walks in: nao-sim's defaults with the joints cpg-core's network
+/// drives required and those the paper holds locked at Table 2's angles (13 bodies).
+pub fn cpg_sim_options() -> SimOptions {
+    let driven = PAPER_DRIVEN_JOINTS.map(Joint::name);
+    let held = PAPER_HELD_JOINTS.map(|(joint, angle)| (joint.name(), angle));
+    SimOptions::reduced(&driven, &held)
+}
+
 impl Default for WalkConfig {
     fn default() -> Self {
         Self {
             seconds: 16.0,
             control: ControllerConfig::default(),
-            sim: SimOptions::default(),
+            sim: cpg_sim_options(),
             cpg_warmup_s: 3.0,
             ramp_s: 1.0,
             pitch_filter_s: 0.5,

@@ -27,7 +27,7 @@ pub mod robustness;
 mod run;
 pub mod spec;
 
-pub use config::{Push, WalkConfig};
+pub use config::{Push, WalkConfig, cpg_sim_options};
 pub use error::WalkError;
 pub use fitness::{
     ALPHA, GAMMA, Robust, WalkFitness, clearance_factor, fitness, gene_bounds, params_from_genes,

@@ -53,7 +53,7 @@ fn at(dt: f32, pgs_iterations: usize) -> SimOptions {
     SimOptions {
         dt,
         pgs_iterations,
-        ..SimOptions::default()
+        ..nao_walk::cpg_sim_options()
     }
 }
 
@@ -98,12 +98,12 @@ fn the_default_physics_agrees_with_1_ms_on_the_shipped_gaits() {
             ensemble(*params, at(0.001, 4)),
             ensemble(*params, at(0.001, 8)),
         ];
-        let d = ensemble(*params, SimOptions::default());
+        let d = ensemble(*params, nao_walk::cpg_sim_options());
         let c = ensemble(
             *params,
             SimOptions {
                 dt: 0.01,
-                ..SimOptions::default()
+                ..nao_walk::cpg_sim_options()
             },
         );
         println!(

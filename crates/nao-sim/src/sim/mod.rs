@@ -17,7 +17,9 @@ use crate::{Error, Result, nao};
 /// Time step, solver and servo settings, the model reduction and the terrain.
 ///
 /// The physics defaults are those of the convergence study in the crate README: the settings
-/// whose falls and distances match a 1 ms simulation over an ensemble of gaits.
+/// whose falls and distances match a 1 ms simulation over an ensemble of gaits. The default
+/// robot is the whole model, every joint simulated and none required: which joints to drive
+/// and which to hold still is the controller's choice ([`SimOptions::reduced`]).
 #[derive(Clone, Debug)]
 pub struct SimOptions {
     /// Physics time step, s. It must divide [`Self::control_period_s`]. Default 0.002.
@@ -51,16 +53,16 @@ pub struct SimOptions {
     /// Coulomb friction coefficient between the robot and the terrain. Default 1.0.
     pub friction: f32,
     /// Joints held still at the given angle (rad) and merged into their parent body: the model
-    /// reduction. Default [`nao::LOCKED_JOINTS`] (13 bodies, 12 actuated joints + the free
-    /// base). Empty: every revolute joint is simulated and actuated, and a `<mimic>` joint (the
-    /// NAO's RHipYawPitch) is coupled to the joint it mimics. Names absent from the model are
-    /// ignored.
+    /// reduction. Default empty: every revolute joint is simulated and actuated, and a
+    /// `<mimic>` joint (the NAO's RHipYawPitch) is coupled to the joint it mimics. Names absent
+    /// from the model are ignored.
     pub locked_joints: Vec<(String, f32)>,
     /// Initial joint angles, rad (also the initial servo targets). Default [`nao::STAND_POSE`];
     /// joints not listed start at 0 (clamped into their limits). The robot is placed so that its
     /// lowest foot point touches the ground.
     pub initial_pose: Vec<(String, f32)>,
-    /// Joints that must exist as revolute joints in the model. Default [`nao::WALKING_JOINTS`].
+    /// Joints that must exist as revolute joints in the model (those a controller drives).
+    /// Default none.
     pub required_joints: Vec<String>,
     /// The two foot links, left then right: their contacts feed the force sensors.
     /// Default [`nao::FOOT_LINKS`].
@@ -87,12 +89,9 @@ impl Default for SimOptions {
             stall_torques: owned(&nao::STALL_TORQUES),
             armature: 0.0,
             friction: 1.0,
-            locked_joints: owned(&nao::LOCKED_JOINTS),
+            locked_joints: Vec::new(),
             initial_pose: owned(&nao::STAND_POSE),
-            required_joints: nao::WALKING_JOINTS
-                .iter()
-                .map(|s| (*s).to_owned())
-                .collect(),
+            required_joints: Vec::new(),
             feet: nao::FOOT_LINKS.map(str::to_owned),
             fsr_positions: nao::FSR_POSITIONS,
             terrain: ObstacleCourse::flat(),
@@ -101,10 +100,13 @@ impl Default for SimOptions {
 }
 
 impl SimOptions {
-    /// The defaults without the model reduction: every revolute joint actuated.
-    pub fn unreduced() -> Self {
+    /// The defaults reduced for a controller: the `driven` joints required, the `held` ones
+    /// locked at their angles (rad). The NAO walking with the paper's CPG holds 12 of its 24
+    /// joints: 13 bodies, 12 actuated joints and the free base.
+    pub fn reduced(driven: &[&str], held: &[(&str, f32)]) -> Self {
         SimOptions {
-            locked_joints: Vec::new(),
+            locked_joints: held.iter().map(|&(n, q)| (n.to_owned(), q)).collect(),
+            required_joints: driven.iter().map(|&n| n.to_owned()).collect(),
             ..Self::default()
         }
     }

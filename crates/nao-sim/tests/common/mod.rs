@@ -13,7 +13,9 @@ pub fn nao_sim(options: SimOptions) -> Simulation {
 /// Runs `sim` for `seconds` with the servos held (no gait) or driven by `gait`, recording the
 /// walk; stops at a fall.
 pub fn run(sim: &mut Simulation, gait: Option<&OpenLoopGait>, seconds: f64) -> WalkMetrics {
-    let ids = sim.joint_ids(&nao::WALKING_JOINTS).expect("walking joints");
+    let ids = sim
+        .joint_ids(&OpenLoopGait::JOINTS)
+        .expect("walking joints");
     nao_sim::walk::walk(sim, &ids, seconds, |t, _, targets| {
         if let Some(g) = gait {
             targets.copy_from_slice(&g.targets(t as f32));

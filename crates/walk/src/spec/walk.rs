@@ -52,7 +52,7 @@ impl WalkSpec {
     pub fn config(&self) -> Result<WalkConfig, WalkError> {
         let mut sim = SimOptions {
             terrain: self.ground.course()?,
-            ..SimOptions::default()
+            ..crate::cpg_sim_options()
         };
         self.physics.apply(&mut sim);
         let config = WalkConfig {
