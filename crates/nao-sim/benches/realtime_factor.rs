@@ -9,7 +9,7 @@
 use std::time::Instant;
 
 use nao_sim::gait::OpenLoopGait;
-use nao_sim::{SimOptions, Simulation, WalkRecorder, nao};
+use nao_sim::{Physics, SimOptions, Simulation, WalkRecorder, nao};
 
 fn walk(options: SimOptions, seconds: f64) -> (f64, f64, usize) {
     let model = nao::model().expect("built-in model");
@@ -43,7 +43,10 @@ fn main() {
     let seconds = if full { 16.0 } else { 1.0 };
     let repeats = if full { 5 } else { 1 };
     let at = |dt: f32| SimOptions {
-        dt,
+        physics: Physics {
+            dt,
+            ..Physics::default()
+        },
         ..OpenLoopGait::sim_options()
     };
     let cases: [(&str, SimOptions); 4] = [

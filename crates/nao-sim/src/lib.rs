@@ -9,6 +9,8 @@
 //!   torque capped at each joint's effort limit; joint limits; `<mimic>` joints (the NAO's
 //!   coupled HipYawPitch) coupled; sleeping disabled. [`Sensors`]: 4 FSRs per foot, per-foot
 //!   force and centre of pressure, trunk pitch, roll and rate, joint angles.
+//! - [`Physics`]: time step, solver, servo and contact settings, held by [`SimOptions`] and
+//!   read from JSON (serde; unknown fields refused).
 //! - [`terrain`]: flat ground and obstacles of round, triangular and rectangular section, from
 //!   JSON or from a seed.
 //! - [`metrics`]: forward progress, velocity, lateral deviation, falls, strong oscillation.
@@ -59,6 +61,6 @@ pub use metrics::{FallDetector, WalkMetrics, WalkRecorder};
 pub use model::{Collision, Joint, JointKind, Limits, Link, Mimic, RobotModel, Shape};
 /// The physics engine, for its math types ([`rapier3d::math::Vector`], [`rapier3d::math::Pose`]) in this API.
 pub use rapier3d;
-pub use sim::{JointId, Sensors, SimOptions, Simulation};
+pub use sim::{JointId, Physics, Sensors, SimOptions, Simulation};
 pub use terrain::{CourseSpec, Obstacle, ObstacleCourse, ObstacleShape};
 pub use urdf_rs;

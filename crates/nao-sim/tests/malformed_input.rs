@@ -2,7 +2,7 @@
 //! fault, never panics.
 
 use nao_sim::gait::OpenLoopGait;
-use nao_sim::{Error, ObstacleCourse, RobotModel, SimOptions, Simulation, nao};
+use nao_sim::{Error, ObstacleCourse, Physics, RobotModel, SimOptions, Simulation, nao};
 
 /// The built-in URDF with one substring replaced (which must occur).
 fn nao_with(from: &str, to: &str) -> String {
@@ -179,7 +179,10 @@ fn bad_simulation_options_are_named() {
     let err = Simulation::new(
         &model,
         SimOptions {
-            dt: -0.01,
+            physics: Physics {
+                dt: -0.01,
+                ..Physics::default()
+            },
             ..SimOptions::default()
         },
     )
@@ -199,8 +202,11 @@ fn bad_simulation_options_are_named() {
         let err = Simulation::new(
             &model,
             SimOptions {
-                dt,
-                control_period_s: period,
+                physics: Physics {
+                    dt,
+                    control_period_s: period,
+                    ..Physics::default()
+                },
                 ..SimOptions::default()
             },
         )
@@ -227,7 +233,10 @@ fn bad_simulation_options_are_named() {
         (
             "armature",
             SimOptions {
-                armature: f32::NAN,
+                physics: Physics {
+                    armature: f32::NAN,
+                    ..Physics::default()
+                },
                 ..SimOptions::default()
             },
         ),

@@ -9,15 +9,15 @@
 
 mod common;
 
-use nao_sim::SimOptions;
 use nao_sim::gait::OpenLoopGait;
 use nao_sim::rapier3d::math::Vector;
+use nao_sim::{Physics, SimOptions};
 
 /// Momentum of the whole body along x from the centre of mass's displacement over one step.
 fn momentum_x(sim: &mut nao_sim::Simulation) -> f32 {
     let before = sim.centre_of_mass();
     sim.step();
-    (sim.centre_of_mass().x - before.x) / sim.options().dt * sim.total_mass()
+    (sim.centre_of_mass().x - before.x) / sim.options().physics.dt * sim.total_mass()
 }
 
 #[test]
@@ -25,7 +25,10 @@ fn a_push_gives_momentum_along_it_in_proportion_to_it() {
     let mut gains = Vec::new();
     for impulse in [0.3_f32, 0.6] {
         let mut sim = common::nao_sim(SimOptions {
-            friction: 0.0,
+            physics: Physics {
+                friction: 0.0,
+                ..Physics::default()
+            },
             ..OpenLoopGait::sim_options()
         });
         for _ in 0..60 {

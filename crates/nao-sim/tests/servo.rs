@@ -3,7 +3,7 @@
 mod common;
 
 use nao_sim::gait::OpenLoopGait;
-use nao_sim::{JointId, SimOptions, Simulation};
+use nao_sim::{JointId, Physics, SimOptions, Simulation};
 
 /// LShoulderPitch's angle every 10 ms for 0.4 s after its target jumps by 0.3 rad, standing.
 fn arm_step(options: SimOptions) -> Vec<f32> {
@@ -21,8 +21,11 @@ fn arm_step(options: SimOptions) -> Vec<f32> {
 
 fn at(dt: f32, motor_damping: f32) -> SimOptions {
     SimOptions {
-        dt,
-        motor_damping,
+        physics: Physics {
+            dt,
+            motor_damping,
+            ..Physics::default()
+        },
         ..OpenLoopGait::sim_options()
     }
 }
@@ -36,7 +39,7 @@ fn max_gap(a: &[f32], b: &[f32]) -> f32 {
 
 #[test]
 fn a_joint_feels_the_configured_damping_at_any_time_step() {
-    let kd = OpenLoopGait::sim_options().motor_damping;
+    let kd = Physics::default().motor_damping;
     let reference = arm_step(at(0.0005, kd));
     // What the backward-Euler spring alone would add at 10 ms: kp·dt = 0.6 N m s/rad.
     let doubled = max_gap(&reference, &arm_step(at(0.0005, 2.0 * kd)));
@@ -59,9 +62,12 @@ fn a_joint_feels_the_configured_damping_at_any_time_step() {
 /// The fastest LShoulderPitch turns after its target jumps by 2 rad, rad/s.
 fn top_speed(speed_limited: bool) -> (f32, f32) {
     let mut sim = common::nao_sim(SimOptions {
-        dt: 0.001,
-        control_period_s: 0.001,
-        speed_limited,
+        physics: Physics {
+            dt: 0.001,
+            control_period_s: 0.001,
+            speed_limited,
+            ..Physics::default()
+        },
         ..OpenLoopGait::sim_options()
     });
     let arm = sim.joint_index("LShoulderPitch").unwrap();
@@ -105,7 +111,7 @@ fn the_gyrometer_reads_the_step_it_follows() {
     let mut sim = common::nao_sim(OpenLoopGait::sim_options());
     let gait = OpenLoopGait::default();
     let ids = sim.joint_ids(&OpenLoopGait::JOINTS).unwrap();
-    let dt = f64::from(sim.options().dt);
+    let dt = f64::from(sim.options().physics.dt);
     let (mut pitch, mut rate) = (Vec::new(), Vec::new());
     for k in 0..3000 {
         for (&id, &q) in ids.iter().zip(&gait.targets(k as f32 * dt as f32)) {

@@ -4,19 +4,22 @@
 //! defaults against 1 ms over the shipped gaits and their perturbed runs).
 mod common;
 
-use nao_sim::SimOptions;
 use nao_sim::gait::OpenLoopGait;
+use nao_sim::{Physics, SimOptions};
 
 fn options(dt: f32) -> SimOptions {
     SimOptions {
-        dt,
+        physics: Physics {
+            dt,
+            ..Physics::default()
+        },
         ..OpenLoopGait::sim_options()
     }
 }
 
 #[test]
 fn halving_the_time_step_changes_the_standing_height_by_less_than_five_percent() {
-    let dt = OpenLoopGait::sim_options().dt;
+    let dt = Physics::default().dt;
     let heights = [dt, dt / 2.0].map(|dt| {
         let mut sim = common::nao_sim(options(dt));
         common::run(&mut sim, None, 5.0);
@@ -28,7 +31,7 @@ fn halving_the_time_step_changes_the_standing_height_by_less_than_five_percent()
 
 #[test]
 fn halving_the_time_step_changes_the_distance_walked_by_less_than_ten_percent() {
-    let dt = OpenLoopGait::sim_options().dt;
+    let dt = Physics::default().dt;
     let gait = OpenLoopGait::default();
     let distances = [dt, dt / 2.0].map(|dt| {
         let mut sim = common::nao_sim(options(dt));

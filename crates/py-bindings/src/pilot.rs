@@ -88,7 +88,7 @@ impl PyPilot {
     /// The control period, s: how long each `step`'s targets are held.
     #[getter]
     fn control_dt(&self) -> f32 {
-        self.config.sim.control_period_s
+        self.config.sim.physics.control_period_s
     }
 
     /// Phase resets started so far.
@@ -142,7 +142,7 @@ impl PyPilot {
     fn __repr__(&self) -> String {
         format!(
             "Pilot(control_dt={}, started={})",
-            self.config.sim.control_period_s,
+            self.config.sim.physics.control_period_s,
             self.pilot.is_some()
         )
     }
@@ -177,17 +177,17 @@ pub fn servo_model(py: Python<'_>, urdf: Option<PathBuf>) -> PyResult<Bound<'_, 
             .map_or(joint.limits.effort, |(_, t)| *t);
         let d = PyDict::new(py);
         d.set_item("name", &joint.name)?;
-        d.set_item("kp", options.motor_stiffness)?;
-        d.set_item("kd", options.motor_damping)?;
+        d.set_item("kp", options.physics.motor_stiffness)?;
+        d.set_item("kd", options.physics.motor_damping)?;
         d.set_item("effort_nm", joint.limits.effort)?;
         d.set_item("stall_nm", stall)?;
         d.set_item("velocity_rad_s", joint.limits.velocity)?;
         d.set_item("lower", joint.limits.lower)?;
         d.set_item("upper", joint.limits.upper)?;
-        d.set_item("armature", options.armature)?;
-        d.set_item("speed_limited", options.speed_limited)?;
-        d.set_item("dt", options.dt)?;
-        d.set_item("control_period_s", options.control_period_s)?;
+        d.set_item("armature", options.physics.armature)?;
+        d.set_item("speed_limited", options.physics.speed_limited)?;
+        d.set_item("dt", options.physics.dt)?;
+        d.set_item("control_period_s", options.physics.control_period_s)?;
         out.append(d)?;
     }
     Ok(out)

@@ -447,7 +447,7 @@ pub fn walk(
             gyro,
         )?;
         if let Some(dt) = dt {
-            config.sim.dt = narrow(dt);
+            config.sim.physics.dt = narrow(dt);
         }
         config.sim.terrain = course(py, obstacles, seed, terrain)?;
         Ok(config)
@@ -464,7 +464,7 @@ pub fn walk(
     config
         .validate()
         .map_err(|e| errors::invalid(e.to_string()))?;
-    let step = f64::from(config.sim.dt);
+    let step = f64::from(config.sim.physics.dt);
     // The simulation checks dt (0, 0.05] itself; here only the count.
     if step.is_finite() && step > 0.0 && seconds / step > MAX_WALK_STEPS {
         return Err(errors::invalid(format!(
@@ -515,7 +515,7 @@ pub fn walk(
         },
         obstacles: config.sim.terrain.obstacles.len(),
         course: config.sim.terrain.to_json(),
-        dt: f64::from(config.sim.control_period_s),
+        dt: f64::from(config.sim.physics.control_period_s),
         torso_start: PyArray1::from_slice(py, &start).unbind(),
         t: trace.t.into_pyarray(py).unbind(),
         torso: arrays::matrix(py, trace.torso, 3)?.unbind(),

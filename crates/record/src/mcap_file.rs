@@ -55,10 +55,10 @@ impl McapFile {
         let mut metadata = BTreeMap::new();
         metadata.insert("robot".to_owned(), model.name.clone());
         metadata.insert("links".to_owned(), model.links.len().to_string());
-        metadata.insert("dt_s".to_owned(), options.dt.to_string());
+        metadata.insert("dt_s".to_owned(), options.physics.dt.to_string());
         metadata.insert(
             "control_period_s".to_owned(),
-            options.control_period_s.to_string(),
+            options.physics.control_period_s.to_string(),
         );
         metadata.insert(
             "locked_joints".to_owned(),

@@ -37,9 +37,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 control: ControllerConfig::open_loop(),
                 ..WalkConfig::default()
             };
-            config.sim.dt = dt;
-            config.sim.substeps = substeps;
-            config.sim.pgs_iterations = pgs;
+            config.sim.physics.dt = dt;
+            config.sim.physics.substeps = substeps;
+            config.sim.physics.pgs_iterations = pgs;
             let t = Instant::now();
             let out = walk_perturbed(&model, params, &config, runs)?;
             let s = EnsembleSummary::of(&out);

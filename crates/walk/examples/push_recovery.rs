@@ -72,7 +72,7 @@ fn run(
     let out = walk(model, params, &config, &mut |v| {
         pitch.push((v.time_s, v.sensors.trunk_pitch));
     })?;
-    let window = (1.0 / f64::from(config.sim.dt)).round() as usize;
+    let window = (1.0 / f64::from(config.sim.physics.dt)).round() as usize;
     let mean_pitch = pitch
         .windows(window)
         .map(|w| {

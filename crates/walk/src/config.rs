@@ -12,7 +12,7 @@ pub struct WalkConfig {
     pub seconds: f64,
     /// The feedback: closed loop (phase resetting and pose control) by
     /// default, [`ControllerConfig::open_loop`] for none. The CPG runs
-    /// once per control period (`sim.control_period_s`, 10 ms: the NAO's
+    /// once per control period (`sim.physics.control_period_s`, 10 ms: the NAO's
     /// motion board's 100 Hz), whatever the physics step.
     pub control: ControllerConfig,
     /// The body's simulation settings, terrain included. Default

@@ -11,7 +11,7 @@ impl WalkConfig {
     /// The pilot's settings for this walk: its times in control periods.
     pub fn pilot_config(&self) -> Result<PilotConfig, WalkError> {
         self.validate()?;
-        let period = self.sim.control_period_s;
+        let period = self.sim.physics.control_period_s;
         let dt_s = f64::from(period);
         let steps = |seconds: f64| (seconds / dt_s).round() as u32;
         Ok(PilotConfig {

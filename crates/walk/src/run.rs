@@ -104,7 +104,7 @@ pub fn walk_with(
 ) -> Result<WalkOutcome, WalkError> {
     config.validate()?;
     let mut sim = Simulation::new(model, config.sim.clone())?;
-    let dt_s = f64::from(config.sim.dt);
+    let dt_s = f64::from(config.sim.physics.dt);
 
     // The CPG joints present in this body, and the stand pose they start from.
     let driven: Vec<(JointId, Joint, f32)> = Joint::ALL
@@ -133,7 +133,8 @@ pub fn walk_with(
     let mut targets = vec![0.0; driven.len()];
     let mut recorder = WalkRecorder::new();
     recorder.record(&sim, &sensors);
-    let periods = (config.seconds / f64::from(config.sim.control_period_s)).round() as usize;
+    let periods =
+        (config.seconds / f64::from(config.sim.physics.control_period_s)).round() as usize;
     let per_period = sim.steps_per_control();
     for _ in 0..periods {
         let out = pilot.step(&cpg_input(&sensors), &mut targets)?;

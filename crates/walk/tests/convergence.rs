@@ -12,9 +12,9 @@
 //! tell settings apart.
 
 use cpg_core::{ControllerConfig, CpgParams};
-use nao_sim::SimOptions;
-use nao_walk::WalkConfig;
+use nao_sim::{Physics, SimOptions};
 use nao_walk::ensemble::{EnsembleSummary, walk_perturbed};
+use nao_walk::{WalkConfig, cpg_sim_options};
 
 const RUNS: usize = 7;
 
@@ -51,9 +51,12 @@ fn ensemble(params: CpgParams, sim: SimOptions) -> EnsembleSummary {
 
 fn at(dt: f32, pgs_iterations: usize) -> SimOptions {
     SimOptions {
-        dt,
-        pgs_iterations,
-        ..nao_walk::cpg_sim_options()
+        physics: Physics {
+            dt,
+            pgs_iterations,
+            ..Physics::default()
+        },
+        ..cpg_sim_options()
     }
 }
 
@@ -98,12 +101,15 @@ fn the_default_physics_agrees_with_1_ms_on_the_shipped_gaits() {
             ensemble(*params, at(0.001, 4)),
             ensemble(*params, at(0.001, 8)),
         ];
-        let d = ensemble(*params, nao_walk::cpg_sim_options());
+        let d = ensemble(*params, cpg_sim_options());
         let c = ensemble(
             *params,
             SimOptions {
-                dt: 0.01,
-                ..nao_walk::cpg_sim_options()
+                physics: Physics {
+                    dt: 0.01,
+                    ..Physics::default()
+                },
+                ..cpg_sim_options()
             },
         );
         println!(

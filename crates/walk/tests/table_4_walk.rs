@@ -25,11 +25,11 @@ fn a_table_4_walk_is_finite_and_measured() {
         );
     })
     .unwrap();
-    let expected = (16.0 / f64::from(config.sim.control_period_s)).round() as usize;
+    let expected = (16.0 / f64::from(config.sim.physics.control_period_s)).round() as usize;
     assert_eq!(
         steps, expected,
         "16 s of {} s control periods",
-        config.sim.control_period_s
+        config.sim.physics.control_period_s
     );
     let m = &out.metrics;
     for v in [

@@ -96,7 +96,7 @@ pub(super) fn build(model: &RobotModel, options: SimOptions) -> Result<Simulatio
             let collider = shape_builder(&c.shape)
                 .position(c.origin)
                 .density(0.0)
-                .friction(options.friction)
+                .friction(options.physics.friction)
                 .collision_groups(ROBOT)
                 .build();
             let ch = colliders.insert_with_parent(collider, handle, &mut bodies);
@@ -211,14 +211,14 @@ pub(super) fn build(model: &RobotModel, options: SimOptions) -> Result<Simulatio
         for sj in &mut sim_joints {
             sj.dof = mb.link(sj.link_id).map_or(0, |l| l.assembly_id());
             if sj.actuated {
-                mb.armature_mut()[sj.dof] = options.armature;
+                mb.armature_mut()[sj.dof] = options.physics.armature;
             }
         }
         mb.forward_kinematics(&bodies, true);
         mb.update_rigid_bodies(&mut bodies, true);
     }
 
-    add_terrain(&mut colliders, &options.terrain, options.friction);
+    add_terrain(&mut colliders, &options.terrain, options.physics.friction);
 
     let feet = [0, 1].map(|side| {
         let link = feet_links[side];
@@ -237,11 +237,11 @@ pub(super) fn build(model: &RobotModel, options: SimOptions) -> Result<Simulatio
     });
 
     let params = IntegrationParameters {
-        dt: options.dt,
-        num_solver_iterations: options.substeps,
-        num_internal_pgs_iterations: options.pgs_iterations,
+        dt: options.physics.dt,
+        num_solver_iterations: options.physics.substeps,
+        num_internal_pgs_iterations: options.physics.pgs_iterations,
         normalized_allowed_linear_error: 0.001,
-        num_internal_stabilization_iterations: options.stabilization_iterations,
+        num_internal_stabilization_iterations: options.physics.stabilization_iterations,
         ..IntegrationParameters::default()
     };
     let targets = joints

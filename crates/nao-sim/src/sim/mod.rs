@@ -2,56 +2,33 @@
 
 mod build;
 mod motors;
+mod physics;
 mod sensors;
 
 use std::collections::HashMap;
 
 use rapier3d::prelude::*;
 
+pub use physics::Physics;
 pub use sensors::Sensors;
 
 use crate::model::RobotModel;
 use crate::terrain::ObstacleCourse;
 use crate::{Error, Result, nao};
 
-/// Time step, solver and servo settings, the model reduction and the terrain.
+/// The physics settings, the model reduction, the body's motors, pose and sensors, and the
+/// terrain.
 ///
-/// The physics defaults are those of the convergence study in the crate README: the settings
-/// whose falls and distances match a 1 ms simulation over an ensemble of gaits. The default
-/// robot is the whole model, every joint simulated and none required: which joints to drive
-/// and which to hold still is the controller's choice ([`SimOptions::reduced`]).
+/// The default robot is the whole model, every joint simulated and none required: which
+/// joints to drive and which to hold still is the controller's choice
+/// ([`SimOptions::reduced`]).
 #[derive(Clone, Debug)]
 pub struct SimOptions {
-    /// Physics time step, s. It must divide [`Self::control_period_s`]. Default 0.002.
-    pub dt: f32,
-    /// How often the joint targets change, s: the NAO's motion board takes new targets every
-    /// 10 ms (100 Hz) and holds them in between, whatever the physics step. Default 0.01.
-    pub control_period_s: f32,
-    /// Solver substeps per step (Rapier's `num_solver_iterations`). Default 1.
-    pub substeps: usize,
-    /// Projected Gauss-Seidel iterations per substep (Rapier's
-    /// `num_internal_pgs_iterations`). Default 4.
-    pub pgs_iterations: usize,
-    /// Rapier's `num_internal_stabilization_iterations`: extra velocity passes without the
-    /// position-correction bias. Default 0: with one, friction (solved only in that pass) lets
-    /// the standing feet creep about 1 mm/s.
-    pub stabilization_iterations: usize,
-    /// Position gain of every joint servo, N m/rad. Default 60.
-    pub motor_stiffness: f32,
-    /// Velocity gain of every joint servo, N m s/rad, as the joint feels it at any time step.
-    /// Default 0.6.
-    pub motor_damping: f32,
-    /// Whether a servo's torque follows its motor's torque-speed line (stall torque at rest,
-    /// none at the URDF's velocity limit), as well as the effort limit. Default true.
-    pub speed_limited: bool,
+    /// Time step, solver, servo and contact settings. Default [`Physics::default`].
+    pub physics: Physics,
     /// Stall torque of each joint's geared motor, N m; joints not listed stall at their effort
     /// limit. Default [`nao::STALL_TORQUES`].
     pub stall_torques: Vec<(String, f32)>,
-    /// Reflected rotor inertia added to every actuated joint, kg m². Default 0: the rotor
-    /// inertia of the NAO's motors could not be sourced (see the crate README).
-    pub armature: f32,
-    /// Coulomb friction coefficient between the robot and the terrain. Default 1.0.
-    pub friction: f32,
     /// Joints held still at the given angle (rad) and merged into their parent body: the model
     /// reduction. Default empty: every revolute joint is simulated and actuated, and a
     /// `<mimic>` joint (the NAO's RHipYawPitch) is coupled to the joint it mimics. Names absent
@@ -78,17 +55,8 @@ impl Default for SimOptions {
     fn default() -> Self {
         let owned = |list: &[(&str, f32)]| list.iter().map(|&(n, q)| (n.to_owned(), q)).collect();
         SimOptions {
-            dt: 0.002,
-            control_period_s: 0.01,
-            substeps: 1,
-            pgs_iterations: 4,
-            stabilization_iterations: 0,
-            motor_stiffness: 60.0,
-            motor_damping: 0.6,
-            speed_limited: true,
+            physics: Physics::default(),
             stall_torques: owned(&nao::STALL_TORQUES),
-            armature: 0.0,
-            friction: 1.0,
             locked_joints: Vec::new(),
             initial_pose: owned(&nao::STAND_POSE),
             required_joints: Vec::new(),
@@ -113,40 +81,8 @@ impl SimOptions {
 
     /// Checks the settings that do not need the model; the first bad one is named.
     pub fn validate(&self) -> Result<()> {
+        self.physics.validate()?;
         let bad = |option, detail: String| Err(Error::BadOption { option, detail });
-        if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 0.05) {
-            return bad("dt", format!("{} s is not in (0, 0.05]", self.dt));
-        }
-        let per_control = self.control_period_s / self.dt;
-        if !(self.control_period_s.is_finite()
-            && self.control_period_s > 0.0
-            && per_control >= 0.999
-            && (per_control - per_control.round()).abs() < 1e-3)
-        {
-            return bad(
-                "control_period_s",
-                format!(
-                    "{} s is not a whole number of {} s physics steps",
-                    self.control_period_s, self.dt
-                ),
-            );
-        }
-        if self.substeps == 0 || self.pgs_iterations == 0 {
-            return bad(
-                "substeps",
-                "substeps and pgs_iterations must be at least 1".into(),
-            );
-        }
-        for (option, v) in [
-            ("motor_stiffness", self.motor_stiffness),
-            ("motor_damping", self.motor_damping),
-            ("friction", self.friction),
-            ("armature", self.armature),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return bad(option, format!("{v} must be finite and non-negative"));
-            }
-        }
         for (name, stall) in &self.stall_torques {
             if !(stall.is_finite() && *stall > 0.0) {
                 return bad(
@@ -237,7 +173,7 @@ impl Simulation {
 
     /// Simulated time, s.
     pub fn time(&self) -> f64 {
-        self.steps as f64 * f64::from(self.options.dt)
+        self.steps as f64 * f64::from(self.options.physics.dt)
     }
 
     /// The options this simulation was built with.
@@ -319,9 +255,9 @@ impl Simulation {
         &self.targets
     }
 
-    /// Physics steps per control period ([`SimOptions::control_period_s`] over `dt`).
+    /// Physics steps per control period ([`Physics::steps_per_control`]).
     pub fn steps_per_control(&self) -> usize {
-        (self.options.control_period_s / self.options.dt).round() as usize
+        self.options.physics.steps_per_control()
     }
 
     /// Advances the simulation by one control period: the targets are held for its physics
@@ -334,11 +270,12 @@ impl Simulation {
 
     /// Advances the simulation by one physics time step.
     pub fn step(&mut self) {
+        let physics = &self.options.physics;
         let gains = motors::Gains {
-            kp: self.options.motor_stiffness,
-            kd: self.options.motor_damping,
-            substep_s: self.options.dt / self.options.substeps as f32,
-            speed_limited: self.options.speed_limited,
+            kp: physics.motor_stiffness,
+            kd: physics.motor_damping,
+            substep_s: physics.dt / physics.substeps as f32,
+            speed_limited: physics.speed_limited,
         };
         if let Some(mb) = self.multibody_joints.get_multibody_mut(self.multibody) {
             motors::apply(mb, &self.joints, &self.targets, gains);
@@ -348,7 +285,7 @@ impl Simulation {
         // generalised forces, so it acts on the whole articulated body as a real push does.
         let pushed = self.pending_push != Vector::ZERO;
         if pushed {
-            let force = self.pending_push / self.options.dt;
+            let force = self.pending_push / self.options.physics.dt;
             self.bodies[self.torso].add_force(force, true);
             self.pending_push = Vector::ZERO;
         }

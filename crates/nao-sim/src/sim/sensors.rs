@@ -65,7 +65,7 @@ impl Simulation {
         let mut fsr = [[0.0; 4]; 2];
         let mut foot_total = [0.0; 2];
         let mut centre_of_pressure = [None; 2];
-        let substep_dt = self.options.dt / self.options.substeps as f32;
+        let substep_dt = self.options.physics.dt / self.options.physics.substeps as f32;
         for (side, foot) in self.feet.iter().enumerate() {
             let (mut total, mut moment) = (0.0f32, Vector::ZERO);
             for &ch in &foot.colliders {

@@ -21,9 +21,10 @@ use serde::{Deserialize, Serialize};
 
 pub use gait::{Figures, GaitFile};
 pub use names::{Named, name_of, parse_name};
+pub use nao_sim::Physics;
 pub use presets::Preset;
 pub use search::{Courses, SearchSpec, Shaping};
-pub use walk::{Feedback, Ground, Physics, RandomCourse, WalkSpec};
+pub use walk::{Feedback, Ground, RandomCourse, WalkSpec};
 
 use crate::{WalkError, WalkFitness};
 

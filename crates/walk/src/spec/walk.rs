@@ -2,7 +2,7 @@
 
 use cpg_core::feedback::{GyroFeedback, PoseController};
 use cpg_core::{ControllerConfig, ResetMethod};
-use nao_sim::{CourseSpec, ObstacleCourse, SimOptions};
+use nao_sim::{CourseSpec, ObstacleCourse, Physics, SimOptions};
 use serde::{Deserialize, Serialize};
 
 use super::invalid;
@@ -21,7 +21,8 @@ pub struct WalkSpec {
     pub ground: Ground,
     /// Pushes on the torso.
     pub pushes: Vec<Push>,
-    /// The simulation's settings.
+    /// The simulation's numerical, servo and contact settings (nao-sim's own type, so a field
+    /// added there is one here).
     pub physics: Physics,
     /// Seconds the CPG runs alone before the walk, to start on its limit cycle.
     pub cpg_warmup_s: f64,
@@ -50,11 +51,11 @@ impl Default for WalkSpec {
 impl WalkSpec {
     /// The walk's configuration: every setting checked, the first bad one named.
     pub fn config(&self) -> Result<WalkConfig, WalkError> {
-        let mut sim = SimOptions {
+        let sim = SimOptions {
+            physics: self.physics,
             terrain: self.ground.course()?,
             ..crate::cpg_sim_options()
         };
-        self.physics.apply(&mut sim);
         let config = WalkConfig {
             seconds: self.seconds,
             control: self.feedback.controller()?,
@@ -262,78 +263,5 @@ impl RandomCourse {
             self.obstacles,
             &ranges,
         ))
-    }
-}
-
-/// The simulation's numerical and servo settings (nao-sim's [`SimOptions`], the body's own
-/// description aside).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct Physics {
-    /// Physics step, s.
-    pub dt: f32,
-    /// How often the joint targets change, s (the motion board's 10 ms).
-    pub control_period_s: f32,
-    /// Solver substeps per step.
-    pub substeps: usize,
-    /// Projected Gauss-Seidel iterations per substep.
-    pub pgs_iterations: usize,
-    /// Extra velocity passes without position correction.
-    pub stabilization_iterations: usize,
-    /// Servo stiffness, N m/rad.
-    pub motor_stiffness: f32,
-    /// Servo damping, N m s/rad.
-    pub motor_damping: f32,
-    /// Servo torque on the motors' torque-speed line.
-    pub speed_limited: bool,
-    /// Reflected rotor inertia, kg m².
-    pub armature: f32,
-    /// Coulomb friction between the robot and the ground.
-    pub friction: f32,
-}
-
-impl Default for Physics {
-    fn default() -> Self {
-        let sim = SimOptions::default();
-        Self {
-            dt: sim.dt,
-            control_period_s: sim.control_period_s,
-            substeps: sim.substeps,
-            pgs_iterations: sim.pgs_iterations,
-            stabilization_iterations: sim.stabilization_iterations,
-            motor_stiffness: sim.motor_stiffness,
-            motor_damping: sim.motor_damping,
-            speed_limited: sim.speed_limited,
-            armature: sim.armature,
-            friction: sim.friction,
-        }
-    }
-}
-
-impl Physics {
-    /// Writes these settings into `sim` (which checks them when the simulation is built).
-    pub fn apply(&self, sim: &mut SimOptions) {
-        sim.dt = self.dt;
-        sim.control_period_s = self.control_period_s;
-        sim.substeps = self.substeps;
-        sim.pgs_iterations = self.pgs_iterations;
-        sim.stabilization_iterations = self.stabilization_iterations;
-        sim.motor_stiffness = self.motor_stiffness;
-        sim.motor_damping = self.motor_damping;
-        sim.speed_limited = self.speed_limited;
-        sim.armature = self.armature;
-        sim.friction = self.friction;
-    }
-
-    /// `dt 2 ms, 1 substep, 4 PGS, 10 ms control`: what a figure must say it holds at.
-    pub fn describe(&self) -> String {
-        format!(
-            "dt {} ms, {} substep{}, {} PGS, {} ms control",
-            self.dt * 1e3,
-            self.substeps,
-            if self.substeps == 1 { "" } else { "s" },
-            self.pgs_iterations,
-            self.control_period_s * 1e3
-        )
     }
 }

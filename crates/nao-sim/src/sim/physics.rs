@@ -1,0 +1,117 @@
+//! The numerical and servo settings of a simulation, apart from the body it simulates.
+
+use serde::{Deserialize, Serialize};
+
+use crate::{Error, Result};
+
+/// Time step, solver, servo and contact settings: what a figure must say it was computed at.
+/// In JSON, missing fields take the defaults and unknown ones are refused.
+///
+/// The defaults are those of the convergence study in the crate README: the settings whose
+/// falls and distances match a 1 ms simulation over an ensemble of gaits.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Physics {
+    /// Physics time step, s. It must divide [`Self::control_period_s`]. Default 0.002.
+    pub dt: f32,
+    /// How often the joint targets change, s: the NAO's motion board takes new targets every
+    /// 10 ms (100 Hz) and holds them in between, whatever the physics step. Default 0.01.
+    pub control_period_s: f32,
+    /// Solver substeps per step (Rapier's `num_solver_iterations`). Default 1.
+    pub substeps: usize,
+    /// Projected Gauss-Seidel iterations per substep (Rapier's
+    /// `num_internal_pgs_iterations`). Default 4.
+    pub pgs_iterations: usize,
+    /// Rapier's `num_internal_stabilization_iterations`: extra velocity passes without the
+    /// position-correction bias. Default 0: with one, friction (solved only in that pass) lets
+    /// the standing feet creep about 1 mm/s.
+    pub stabilization_iterations: usize,
+    /// Position gain of every joint servo, N m/rad. Default 60.
+    pub motor_stiffness: f32,
+    /// Velocity gain of every joint servo, N m s/rad, as the joint feels it at any time step.
+    /// Default 0.6.
+    pub motor_damping: f32,
+    /// Whether a servo's torque follows its motor's torque-speed line (stall torque at rest,
+    /// none at the URDF's velocity limit), as well as the effort limit. Default true.
+    pub speed_limited: bool,
+    /// Reflected rotor inertia added to every actuated joint, kg m². Default 0: the rotor
+    /// inertia of the NAO's motors could not be sourced (see the crate README).
+    pub armature: f32,
+    /// Coulomb friction coefficient between the robot and the terrain. Default 1.0.
+    pub friction: f32,
+}
+
+impl Default for Physics {
+    fn default() -> Self {
+        Physics {
+            dt: 0.002,
+            control_period_s: 0.01,
+            substeps: 1,
+            pgs_iterations: 4,
+            stabilization_iterations: 0,
+            motor_stiffness: 60.0,
+            motor_damping: 0.6,
+            speed_limited: true,
+            armature: 0.0,
+            friction: 1.0,
+        }
+    }
+}
+
+impl Physics {
+    /// Checks the settings; the first bad one is named.
+    pub fn validate(&self) -> Result<()> {
+        let bad = |option, detail: String| Err(Error::BadOption { option, detail });
+        if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 0.05) {
+            return bad("dt", format!("{} s is not in (0, 0.05]", self.dt));
+        }
+        let per_control = self.control_period_s / self.dt;
+        if !(self.control_period_s.is_finite()
+            && self.control_period_s > 0.0
+            && per_control >= 0.999
+            && (per_control - per_control.round()).abs() < 1e-3)
+        {
+            return bad(
+                "control_period_s",
+                format!(
+                    "{} s is not a whole number of {} s physics steps",
+                    self.control_period_s, self.dt
+                ),
+            );
+        }
+        if self.substeps == 0 || self.pgs_iterations == 0 {
+            return bad(
+                "substeps",
+                "substeps and pgs_iterations must be at least 1".into(),
+            );
+        }
+        for (option, v) in [
+            ("motor_stiffness", self.motor_stiffness),
+            ("motor_damping", self.motor_damping),
+            ("friction", self.friction),
+            ("armature", self.armature),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return bad(option, format!("{v} must be finite and non-negative"));
+            }
+        }
+        Ok(())
+    }
+
+    /// Physics steps per control period ([`Self::control_period_s`] over [`Self::dt`]).
+    pub fn steps_per_control(&self) -> usize {
+        (self.control_period_s / self.dt).round() as usize
+    }
+
+    /// `dt 2 ms, 1 substep, 4 PGS, 10 ms control`: what a figure must say it holds at.
+    pub fn describe(&self) -> String {
+        format!(
+            "dt {} ms, {} substep{}, {} PGS, {} ms control",
+            self.dt * 1e3,
+            self.substeps,
+            if self.substeps == 1 { "" } else { "s" },
+            self.pgs_iterations,
+            self.control_period_s * 1e3
+        )
+    }
+}
