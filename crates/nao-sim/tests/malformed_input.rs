@@ -1,7 +1,8 @@
 //! Malformed robot descriptions and terrain files are typed errors that name the element at
 //! fault, never panics.
 
-use nao_sim::{Error, ObstacleCourse, RobotModel, SimOptions, Simulation, nao};
+use nao_sim::gait::OpenLoopGait;
+use nao_sim::{Error, ObstacleCourse, Physics, RobotModel, SimOptions, Simulation, nao};
 
 /// The built-in URDF with one substring replaced (which must occur).
 fn nao_with(from: &str, to: &str) -> String {
@@ -122,7 +123,7 @@ fn a_nan_names_the_element_and_the_field() {
 fn a_missing_walking_joint_is_named_when_the_simulation_is_built() {
     let urdf = nao_with(r#"<joint name="LKneePitch""#, r#"<joint name="LKnee""#);
     let model = RobotModel::from_str(&urdf).expect("still a valid URDF");
-    match Simulation::new(&model, SimOptions::default()).unwrap_err() {
+    match Simulation::new(&model, OpenLoopGait::sim_options()).unwrap_err() {
         Error::MissingJoint { joint } => assert_eq!(joint, "LKneePitch"),
         other => panic!("{other:?}"),
     }
@@ -178,7 +179,10 @@ fn bad_simulation_options_are_named() {
     let err = Simulation::new(
         &model,
         SimOptions {
-            dt: -0.01,
+            physics: Physics {
+                dt: -0.01,
+                ..Physics::default()
+            },
             ..SimOptions::default()
         },
     )
@@ -198,8 +202,11 @@ fn bad_simulation_options_are_named() {
         let err = Simulation::new(
             &model,
             SimOptions {
-                dt,
-                control_period_s: period,
+                physics: Physics {
+                    dt,
+                    control_period_s: period,
+                    ..Physics::default()
+                },
                 ..SimOptions::default()
             },
         )
@@ -226,7 +233,10 @@ fn bad_simulation_options_are_named() {
         (
             "armature",
             SimOptions {
-                armature: f32::NAN,
+                physics: Physics {
+                    armature: f32::NAN,
+                    ..Physics::default()
+                },
                 ..SimOptions::default()
             },
         ),

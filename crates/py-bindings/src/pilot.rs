@@ -4,8 +4,8 @@
 
 use std::path::PathBuf;
 
-use cpg_core::{CpgParams, Joint, Sensors};
-use nao_sim::{SimOptions, nao};
+use cpg_core::{CpgParams, Joint, PAPER_HELD_JOINTS, Sensors};
+use nao_sim::nao;
 use nao_walk::{Pilot, WalkConfig};
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::prelude::*;
@@ -73,7 +73,7 @@ impl PyPilot {
     /// The control period, s: how long each `step`'s targets are held.
     #[getter]
     fn control_dt(&self) -> f32 {
-        self.config.sim.control_period_s
+        self.config.sim.physics.control_period_s
     }
 
     /// Phase resets started so far.
@@ -127,7 +127,7 @@ impl PyPilot {
     fn __repr__(&self) -> String {
         format!(
             "Pilot(control_dt={}, started={})",
-            self.config.sim.control_period_s,
+            self.config.sim.physics.control_period_s,
             self.pilot.is_some()
         )
     }
@@ -143,7 +143,7 @@ impl PyPilot {
 #[pyo3(signature = (urdf=None))]
 pub fn servo_model(py: Python<'_>, urdf: Option<PathBuf>) -> PyResult<Bound<'_, PyList>> {
     let body = Body::load(py, urdf)?;
-    let options = SimOptions::default();
+    let options = nao_walk::cpg_sim_options();
     let locked: Vec<&str> = options
         .locked_joints
         .iter()
@@ -162,17 +162,17 @@ pub fn servo_model(py: Python<'_>, urdf: Option<PathBuf>) -> PyResult<Bound<'_, 
             .map_or(joint.limits.effort, |(_, t)| *t);
         let d = PyDict::new(py);
         d.set_item("name", &joint.name)?;
-        d.set_item("kp", options.motor_stiffness)?;
-        d.set_item("kd", options.motor_damping)?;
+        d.set_item("kp", options.physics.motor_stiffness)?;
+        d.set_item("kd", options.physics.motor_damping)?;
         d.set_item("effort_nm", joint.limits.effort)?;
         d.set_item("stall_nm", stall)?;
         d.set_item("velocity_rad_s", joint.limits.velocity)?;
         d.set_item("lower", joint.limits.lower)?;
         d.set_item("upper", joint.limits.upper)?;
-        d.set_item("armature", options.armature)?;
-        d.set_item("speed_limited", options.speed_limited)?;
-        d.set_item("dt", options.dt)?;
-        d.set_item("control_period_s", options.control_period_s)?;
+        d.set_item("armature", options.physics.armature)?;
+        d.set_item("speed_limited", options.physics.speed_limited)?;
+        d.set_item("dt", options.physics.dt)?;
+        d.set_item("control_period_s", options.physics.control_period_s)?;
         out.append(d)?;
     }
     Ok(out)
@@ -181,7 +181,7 @@ pub fn servo_model(py: Python<'_>, urdf: Option<PathBuf>) -> PyResult<Bound<'_, 
 /// The joints the simulation holds still, name -> angle (rad).
 #[pyfunction]
 pub fn locked_joints(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
-    angles(py, &nao::LOCKED_JOINTS)
+    angles(py, &PAPER_HELD_JOINTS.map(|(joint, q)| (joint.name(), q)))
 }
 
 /// The stand pose the walks start from, name -> angle (rad).

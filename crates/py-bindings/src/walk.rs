@@ -429,7 +429,7 @@ pub fn walk(
         None => gait.replay_walk(),
     };
     let config = walk.config().map_err(|e| errors::invalid(e.to_string()))?;
-    let step = f64::from(config.sim.dt);
+    let step = f64::from(config.sim.physics.dt);
     // The simulation checks dt (0, 0.05] itself; here only the count.
     if step.is_finite() && step > 0.0 && config.seconds / step > MAX_WALK_STEPS {
         return Err(errors::invalid(format!(
@@ -476,7 +476,7 @@ pub fn walk(
         open_loop: !walk.feedback.is_closed_loop(),
         obstacles: config.sim.terrain.obstacles.len(),
         course: config.sim.terrain.to_json(),
-        dt: f64::from(config.sim.control_period_s),
+        dt: f64::from(config.sim.physics.control_period_s),
         torso_start: PyArray1::from_slice(py, &start).unbind(),
         t: trace.t.into_pyarray(py).unbind(),
         torso: arrays::matrix(py, trace.torso, 3)?.unbind(),

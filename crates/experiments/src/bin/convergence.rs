@@ -65,9 +65,9 @@ fn main() -> anyhow::Result<()> {
                 control: ControllerConfig::open_loop(),
                 ..WalkConfig::default()
             };
-            config.sim.dt = s.dt_s;
-            config.sim.substeps = s.substeps;
-            config.sim.pgs_iterations = s.pgs_iterations;
+            config.sim.physics.dt = s.dt_s;
+            config.sim.physics.substeps = s.substeps;
+            config.sim.physics.pgs_iterations = s.pgs_iterations;
             let t = Instant::now();
             let out = walk_perturbed(&model, params, &config, runs)?;
             let summary = EnsembleSummary::of(&out);
