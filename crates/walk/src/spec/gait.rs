@@ -5,7 +5,7 @@ use cpg_core::CpgParams;
 use nao_sim::WalkMetrics;
 use serde::{Deserialize, Serialize};
 
-use super::{Experiment, Feedback, Ground, WalkSpec};
+use super::{Experiment, Feedback, Ground, WalkSpec, json_error};
 use crate::WalkError;
 
 /// A gait file, as `evolve` writes `best.json` and as `gaits/` holds them. Only `params` is
@@ -71,9 +71,13 @@ impl From<&WalkMetrics> for Figures {
 impl GaitFile {
     /// Reads a gait file: an object with `"params"` (and whatever else), or the bare genes.
     pub fn from_json(text: &str) -> Result<Self, WalkError> {
-        let value: serde_json::Value = serde_json::from_str(text).map_err(|e| spec_error(&e))?;
-        let gait = if value.get("params").is_some() {
-            let gait: Self = serde_json::from_value(value).map_err(|e| spec_error(&e))?;
+        let value: serde_json::Value = serde_json::from_str(text).map_err(|e| json_error(&e))?;
+        let gait = if let Some(params) = value.get("params") {
+            // Checked alone first, so that a bad gene is named as one of `params`.
+            CpgParams::deserialize(params).map_err(|e| WalkError::Spec {
+                reason: format!("params: {e}"),
+            })?;
+            let gait: Self = serde_json::from_value(value).map_err(|e| json_error(&e))?;
             if let Some(spec) = &gait.spec {
                 spec.validate()?;
             }
@@ -82,7 +86,7 @@ impl GaitFile {
             }
             gait
         } else {
-            Self::bare(serde_json::from_value(value).map_err(|e| spec_error(&e))?)
+            Self::bare(serde_json::from_value(value).map_err(|e| json_error(&e))?)
         };
         Ok(gait)
     }
@@ -128,11 +132,5 @@ impl GaitFile {
     /// Whether the file says how it walks (a spec or a replay), rather than only its genes.
     pub fn knows_its_walk(&self) -> bool {
         self.spec.is_some() || self.replay.is_some()
-    }
-}
-
-fn spec_error(e: &serde_json::Error) -> WalkError {
-    WalkError::Spec {
-        reason: e.to_string(),
     }
 }

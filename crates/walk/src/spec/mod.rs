@@ -77,11 +77,8 @@ impl Experiment {
         struct Versioned {
             version: Option<u32>,
         }
-        let spec_error = |e: serde_json::Error| WalkError::Spec {
-            reason: e.to_string(),
-        };
         match serde_json::from_str::<Versioned>(text)
-            .map_err(spec_error)?
+            .map_err(|e| json_error(&e))?
             .version
         {
             Some(VERSION) => {}
@@ -96,7 +93,7 @@ impl Experiment {
                 });
             }
         }
-        let spec: Self = serde_json::from_str(text).map_err(spec_error)?;
+        let spec: Self = serde_json::from_str(text).map_err(|e| json_error(&e))?;
         spec.validate()?;
         Ok(spec)
     }
@@ -174,6 +171,17 @@ fn fnv1a(seed: u64, bytes: &[u8]) -> u64 {
     bytes.iter().fold(seed, |h, &b| {
         (h ^ u64::from(b)).wrapping_mul(0x100_0000_01b3)
     })
+}
+
+/// A spec or gait file that does not read: "not JSON" for text that is no JSON at all,
+/// else serde's message (which names the field).
+pub(crate) fn json_error(e: &serde_json::Error) -> WalkError {
+    let reason = if e.is_syntax() || e.is_eof() {
+        format!("not JSON ({e})")
+    } else {
+        e.to_string()
+    };
+    WalkError::Spec { reason }
 }
 
 /// An out-of-range setting.
