@@ -12,7 +12,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use crate::errors;
-use crate::walk::{Body, feedback_arg, gait_arg};
+use crate::walk::{Body, feedback_arg, gait_arg, walk_arg};
 
 /// The CPG controller of `walk`, stepped by hand: each control period, the
 /// raw sensor readings in, the 12 joint targets (rad) to hold until the
@@ -20,8 +20,10 @@ use crate::walk::{Body, feedback_arg, gait_arg};
 /// the start-up ramp from the stand pose, the pitch filter and eq. 7's
 /// reference (set from the first reading).
 ///
-/// `params` is `walk`'s; `feedback` (a `nao_cpg.spec.Feedback`) replaces the
-/// feedback of the walk `walk(params)` replays (for bare genes the paper's).
+/// `params` is `walk`'s; `spec` (a `nao_cpg.spec.WalkSpec`) is the walk whose
+/// controller this is (its feedback, warm-up and ramp, control period), by
+/// default the one `walk(params)` replays (for bare genes the paper's
+/// feedback); `feedback` (a `nao_cpg.spec.Feedback`) replaces its feedback.
 #[pyclass(name = "Pilot", module = "nao_cpg")]
 #[derive(Debug)]
 pub struct PyPilot {
@@ -34,13 +36,17 @@ pub struct PyPilot {
 #[pymethods]
 impl PyPilot {
     #[new]
-    #[pyo3(signature = (params=None, feedback=None))]
+    #[pyo3(signature = (params=None, feedback=None, *, spec=None))]
     fn new(
         params: Option<&Bound<'_, PyAny>>,
         feedback: Option<&Bound<'_, PyAny>>,
+        spec: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let gait = gait_arg(params)?;
-        let mut walk = gait.replay_walk();
+        let mut walk = match spec {
+            Some(spec) => walk_arg(spec)?,
+            None => gait.replay_walk(),
+        };
         if let Some(feedback) = feedback {
             walk.feedback = feedback_arg(feedback)?;
         }

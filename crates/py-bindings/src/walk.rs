@@ -223,7 +223,7 @@ fn experiment_of_json(text: &str) -> PyResult<Experiment> {
 
 /// The walk a `spec` argument stands for: a `nao_cpg.spec.WalkSpec`, or an experiment's JSON
 /// text (its walk).
-fn walk_arg(spec: &Bound<'_, PyAny>) -> PyResult<WalkSpec> {
+pub(crate) fn walk_arg(spec: &Bound<'_, PyAny>) -> PyResult<WalkSpec> {
     Ok(experiment_of_json(&spec_json(spec, "spec", "WalkSpec")?)?.walk)
 }
 
@@ -661,6 +661,14 @@ pub fn ga_resume_walk(
     drive_walk(py, &fitness, threads, callback.as_ref(), |f, observer| {
         Ga::resume(&problem, f, &checkpoint_dir, observer)
     })
+}
+
+/// The walk `params` replays, as an experiment's JSON (`nao_cpg.spec.replay` reads it): what
+/// `walk(params)` walks without a spec.
+#[pyfunction]
+#[pyo3(signature = (params=None))]
+pub fn replay_spec(params: Option<&Bound<'_, PyAny>>) -> PyResult<String> {
+    Ok(Experiment::walk(gait_arg(params)?.replay_walk()).to_json())
 }
 
 /// The canonical form of an experiment spec's JSON: every setting checked (the first bad one

@@ -16,6 +16,7 @@ import pytest
 pytest.importorskip("mujoco", reason="the mujoco package is not installed (pip install mujoco)")
 
 from nao_cpg import crosscheck, mujoco_nao  # noqa: E402
+from nao_cpg.spec import WalkSpec  # noqa: E402
 
 DOCS = pathlib.Path(__file__).resolve().parents[3] / "gaits"
 SEED_2 = DOCS / "evolved-seed-2.json"
@@ -88,7 +89,7 @@ def _currency(gyro: npt.NDArray[np.float64], pitch: npt.NDArray[np.float64]) -> 
 
 def test_the_sensors_are_current() -> None:
     trace: list[mujoco_nao.Sensors] = []
-    m = mujoco_nao.walk_mujoco(TRAVERSE, open_loop=True, seconds=6.0, trace=trace)
+    m = mujoco_nao.walk_mujoco(TRAVERSE, spec=WalkSpec(seconds=6.0), trace=trace)
     assert not m["fell"] and m["swings"] > 5, m
     skip = 150  # after the start-up ramp
     pitch = np.array([s.pitch for s in trace])[skip:]
@@ -101,7 +102,7 @@ def test_the_sensors_are_current() -> None:
 
 
 def test_a_foot_shuffling_gait_does_not_transfer() -> None:
-    result = crosscheck.crosscheck(SEED_2, runs=3, open_loop=True)
+    result = crosscheck.crosscheck(SEED_2, runs=3)  # its replay: open loop
     v = result["verdict"]["soft"]
     assert v["transfers"] is False, result
     assert v["reason"]
@@ -109,12 +110,13 @@ def test_a_foot_shuffling_gait_does_not_transfer() -> None:
 
 
 def test_a_stepping_gait_with_gyro_feedback_transfers_under_both_contacts() -> None:
-    # The gyro gait, gyro feedback alone: in both engines it steps (tens of swings) and falls
-    # in no more than 1 of 7 runs, and MuJoCo covers at least 60% of Rapier's distance.
-    result = crosscheck.crosscheck(
-        GYRO, runs=7, gyro=0.06, phase_reset=False, pose_control=False,
-        contacts=("soft", "stiff"),
-    )
+    # The gyro gait replays with gyro feedback alone: in both engines it steps (tens of
+    # swings) and falls in no more than 1 of 7 runs, and MuJoCo covers at least 60% of
+    # Rapier's distance.
+    result = crosscheck.crosscheck(GYRO, runs=7, contacts=("soft", "stiff"))
+    feedback = result["walk"]["feedback"]
+    assert feedback["gyro"] == pytest.approx(0.06), feedback
+    assert not feedback["phase_reset"] and not feedback["pose_control"], feedback
     assert result["rapier"]["swings"] >= 20, result["rapier"]
     for contact in ("soft", "stiff"):
         assert result["verdict"][contact]["transfers"] is True, result["verdict"][contact]
@@ -149,11 +151,12 @@ def test_bad_input_exits_2_naming_the_problem(
         ([str(SEED_2), "--runs", "0"], "--runs"),
         ([str(SEED_2), "--runs", "many"], "--runs"),
         ([str(SEED_2), "--contact", "wet"], "--contact"),
-        ([str(SEED_2), "--reset-method", "skip"], "reset_method"),
+        ([str(SEED_2), "--reset-method", "skip"], "--reset-method"),
         ([str(SEED_2), "--gyro", "nan"], "gyro"),
         ([str(SEED_2), "--open-loop", "--gyro", "0.06"], "--open-loop"),
         ([str(SEED_2), "--mujoco-dt", "0.003"], "MuJoCo step"),
-        (["table4", "--as-evaluated"], "--as-evaluated"),
+        (["table4", "--write"], "--write"),
+        ([str(SEED_2), "--open-loop", "--closed-loop"], "--closed-loop"),
     ]
     for args, word in cases:
         assert crosscheck.main(args) == 2, args
@@ -169,3 +172,24 @@ def test_bad_input_exits_2_naming_the_problem(
     )
     assert proc.returncode == 2 and "mujoco" in proc.stderr, proc.stderr
     assert "Traceback" not in proc.stderr
+
+
+def test_options_replace_parts_of_the_gaits_replay_and_write_stores_the_result(
+    tmp_path: pathlib.Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    gait = tmp_path / "gyro.json"
+    gait.write_text(GYRO.read_text(encoding="utf-8"), encoding="utf-8")
+    before = json.loads(gait.read_text(encoding="utf-8"))
+    args = [str(gait), "--runs", "1", "--seconds", "2", "--gyro", "0.03", "--write", "--json"]
+    assert crosscheck.main(args) == 0
+    result = json.loads(capsys.readouterr().out)
+    walk = result["walk"]
+    assert walk["seconds"] == 2.0 and walk["feedback"]["gyro"] == pytest.approx(0.03)
+    assert walk["feedback"]["reset_method"] == before["replay"]["feedback"]["reset_method"]
+    after = json.loads(gait.read_text(encoding="utf-8"))
+    stored = after.pop("crosscheck")
+    before.pop("crosscheck", None)
+    assert after == before, "--write changes the crosscheck field only"
+    assert stored["transfers"] == crosscheck.summary_line(result)
+    assert stored["rapier"] == result["rapier"] and stored["mujoco"] == result["mujoco"]
+    assert "--gyro 0.03" in stored["how"] and "2 s, gyro 0.03" in stored["how"], stored["how"]

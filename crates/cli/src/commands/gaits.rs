@@ -61,7 +61,8 @@ fn table(gaits: &[(PathBuf, GaitFile)]) -> String {
          Each file holds its genes, the spec it was evolved under (`spec`), the walk it replays\n\
          (`replay`: `nao-cpg walk --params FILE` walks it), where it came from (`provenance`)\n\
          and what the replay measured (`metrics`: Rapier, 16 s unless said); `crosscheck` says\n\
-         whether the gait also walks in MuJoCo (`python -m nao_cpg.crosscheck FILE`).\n\n\
+         whether the replay also walks in MuJoCo, 7 perturbed runs under soft and stiff contacts\n\
+         (written by `python -m nao_cpg.crosscheck FILE --contact both --write`).\n\n\
          | gait | replays | distance, m | velocity, m/s | fell | swings | clearance, mm | walks in MuJoCo | evolved by | parents |\n\
          |---|---|---|---|---|---|---|---|---|---|\n",
     );

@@ -66,6 +66,7 @@ __all__ = [
     "robustness_help",
     "servo_model",
     "spec_canonical",
+    "replay_spec",
     "stand_pose",
     "walk",
     "walk_fitness",
@@ -548,12 +549,15 @@ def walk(
 ) -> WalkResult: ...
 def nao_urdf() -> str: ...
 def spec_canonical(text: str) -> str: ...
+def replay_spec(params: _Params | None = None) -> str: ...
 @final
 class Pilot:
     def __new__(
         cls,
         params: _Params | None = None,
         feedback: Feedback | None = None,
+        *,
+        spec: WalkSpec | str | None = None,
     ) -> Pilot: ...
     @property
     def joint_names(self) -> list[str]: ...

@@ -6,18 +6,22 @@ lateral deviation. The verdict, per MuJoCo contact setting: the gait *transfers*
 Rapier falls in at most 1 of the N runs, MuJoCo falls in at most 1 of N, and MuJoCo's
 median distance is at least 60% of Rapier's.
 
-    python -m nao_cpg.crosscheck GAIT.json [--runs 7] [--open-loop | --as-evaluated |
-        --gyro 0.06 --reset-method jump --no-phase-reset --no-pose-control
-        --pose-reference 2] [--contact soft|stiff|both] [--mujoco-dt 0.001] [--json]
+    python -m nao_cpg.crosscheck GAIT.json [--runs 7] [--open-loop | --closed-loop]
+        [--gyro 0.06 --reset-method jump --no-phase-reset --no-pose-control --k1 10 --ki 0
+        --pose-reference 2] [--seconds 16] [--contact soft|stiff|both] [--mujoco-dt 0.001]
+        [--json] [--write]
 
-``GAIT.json`` may be ``table4`` for the paper's Table 4; ``--as-evaluated`` takes the
-controller from the file's ``evaluation``. Exit code 0 whatever the verdict, 2 on bad
-input.
+Both engines walk what the gait replays (``nao-cpg walk --params GAIT.json``: the file's
+own feedback and duration; for ``table4``, the paper's Table 4, phase resetting and pose
+control); each option replaces its part, as ``nao-cpg walk``'s do. ``--write`` stores the
+result in the gait file's ``crosscheck`` (``nao-cpg gaits`` shows it). Exit code 0 whatever
+the verdict, 2 on bad input.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 import statistics
@@ -26,10 +30,10 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-
 import nao_cpg
 from nao_cpg import mujoco_nao
-from nao_cpg.mujoco_nao import CONTACTS, Contact, ControlOptions, GaitArg, Push
+from nao_cpg.mujoco_nao import CONTACTS, Contact, GaitArg, Push
+from nao_cpg.spec import Experiment, Feedback, WalkSpec
 
 #: The verdict's thresholds.
 MAX_FALLS = 1
@@ -103,72 +107,23 @@ def _rapier_metrics(r: Any) -> dict[str, Any]:
     }
 
 
-def evaluated_options(path: Path) -> ControlOptions:
-    """The controller a gait file was evaluated with (its ``evaluation``): open loop, or the
-    ``feedback`` settings. Raises :class:`InputError` when the file does not say."""
-    try:
-        doc = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, ValueError) as e:
-        raise InputError(f"gait file {path}: {e}") from None
-    evaluation = doc.get("evaluation") if isinstance(doc, dict) else None
-    if not isinstance(evaluation, dict) or "control" not in evaluation:
-        raise InputError(f"gait file {path}: no `evaluation.control` to run it as evaluated")
-    if evaluation["control"] == "open loop":
-        return ControlOptions(open_loop=True)
-    fb = evaluation.get("feedback")
-    if not isinstance(fb, dict):
-        raise InputError(f"gait file {path}: closed loop without `evaluation.feedback`")
-    try:
-        return ControlOptions(
-            open_loop=False,
-            reset_method=str(fb.get("reset_method", "hold")),
-            phase_reset=bool(fb.get("phase_reset", True)),
-            pose_control=bool(fb.get("pose_control", True)),
-            pose_reference=float(fb.get("pose_reference_s", 0.0)),
-            gyro=float(fb.get("gyro", 0.0)),
-            k1=float(fb["k1"]) if "k1" in fb else None,
-            ki=float(fb["ki"]) if "ki" in fb else None,
-        )
-    except (TypeError, ValueError) as e:
-        raise InputError(f"gait file {path}: bad `evaluation.feedback` ({e})") from None
-
-
 def crosscheck(
     gait: GaitArg,
     runs: int = 7,
     *,
-    open_loop: bool = False,
-    reset_method: str = "hold",
-    phase_reset: bool = True,
-    pose_control: bool = True,
-    pose_reference: float = 0.0,
-    gyro: float = 0.0,
-    options: ControlOptions | None = None,
+    spec: WalkSpec | None = None,
     contacts: Sequence[Contact] = ("soft",),
-    seconds: float = 16.0,
     mujoco_dt: float = mujoco_nao.PHYSICS_DT,
 ) -> dict[str, Any]:
     """Runs ``gait`` (see :func:`nao_cpg.mujoco_nao.load_genes`) ``runs`` times in Rapier
-    and in MuJoCo under each of ``contacts``, with the same perturbations. ``options``
-    replaces the controller keywords; ``mujoco_dt`` is MuJoCo's physics step (s). Returns ``{"rapier": summary, "mujoco": {contact:
-    summary}, "verdict": {contact: {"transfers", "reason"}}, "per_run": ...}``, a summary
-    being falls and medians. Raises :class:`InputError` on bad input."""
-    if options is None:
-        options = ControlOptions(open_loop, reset_method, phase_reset, pose_control,
-                                 pose_reference, gyro)
-    if options.reset_method not in RESET_METHODS:
-        raise InputError(
-            f"reset_method must be one of {RESET_METHODS}, got {options.reset_method!r}"
-        )
+    and in MuJoCo under each of ``contacts``, with the same perturbations, as ``spec`` says
+    (by default the walk the gait replays, :func:`nao_cpg.spec.replay`); ``mujoco_dt`` is
+    MuJoCo's physics step (s). Returns ``{"rapier": summary, "mujoco": {contact: summary},
+    "verdict": {contact: {"transfers", "reason"}}, "per_run": ...}``, a summary being falls
+    and medians. Raises :class:`InputError` on bad input."""
     for c in contacts:
         if c not in CONTACTS:
             raise InputError(f"contact must be one of {CONTACTS}, got {c!r}")
-    for name, v in (("gyro", options.gyro), ("pose_reference", options.pose_reference),
-                    ("k1", options.k1 or 0.0), ("ki", options.ki or 0.0)):
-        if not math.isfinite(v):
-            raise InputError(f"{name} must be finite, got {v}")
-    if not (math.isfinite(seconds) and seconds > 0):
-        raise InputError(f"seconds must be positive, got {seconds}")
     per_control = mujoco_nao.CONTROL_DT / mujoco_dt if mujoco_dt > 0 else 0.0
     if not (math.isfinite(per_control) and per_control >= 1
             and abs(per_control - round(per_control)) < 1e-6):
@@ -180,20 +135,24 @@ def crosscheck(
         raise InputError(str(e)) from None
     try:
         genes = mujoco_nao.load_genes(gait)
-    except (OSError, ValueError) as e:
+        if spec is None:
+            spec = nao_cpg.spec.replay(mujoco_nao.load_gait_arg(gait))
+        Experiment(walk=spec).to_json()  # both engines' checks, before any walk
+        mujoco_nao.mujoco_pushes(spec)
+    except (OSError, ValueError, TypeError) as e:
         raise InputError(str(e)) from None
     pushes = perturbations(runs)
     rapier_runs = []
     for p in pushes:
-        walk_pushes = [nao_cpg.spec.Push(at, (float(j[0]), float(j[1]), float(j[2])))
-                       for at, j in p]
-        r = nao_cpg.walk(genes, nao_cpg.spec.WalkSpec(
-            seconds=seconds, feedback=options.feedback(), pushes=walk_pushes))
-        rapier_runs.append(_rapier_metrics(r))
+        perturbed = dataclasses.replace(spec, pushes=[
+            *spec.pushes,
+            *(nao_cpg.spec.Push(at, (float(j[0]), float(j[1]), float(j[2]))) for at, j in p),
+        ])
+        rapier_runs.append(_rapier_metrics(nao_cpg.walk(genes, perturbed)))
     rapier = _summary(rapier_runs)
     out: dict[str, Any] = {
         "gait": str(gait) if gait is not None else "table4",
-        "options": options.describe(),
+        "walk": Experiment(walk=spec).to_dict()["walk"],
         "mujoco_dt": mujoco_dt,
         "perturbations": [[[at, list(j)] for at, j in p] for p in pushes],
         "rapier": rapier,
@@ -204,7 +163,7 @@ def crosscheck(
     for contact in contacts:
         sim = mujoco_nao.NaoMujoco(contact=contact, dt=mujoco_dt)
         mj_runs = [
-            mujoco_nao.walk_mujoco(genes, pushes=p, seconds=seconds, sim=sim, options=options)
+            mujoco_nao.walk_mujoco(genes, spec=spec, pushes=p, sim=sim)
             for p in pushes
         ]
         summary = _summary(mj_runs)
@@ -231,7 +190,7 @@ def format_table(result: dict[str, Any]) -> str:
     ]
     width = max(len(r[0]) for r in rows)
     lines = [
-        f"{result['gait']} ({_describe(result['options'])}), {n} runs,"
+        f"{result['gait']} ({describe_walk(result['walk'])}), {n} runs,"
         f" MuJoCo step {1000 * result['mujoco_dt']:g} ms"
     ]
     lines.append(" " * width + "".join(f"  {name:>14}" for name, _ in cols))
@@ -243,20 +202,60 @@ def format_table(result: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-def _describe(o: dict[str, Any]) -> str:
-    if o["open_loop"]:
-        return "open loop"
-    parts = ["closed loop", f"reset {o['reset_method']}"]
-    parts.append("phase reset" if o["phase_reset"] else "no phase reset")
-    parts.append("pose control" if o["pose_control"] else "no pose control")
-    if o["gyro"]:
-        parts.append(f"gyro {o['gyro']:g}")
-    for gain in ("k1", "ki"):
-        if o[gain] is not None:
-            parts.append(f"{gain} {o[gain]:g}")
-    if o["pose_reference"]:
-        parts.append(f"pose reference {o['pose_reference']:g} s")
-    return ", ".join(parts)
+def describe_walk(w: dict[str, Any]) -> str:
+    """``16 s, gyro 0.06; Rapier dt 2 ms, 1 substep, 4 PGS``: a walk spec's JSON in a line."""
+    fb = w["feedback"]
+    parts = []
+    if fb["phase_reset"]:
+        parts.append(f"phase reset ({fb['reset_method']})")
+    if fb["pose_control"]:
+        parts.append(f"pose control K1 = {fb['k1']:g}" + (f", KI = {fb['ki']:g}" if fb["ki"]
+                                                           else ""))
+        if fb["pose_reference_s"]:
+            parts.append(f"pose reference {fb['pose_reference_s']:g} s")
+    if fb["gyro"]:
+        parts.append(f"gyro {fb['gyro']:g}")
+    ph = w["physics"]
+    substeps = f"{ph['substeps']} substep" + ("" if ph["substeps"] == 1 else "s")
+    return (f"{w['seconds']:g} s, {', '.join(parts) or 'open loop'}; Rapier dt"
+            f" {1000 * ph['dt']:g} ms, {substeps}, {ph['pgs_iterations']} PGS")
+
+
+def summary_line(result: dict[str, Any]) -> str:
+    """The verdict in a line, as ``nao-cpg gaits`` shows it: ``yes`` (every contact setting
+    transfers), ``stiff contacts only``, or ``no``, with the falls and distances."""
+    n = result["rapier"]["runs"]
+    rapier_d = result["rapier"]["distance_m"]
+    ok = [c for c, v in result["verdict"].items() if v["transfers"]]
+    word = ("yes" if len(ok) == len(result["verdict"])
+            else f"{' and '.join(ok)} contacts only" if ok else "no")
+
+    def cell(contact: str) -> str:
+        m = result["mujoco"][contact]
+        ratio = (f" at {m['distance_m'] / rapier_d:.0%} of Rapier's distance" if rapier_d > 0
+                 else "")
+        return f"{contact} {m['falls']}/{n}{ratio}"
+
+    mujoco = ", ".join(cell(c) for c in result["mujoco"])
+    return f"{word}: falls in Rapier {result['rapier']['falls']}/{n}, in MuJoCo {mujoco}"
+
+
+def write_result(path: Path, result: dict[str, Any], argv: Sequence[str]) -> None:
+    """Stores the result in the gait file's ``crosscheck``, every other field kept as it was;
+    written to a temporary file and renamed, so a failed write leaves the file whole."""
+    doc = json.loads(path.read_text(encoding="utf-8"))
+    command = " ".join(a for a in argv if a not in ("--write", "--json"))
+    doc["crosscheck"] = {
+        "transfers": summary_line(result),
+        "how": f"python -m nao_cpg.crosscheck {command}: {result['rapier']['runs']}"
+               f" runs, {describe_walk(result['walk'])}; MuJoCo"
+               f" {1000 * result['mujoco_dt']:g} ms",
+        "rapier": result["rapier"],
+        "mujoco": result["mujoco"],
+    }
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(json.dumps(doc, indent=2, ensure_ascii=False) + "\n", encoding="utf-8")
+    tmp.replace(path)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -267,51 +266,77 @@ class _Parser(argparse.ArgumentParser):
 
 def _parser() -> argparse.ArgumentParser:
     p = _Parser(prog="python -m nao_cpg.crosscheck", description=__doc__.split("\n\n")[0])
-    p.add_argument("gait", help="a gait JSON file (its `params`), or `table4`")
+    p.add_argument("gait", help="a gait JSON file, or `table4`")
     p.add_argument("--runs", type=int, default=7, help="perturbed runs, the first nominal")
-    p.add_argument("--open-loop", action="store_true", help="no feedback")
-    p.add_argument("--reset-method", default="hold", help="phase reset method: hold or jump")
-    p.add_argument("--no-phase-reset", dest="phase_reset", action="store_false")
-    p.add_argument("--no-pose-control", dest="pose_control", action="store_false")
-    p.add_argument("--pose-reference", type=float, default=0.0, help="seconds")
-    p.add_argument("--gyro", type=float, default=0.0, help="gyro feedback gain")
-    p.add_argument("--as-evaluated", action="store_true",
-                   help="the controller the gait file's `evaluation` names")
-    p.add_argument("--contact", default="soft", help="MuJoCo contacts: soft, stiff or both")
-    p.add_argument("--seconds", type=float, default=16.0, help="physics time per walk")
+    loop = p.add_mutually_exclusive_group()
+    loop.add_argument("--open-loop", action="store_true", help="no feedback")
+    loop.add_argument("--closed-loop", action="store_true",
+                      help="phase resetting and pose control on, the rest of the gait's own")
+    p.add_argument("--reset-method", choices=("hold", "jump"), help="phase reset method")
+    p.add_argument("--no-phase-reset", action="store_true")
+    p.add_argument("--no-pose-control", action="store_true")
+    p.add_argument("--k1", type=float, help="eq. 7's K1")
+    p.add_argument("--ki", type=float, help="eq. 7's integral gain, 1/s")
+    p.add_argument("--pose-reference", type=float, help="seconds")
+    p.add_argument("--gyro", type=float, help="gyro feedback gain K_G, s")
+    p.add_argument("--seconds", type=float, help="physics time per walk")
+    p.add_argument("--contact", default="soft", choices=(*CONTACTS, "both"),
+                   help="MuJoCo contacts")
     p.add_argument("--mujoco-dt", type=float, default=mujoco_nao.PHYSICS_DT,
                    help="MuJoCo's physics step, s (divides the 10 ms control period)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
+    p.add_argument("--write", action="store_true",
+                   help="store the result in the gait file's `crosscheck`")
     return p
 
 
+def walk_of_args(args: argparse.Namespace, gait: GaitArg) -> WalkSpec:
+    """The gait's replay with each option given replacing its part."""
+    spec = nao_cpg.spec.replay(mujoco_nao.load_gait_arg(gait))
+    fb = Feedback() if args.open_loop else spec.feedback
+    if args.open_loop and any(v is not None for v in (
+            args.reset_method, args.k1, args.ki, args.pose_reference, args.gyro)):
+        raise InputError("--open-loop takes no feedback options")
+    if args.closed_loop:
+        fb = dataclasses.replace(fb, phase_reset=True, pose_control=True)
+    if args.no_phase_reset:
+        fb = dataclasses.replace(fb, phase_reset=False)
+    if args.no_pose_control:
+        fb = dataclasses.replace(fb, pose_control=False)
+    for name, field in (("reset_method", "reset_method"), ("k1", "k1"), ("ki", "ki"),
+                        ("pose_reference", "pose_reference_s"), ("gyro", "gyro")):
+        value = getattr(args, name)
+        if value is not None:
+            fb = dataclasses.replace(fb, **{field: value})
+    spec = dataclasses.replace(spec, feedback=fb)
+    if args.seconds is not None:
+        spec = dataclasses.replace(spec, seconds=args.seconds)
+    return spec
+
+
 def main(argv: Sequence[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
     try:
         args = _parser().parse_args(argv)
-        if args.contact not in (*CONTACTS, "both"):
-            raise InputError(f"--contact must be soft, stiff or both, got {args.contact!r}")
         if args.runs < 1:
             raise InputError(f"--runs must be at least 1, got {args.runs}")
-        flags = (args.gyro != 0.0 or not args.phase_reset or not args.pose_control
-                 or args.reset_method != "hold" or args.pose_reference != 0.0)
-        if args.open_loop and flags:
-            raise InputError("--open-loop takes no controller flags")
         contacts: tuple[Contact, ...] = CONTACTS if args.contact == "both" else (args.contact,)
         gait: GaitArg = None if args.gait == "table4" else Path(args.gait)
-        options = ControlOptions(args.open_loop, args.reset_method, args.phase_reset,
-                                 args.pose_control, args.pose_reference, args.gyro)
-        if args.as_evaluated:
-            if flags or args.open_loop:
-                raise InputError("--as-evaluated takes no controller flags")
-            if gait is None:
-                raise InputError("--as-evaluated needs a gait file, not table4")
-            options = evaluated_options(Path(args.gait))
-        result = crosscheck(gait, args.runs, options=options, contacts=contacts,
-                            seconds=args.seconds, mujoco_dt=args.mujoco_dt)
+        if args.write and gait is None:
+            raise InputError("--write needs a gait file, not table4")
+        try:
+            spec = walk_of_args(args, gait)
+        except (OSError, ValueError) as e:
+            raise InputError(str(e)) from None
+        result = crosscheck(gait, args.runs, spec=spec, contacts=contacts,
+                            mujoco_dt=args.mujoco_dt)
+        if args.write:
+            assert isinstance(gait, Path)
+            write_result(gait, result, argv)
     except InputError as e:
         print(f"crosscheck: error: {e}", file=sys.stderr)
         return 2
-    except (nao_cpg.NaoCpgError, ValueError) as e:
+    except (nao_cpg.NaoCpgError, ValueError, OSError) as e:
         print(f"crosscheck: error: {e}", file=sys.stderr)
         return 2
     print(json.dumps(result, indent=2) if args.json else format_table(result))

@@ -22,7 +22,7 @@ import json
 import math
 import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal, Protocol, Union
 
@@ -30,7 +30,8 @@ import numpy as np
 import numpy.typing as npt
 
 import nao_cpg
-from nao_cpg.spec import Feedback
+import nao_cpg.spec
+from nao_cpg.spec import WalkSpec
 
 try:
     import mujoco  # type: ignore[import-untyped, import-not-found, unused-ignore]
@@ -701,40 +702,30 @@ class Controller(Protocol):
     ) -> npt.NDArray[np.float32]: ...
 
 
-@dataclass(frozen=True)
-class ControlOptions:
-    """The controller of a cross-check, as its command line gives it: its :meth:`feedback`
-    is what ``nao_cpg.walk`` and ``nao_cpg.Pilot`` take."""
+def load_gait_arg(gait: GaitArg) -> Any:
+    """``gait`` as ``nao_cpg.walk`` takes it: a path stays a path (a gait file replays its
+    own walk), the rest become its genes."""
+    if isinstance(gait, (str, Path)):
+        return gait
+    return load_genes(gait)
 
-    open_loop: bool = False
-    reset_method: str = "hold"
-    phase_reset: bool = True
-    pose_control: bool = True
-    pose_reference: float = 0.0
-    gyro: float = 0.0
-    #: Eq. 7's gains; ``None`` keeps the controller's defaults.
-    k1: float | None = None
-    ki: float | None = None
 
-    def feedback(self) -> Feedback:
-        """The feedback of ``nao_cpg.walk``'s ``WalkSpec`` and of ``nao_cpg.Pilot``."""
-        if self.reset_method not in ("hold", "jump"):
-            raise ValueError(f"reset_method must be hold or jump, got {self.reset_method!r}")
-        if self.open_loop:
-            return Feedback(pose_reference_s=self.pose_reference)
-        return Feedback(
-            phase_reset=self.phase_reset,
-            reset_method="jump" if self.reset_method == "jump" else "hold",
-            pose_control=self.pose_control,
-            k1=self.k1 if self.k1 is not None else 10.0,
-            ki=self.ki if self.ki is not None else 0.0,
-            pose_reference_s=self.pose_reference,
-            gyro=self.gyro,
-        )
-
-    def describe(self) -> dict[str, Any]:
-        """The options as plain JSON values."""
-        return asdict(self)
+def mujoco_pushes(spec: WalkSpec) -> list[Push]:
+    """The spec's pushes as MuJoCo's blows, once it is checked that the MuJoCo robot can walk
+    the spec: flat ground, a control period of ``CONTROL_DT``, blows only (no steady push).
+    A ``ValueError`` names what it cannot walk."""
+    if not isinstance(spec.ground, nao_cpg.spec.Flat):
+        raise ValueError("the MuJoCo robot walks on flat ground only, not on"
+                         f" {type(spec.ground).__name__}")
+    if spec.physics.control_period_s != CONTROL_DT:
+        raise ValueError(f"the MuJoCo robot's control period is {CONTROL_DT} s, the spec's"
+                         f" {spec.physics.control_period_s} s")
+    out: list[Push] = []
+    for p in spec.pushes:
+        if p.duration_s != 0.0:
+            raise ValueError(f"the MuJoCo robot takes blows only, not a {p.duration_s} s push")
+        out.append((p.at_s, tuple(p.impulse_n_s)))
+    return out
 
 
 def load_genes(gait: GaitArg) -> list[float] | None:
@@ -772,40 +763,37 @@ def load_genes(gait: GaitArg) -> list[float] | None:
 def walk_mujoco(
     gait: GaitArg = None,
     *,
+    spec: WalkSpec | None = None,
     pushes: Sequence[Push] = (),
-    seconds: float = 16.0,
-    open_loop: bool = False,
-    reset_method: str = "hold",
-    phase_reset: bool = True,
-    pose_control: bool = True,
-    pose_reference: float = 0.0,
-    gyro: float = 0.0,
-    options: ControlOptions | None = None,
     contact: Contact = "soft",
     dt: float = PHYSICS_DT,
     sim: NaoMujoco | None = None,
     trace: list[Sensors] | None = None,
 ) -> dict[str, Any]:
-    """Walks the gait in MuJoCo for ``seconds`` of physics (stopping at a fall) and returns
+    """Walks the gait in MuJoCo as ``spec`` says (by default the walk the gait replays,
+    :func:`nao_cpg.spec.replay`): its duration and its controller (feedback, warm-up, ramp),
+    stopping at a fall, with ``pushes`` (blows on the torso) on top of the spec's own. Returns
     the metrics of ``nao_cpg.walk``: ``distance_m``, ``lateral_deviation_m``, ``fell``,
     ``fall_time_s``, ``swings``, ``swing_clearance_m``, ``velocity_mps``, ``duration_s``,
     ``phase_resets``.
 
-    ``options`` replaces the controller keywords (and adds eq. 7's gains). ``dt`` is the
-    physics step (s). ``sim`` reuses a :class:`NaoMujoco` (reset first; its contact and
-    step then apply); ``trace`` collects the sensors read
-    after each control period (the first: the initial standing state).
+    The spec's ground must be flat and its control period MuJoCo's ``CONTROL_DT``; its
+    physics settings are Rapier's and do not apply here. ``dt`` is MuJoCo's physics step (s).
+    ``sim`` reuses a :class:`NaoMujoco` (reset first; its contact and step then apply);
+    ``trace`` collects the sensors read after each control period (the first: the initial
+    standing state). Raises ``ValueError`` naming what MuJoCo cannot walk.
     """
+    if spec is None:
+        spec = nao_cpg.spec.replay(load_gait_arg(gait))
+    pushes = [*pushes, *mujoco_pushes(spec)]
+    seconds = spec.seconds
     if not (math.isfinite(seconds) and seconds > 0):
         raise ValueError(f"seconds must be positive, got {seconds}")
     genes = load_genes(gait)
-    if options is None:
-        options = ControlOptions(open_loop, reset_method, phase_reset, pose_control,
-                                 pose_reference, gyro)
     nao = sim if sim is not None else NaoMujoco(contact=contact, dt=dt)
     nao.reset()
     s = nao.sensors()
-    controller: Controller = nao_cpg.Pilot(genes, options.feedback())
+    controller: Controller = nao_cpg.Pilot(genes, spec=spec)
     # The controller may also name the locked joints: their targets have no joint here.
     driven = [(k, nao.joint_names.index(n)) for k, n in enumerate(controller.joint_names)
               if n in nao.joint_names]

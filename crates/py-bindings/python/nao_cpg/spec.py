@@ -22,9 +22,10 @@ import os
 import types
 import typing
 from dataclasses import dataclass, field
+from collections.abc import Sequence
 from typing import Any, ClassVar, Literal, Union
 
-from ._nao_cpg import InvalidParameterError, TerrainError, spec_canonical
+from ._nao_cpg import CpgParams, InvalidParameterError, TerrainError, replay_spec, spec_canonical
 
 VERSION = 1
 """The spec format's version."""
@@ -285,6 +286,18 @@ class Experiment:
         return Experiment(walk=walk, search=search)
 
 
+def replay(params: CpgParams | Sequence[float] | str | os.PathLike[str] | None = None) -> WalkSpec:
+    """The walk a gait replays, what ``nao_cpg.walk(params)`` and ``nao-cpg walk --params``
+    walk without a spec: a gait file's own, and for bare genes (Table 4 for ``None``) the
+    paper's feedback for 16 s on flat ground. Edit it and pass it on::
+
+        spec = replay("gaits/gyro-gait.json")
+        spec.seconds = 30.0
+        nao_cpg.walk("gaits/gyro-gait.json", spec)
+    """
+    return Experiment.from_json(replay_spec(params)).walk
+
+
 def check(text: str) -> str:
     """The canonical form of a spec's JSON (every default written out); raises
     ``InvalidInputError`` naming the first bad field."""
@@ -302,7 +315,7 @@ def _plain(value: Any, tp: Any = None) -> Any:
         tagged = typing.get_origin(tp) in (Union, types.UnionType) and any(
             hasattr(a, "KIND") for a in typing.get_args(tp)
         )
-        return {"kind": type(value).KIND, **out} if tagged else out
+        return {"kind": getattr(type(value), "KIND"), **out} if tagged else out
     if isinstance(value, (list, tuple)):
         args = typing.get_args(tp)
         return [_plain(v, args[0] if len(args) == 1 else None) for v in value]
@@ -359,7 +372,8 @@ def _fits(tp: Any, value: Any, where: str) -> bool:
         return value is None
     if origin in (Union, types.UnionType):
         for option in typing.get_args(tp):
-            if dataclasses.is_dataclass(option) and isinstance(value, option):
+            if isinstance(option, type) and dataclasses.is_dataclass(option) \
+                    and isinstance(value, option):
                 _check_types(value, where)
                 return True
             if not dataclasses.is_dataclass(option) and _fits(option, value, where):
