@@ -144,6 +144,8 @@ def test_bad_input_exits_2_naming_the_problem(
     no_params.write_text(json.dumps({"fitness": 1.0}))
     short = tmp_path / "short.json"
     short.write_text(json.dumps({"params": {"kf": 0.3}}))
+    bare = tmp_path / "bare.json"
+    bare.write_text(json.dumps(json.loads(GYRO.read_text(encoding="utf-8"))["params"]))
     cases = [
         ([str(bad)], "not JSON"),
         ([str(no_params)], "params"),
@@ -156,6 +158,7 @@ def test_bad_input_exits_2_naming_the_problem(
         ([str(SEED_2), "--open-loop", "--gyro", "0.06"], "--open-loop"),
         ([str(SEED_2), "--mujoco-dt", "0.003"], "MuJoCo step"),
         (["table4", "--write"], "--write"),
+        ([str(bare), "--write"], "--write"),
         ([str(SEED_2), "--open-loop", "--closed-loop"], "--closed-loop"),
     ]
     for args, word in cases:

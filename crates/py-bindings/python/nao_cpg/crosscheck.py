@@ -240,10 +240,21 @@ def summary_line(result: dict[str, Any]) -> str:
     return f"{word}: falls in Rapier {result['rapier']['falls']}/{n}, in MuJoCo {mujoco}"
 
 
+def _gait_document(path: Path) -> dict[str, Any]:
+    """The gait file's JSON object, which ``--write`` adds to: one with ``params``."""
+    try:
+        doc = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as e:
+        raise InputError(f"gait file {path}: {e}") from None
+    if not isinstance(doc, dict) or "params" not in doc:
+        raise InputError(f"--write needs a gait file with `params`; {path} holds bare genes")
+    return doc
+
+
 def write_result(path: Path, result: dict[str, Any], argv: Sequence[str]) -> None:
     """Stores the result in the gait file's ``crosscheck``, every other field kept as it was;
     written to a temporary file and renamed, so a failed write leaves the file whole."""
-    doc = json.loads(path.read_text(encoding="utf-8"))
+    doc = _gait_document(path)
     command = " ".join(a for a in argv if a not in ("--write", "--json"))
     doc["crosscheck"] = {
         "transfers": summary_line(result),
@@ -324,6 +335,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         gait: GaitArg = None if args.gait == "table4" else Path(args.gait)
         if args.write and gait is None:
             raise InputError("--write needs a gait file, not table4")
+        if args.write:
+            assert isinstance(gait, Path)
+            _gait_document(gait)  # refused before the walks, not after
         try:
             spec = walk_of_args(args, gait)
         except (OSError, ValueError) as e:
