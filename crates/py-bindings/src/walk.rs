@@ -672,7 +672,7 @@ pub fn replay_spec(params: Option<&Bound<'_, PyAny>>) -> PyResult<String> {
 }
 
 /// The canonical form of an experiment spec's JSON: every setting checked (the first bad one
-/// named in `InvalidInputError`), every default written out.
+/// named in `InvalidParameterError`), every default written out.
 #[pyfunction]
 pub fn spec_canonical(text: &str) -> PyResult<String> {
     Experiment::from_json(text)

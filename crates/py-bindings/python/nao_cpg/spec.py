@@ -274,7 +274,7 @@ class Experiment:
         return out
 
     def to_json(self) -> str:
-        """The spec as JSON, checked by the Rust side (a bad setting raises ``InvalidInputError``)."""
+        """The spec as JSON, checked by the Rust side (a bad setting raises ``InvalidParameterError``)."""
         return check(json.dumps(self.to_dict()))
 
     @staticmethod
@@ -300,7 +300,7 @@ def replay(params: CpgParams | Sequence[float] | str | os.PathLike[str] | None =
 
 def check(text: str) -> str:
     """The canonical form of a spec's JSON (every default written out); raises
-    ``InvalidInputError`` naming the first bad field."""
+    ``InvalidParameterError`` naming the first bad field."""
     return spec_canonical(text)
 
 
