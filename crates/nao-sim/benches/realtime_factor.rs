@@ -1,5 +1,5 @@
 //! The real-time factor of a 16 s open-loop walk of the built-in NAO at the default physics,
-//! reduced to the 13 bodies the walks simulate ([`OpenLoopGait::sim_options`]), on one core:
+//! reduced to the 13 bodies the walks simulate (cpg-core's held joints locked), on one core:
 //! simulated seconds per wall-clock second. Also times the unreduced model
 //! ([`SimOptions::default`]) and the reduced model at the convergence study's reference step
 //! (1 ms) and at 10 ms.
@@ -10,6 +10,15 @@ use std::time::Instant;
 
 use nao_sim::gait::OpenLoopGait;
 use nao_sim::{Physics, SimOptions, Simulation, WalkRecorder, nao};
+
+/// The walks' model: the stand-in gait's joints driven, the paper's held ones locked.
+fn reduced() -> SimOptions {
+    let held: Vec<(&str, f32)> = cpg_core::PAPER_HELD_JOINTS
+        .iter()
+        .map(|&(joint, angle)| (joint.name(), angle))
+        .collect();
+    OpenLoopGait::sim_options(&held)
+}
 
 fn walk(options: SimOptions, seconds: f64) -> (f64, f64, usize) {
     let model = nao::model().expect("built-in model");
@@ -47,12 +56,12 @@ fn main() {
             dt,
             ..Physics::default()
         },
-        ..OpenLoopGait::sim_options()
+        ..reduced()
     };
     let cases: [(&str, SimOptions); 4] = [
         (
             "default physics, reduced as the walks are (dt 2 ms, 1 substep, 4 PGS iterations, 10 ms control)",
-            OpenLoopGait::sim_options(),
+            reduced(),
         ),
         (
             "reduced, dt 1 ms (the convergence study's reference)",

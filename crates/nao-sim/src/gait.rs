@@ -1,7 +1,8 @@
 //! A fixed open-loop sinusoidal gait: a stand-in controller for this crate's tests and
 //! benchmark. It is not the CPG: it moves [`OpenLoopGait::JOINTS`] as sines of one frequency
 //! about the stand pose, legs in anti-phase, arms opposite to the legs, with a lateral sway of
-//! the hip and ankle rolls, and holds [`OpenLoopGait::HELD`] still.
+//! the hip and ankle rolls; the joints to hold still are the experiment's
+//! ([`OpenLoopGait::sim_options`]).
 
 use std::f32::consts::TAU;
 
@@ -52,27 +53,11 @@ impl OpenLoopGait {
         "RAnkleRoll",
     ];
 
-    /// The joints the gait holds still and their angles, rad: where the paper holds them (its
-    /// Table 2; nao-walk's tests check that they agree with cpg-core's).
-    pub const HELD: [(&str, f32); 12] = [
-        ("HeadYaw", 0.0),
-        ("HeadPitch", 0.0),
-        ("LHipYawPitch", 0.0),
-        ("RHipYawPitch", 0.0),
-        ("LShoulderRoll", 0.23),
-        ("RShoulderRoll", -0.23),
-        ("LElbowYaw", -1.51),
-        ("RElbowYaw", 1.51),
-        ("LElbowRoll", -0.5),
-        ("RElbowRoll", 0.5),
-        ("LWristYaw", 0.0),
-        ("RWristYaw", 0.0),
-    ];
-
-    /// The default simulation reduced for this gait: [`Self::JOINTS`] required,
-    /// [`Self::HELD`] locked.
-    pub fn sim_options() -> SimOptions {
-        SimOptions::reduced(&Self::JOINTS, &Self::HELD)
+    /// The simulation reduced for this gait: [`Self::JOINTS`] required, `held` locked at
+    /// their angles (rad). Which joints to hold is the experiment's choice, not the gait's:
+    /// nao-sim's tests and benchmark pass the paper's (cpg-core's), as the walks do.
+    pub fn sim_options(held: &[(&str, f32)]) -> SimOptions {
+        SimOptions::reduced(&Self::JOINTS, held)
     }
 
     /// Targets of [`Self::JOINTS`] (same order) at time `t` s. The amplitudes ramp up over the

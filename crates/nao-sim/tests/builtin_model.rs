@@ -23,7 +23,7 @@ fn the_model_has_the_naoqi_joints_and_the_nao_mass() {
     assert_eq!(revolute.len(), 24);
     for name in OpenLoopGait::JOINTS
         .iter()
-        .chain(OpenLoopGait::HELD.iter().map(|(n, _)| n))
+        .chain(common::held().iter().map(|(n, _)| n))
     {
         assert!(revolute.contains(name), "{name} missing");
     }
@@ -44,7 +44,7 @@ fn the_model_has_the_naoqi_joints_and_the_nao_mass() {
 
 #[test]
 fn the_gaits_reduction_gives_thirteen_bodies_and_twelve_driven_joints() {
-    let sim = common::nao_sim(OpenLoopGait::sim_options());
+    let sim = common::nao_sim(common::walk_options());
     assert_eq!(sim.body_count(), 13);
     let mut names: Vec<&str> = sim.joint_names().collect();
     names.sort_unstable();

@@ -8,7 +8,7 @@ use nao_sim::{ObstacleCourse, SimOptions};
 fn two_runs_with_the_same_inputs_are_bit_identical() {
     let options = SimOptions {
         terrain: ObstacleCourse::random(7, 4, &Default::default()),
-        ..OpenLoopGait::sim_options()
+        ..common::walk_options()
     };
     let runs = [0, 1].map(|_| {
         let mut sim = common::nao_sim(options.clone());
@@ -29,10 +29,10 @@ fn two_runs_with_the_same_inputs_are_bit_identical() {
 #[test]
 fn a_simulation_can_move_to_another_thread_and_gives_the_same_result_there() {
     fn assert_send<T: Send + 'static>(_: &T) {}
-    let sim = common::nao_sim(OpenLoopGait::sim_options());
+    let sim = common::nao_sim(common::walk_options());
     assert_send(&sim);
     let here = {
-        let mut sim = common::nao_sim(OpenLoopGait::sim_options());
+        let mut sim = common::nao_sim(common::walk_options());
         common::run(&mut sim, Some(&OpenLoopGait::default()), 1.0).torso_path
     };
     let there = std::thread::spawn(move || {

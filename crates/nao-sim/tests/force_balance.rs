@@ -2,12 +2,11 @@
 //! foot's four sensors sum to its total, and each foot's centre of pressure lies inside its sole.
 mod common;
 
-use nao_sim::gait::OpenLoopGait;
 use nao_sim::nao;
 
 #[test]
 fn the_fsrs_weigh_the_robot_and_the_centres_of_pressure_lie_in_the_soles() {
-    let mut sim = common::nao_sim(OpenLoopGait::sim_options());
+    let mut sim = common::nao_sim(common::walk_options());
     common::run(&mut sim, None, 2.0);
     let weight = sim.total_mass() * 9.81;
     assert!((sim.total_mass() - 5.305).abs() < 0.001);

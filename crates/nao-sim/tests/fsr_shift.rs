@@ -3,13 +3,11 @@
 //! load follows it.
 mod common;
 
-use nao_sim::gait::OpenLoopGait;
-
 /// Centre-of-pressure x and front-sensor share of each foot after 2 s with both ankle pitch
 /// targets moved by `delta` rad from the stand pose over the first second (a jump of the
 /// targets would throw the robot, whose servos are as quick as the NAO's).
 fn lean(delta: f32) -> [(f32, f32); 2] {
-    let mut sim = common::nao_sim(OpenLoopGait::sim_options());
+    let mut sim = common::nao_sim(common::walk_options());
     let ankles = sim.joint_ids(&["LAnklePitch", "RAnklePitch"]).unwrap();
     let metrics = nao_sim::walk::walk(&mut sim, &ankles, 2.0, |t, _, targets| {
         targets.fill(-0.4 + delta * t.min(1.0) as f32);

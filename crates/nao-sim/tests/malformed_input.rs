@@ -1,7 +1,8 @@
 //! Malformed robot descriptions and terrain files are typed errors that name the element at
 //! fault, never panics.
 
-use nao_sim::gait::OpenLoopGait;
+mod common;
+
 use nao_sim::{Error, ObstacleCourse, Physics, RobotModel, SimOptions, Simulation, nao};
 
 /// The built-in URDF with one substring replaced (which must occur).
@@ -123,7 +124,7 @@ fn a_nan_names_the_element_and_the_field() {
 fn a_missing_walking_joint_is_named_when_the_simulation_is_built() {
     let urdf = nao_with(r#"<joint name="LKneePitch""#, r#"<joint name="LKnee""#);
     let model = RobotModel::from_str(&urdf).expect("still a valid URDF");
-    match Simulation::new(&model, OpenLoopGait::sim_options()).unwrap_err() {
+    match Simulation::new(&model, common::walk_options()).unwrap_err() {
         Error::MissingJoint { joint } => assert_eq!(joint, "LKneePitch"),
         other => panic!("{other:?}"),
     }

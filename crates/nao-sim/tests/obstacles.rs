@@ -53,7 +53,7 @@ fn random_courses_repeat_from_their_seed_and_respect_the_ranges() {
 fn a_wall_across_the_path_stops_the_walk() {
     let gait = OpenLoopGait::default();
     let flat = common::run(
-        &mut common::nao_sim(OpenLoopGait::sim_options()),
+        &mut common::nao_sim(common::walk_options()),
         Some(&gait),
         12.0,
     );
@@ -69,7 +69,7 @@ fn a_wall_across_the_path_stops_the_walk() {
         terrain: ObstacleCourse {
             obstacles: vec![wall],
         },
-        ..OpenLoopGait::sim_options()
+        ..common::walk_options()
     };
     let blocked = common::run(&mut common::nao_sim(options), Some(&gait), 12.0);
     println!(

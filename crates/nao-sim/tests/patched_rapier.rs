@@ -88,7 +88,7 @@ fn factorised_mass_matrix(mb: &Multibody) -> Vec<Vec<f64>> {
 
 #[test]
 fn the_mass_matrix_is_the_sum_of_the_links_quadratic_forms_at_random_states() {
-    let mut sim = common::nao_sim(OpenLoopGait::sim_options());
+    let mut sim = common::nao_sim(common::walk_options());
     // Start from a state of a walk rather than the initial stance.
     common::run(&mut sim, Some(&OpenLoopGait::default()), 0.5);
     let (mb, bodies) = sim.rapier_multibody_mut().expect("the NAO's multibody");

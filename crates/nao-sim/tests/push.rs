@@ -9,7 +9,6 @@
 
 mod common;
 
-use nao_sim::gait::OpenLoopGait;
 use nao_sim::rapier3d::math::Vector;
 use nao_sim::{Physics, SimOptions};
 
@@ -29,7 +28,7 @@ fn a_push_gives_momentum_along_it_in_proportion_to_it() {
                 friction: 0.0,
                 ..Physics::default()
             },
-            ..OpenLoopGait::sim_options()
+            ..common::walk_options()
         });
         for _ in 0..60 {
             sim.step();
@@ -55,7 +54,7 @@ fn a_push_gives_momentum_along_it_in_proportion_to_it() {
 #[test]
 fn a_strong_push_topples_the_standing_robot_and_a_weak_one_does_not() {
     let pitch_after = |impulse: f32| {
-        let mut sim = common::nao_sim(OpenLoopGait::sim_options());
+        let mut sim = common::nao_sim(common::walk_options());
         sim.push(Vector::new(impulse, 0.0, 0.0)).unwrap();
         let metrics = common::run(&mut sim, None, 3.0);
         println!("impulse {impulse} N s: fell {}", metrics.fell);
@@ -67,7 +66,7 @@ fn a_strong_push_topples_the_standing_robot_and_a_weak_one_does_not() {
 
 #[test]
 fn a_push_that_is_not_finite_is_refused() {
-    let mut sim = common::nao_sim(OpenLoopGait::sim_options());
+    let mut sim = common::nao_sim(common::walk_options());
     let err = sim.push(Vector::new(f32::NAN, 0.0, 0.0)).unwrap_err();
     assert!(err.to_string().contains("push"), "{err}");
 }

@@ -26,7 +26,7 @@ fn at(dt: f32, motor_damping: f32) -> SimOptions {
             motor_damping,
             ..Physics::default()
         },
-        ..OpenLoopGait::sim_options()
+        ..common::walk_options()
     }
 }
 
@@ -68,7 +68,7 @@ fn top_speed(speed_limited: bool) -> (f32, f32) {
             speed_limited,
             ..Physics::default()
         },
-        ..OpenLoopGait::sim_options()
+        ..common::walk_options()
     });
     let arm = sim.joint_index("LShoulderPitch").unwrap();
     let mut q = sim.joint_angles()[arm.0];
@@ -108,7 +108,7 @@ fn a_motor_does_not_drive_its_joint_past_the_no_load_speed() {
 
 #[test]
 fn the_gyrometer_reads_the_step_it_follows() {
-    let mut sim = common::nao_sim(OpenLoopGait::sim_options());
+    let mut sim = common::nao_sim(common::walk_options());
     let gait = OpenLoopGait::default();
     let ids = sim.joint_ids(&OpenLoopGait::JOINTS).unwrap();
     let dt = f64::from(sim.options().physics.dt);

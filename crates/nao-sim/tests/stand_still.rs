@@ -2,11 +2,9 @@
 //! within 1 cm of its starting height and drifts less than 1 cm horizontally.
 mod common;
 
-use nao_sim::gait::OpenLoopGait;
-
 #[test]
 fn the_nao_stands_for_ten_seconds_without_sinking_or_drifting() {
-    let mut sim = common::nao_sim(OpenLoopGait::sim_options());
+    let mut sim = common::nao_sim(common::walk_options());
     let start = sim.torso_pose().translation;
     let metrics = common::run(&mut sim, None, 10.0);
     let end = sim.torso_pose().translation;

@@ -2,7 +2,6 @@
 //! same simulation, stands on its own, and its feet carry its weight.
 mod common;
 
-use nao_sim::gait::OpenLoopGait;
 use nao_sim::{RobotModel, Simulation};
 
 /// A link: a box of mass `m` and size `x y z` centred at `c` (inertia of a solid box).
@@ -136,7 +135,7 @@ fn a_synthetic_biped_with_naoqi_joint_names_loads_and_stands() {
     let model = RobotModel::from_str(&biped()).unwrap();
     assert!((model.total_mass() - 4.6).abs() < 1e-4);
     // Its arms hang down: shoulder pitch 0 rather than the NAO's 1.45.
-    let mut options = OpenLoopGait::sim_options();
+    let mut options = common::walk_options();
     options
         .initial_pose
         .retain(|(n, _)| !n.contains("Shoulder"));

@@ -13,7 +13,7 @@ fn options(dt: f32) -> SimOptions {
             dt,
             ..Physics::default()
         },
-        ..OpenLoopGait::sim_options()
+        ..common::walk_options()
     }
 }
 

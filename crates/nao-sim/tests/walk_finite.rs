@@ -6,7 +6,7 @@ use nao_sim::gait::OpenLoopGait;
 
 #[test]
 fn a_sixteen_second_open_loop_walk_stays_finite_and_is_measured() {
-    let mut sim = common::nao_sim(OpenLoopGait::sim_options());
+    let mut sim = common::nao_sim(common::walk_options());
     let metrics = common::run(&mut sim, Some(&OpenLoopGait::default()), 16.0);
     println!(
         "distance {:.3} m, velocity {:.4} m/s, lateral {:.3} m, fell {} at {:?}, oscillates {} (rate {:.3}, tilt {:.3})",

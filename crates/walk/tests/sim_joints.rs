@@ -1,6 +1,6 @@
 //! A walk's simulation requires the 12 joints cpg-core's network drives and locks the other 12
-//! at Table 2's angles; nao-sim's stand-in gait moves and holds the same joints at the same
-//! angles, so nao-sim's tests and benchmark simulate the model the walks do.
+//! at Table 2's angles; nao-sim's stand-in gait moves the same joints, so that nao-sim's tests
+//! and benchmark, which lock cpg-core's held joints, simulate the model the walks do.
 
 use cpg_core::{Joint, JointAngles, PAPER_DRIVEN_JOINTS};
 use nao_sim::gait::OpenLoopGait;
@@ -25,7 +25,13 @@ fn a_walk_drives_the_cpgs_joints_and_locks_table_2() {
 
 #[test]
 fn the_open_loop_gait_moves_and_holds_what_a_walk_does() {
-    let (gait, walk) = (OpenLoopGait::sim_options(), nao_walk::cpg_sim_options());
+    let walk = nao_walk::cpg_sim_options();
+    let held: Vec<(&str, f32)> = walk
+        .locked_joints
+        .iter()
+        .map(|(name, angle)| (name.as_str(), *angle))
+        .collect();
+    let gait = OpenLoopGait::sim_options(&held);
     assert_eq!(gait.locked_joints, walk.locked_joints);
     let mut moved = OpenLoopGait::JOINTS.to_vec();
     moved.sort_unstable();

@@ -4,6 +4,20 @@
 use nao_sim::gait::OpenLoopGait;
 use nao_sim::{SimOptions, Simulation, WalkMetrics, nao};
 
+/// The joints the paper's CPG holds still, at Table 2's angles (cpg-core's list).
+pub fn held() -> Vec<(&'static str, f32)> {
+    cpg_core::PAPER_HELD_JOINTS
+        .iter()
+        .map(|&(joint, angle)| (joint.name(), angle))
+        .collect()
+}
+
+/// The simulation the walks run, driven by the stand-in gait: its joints required, the
+/// paper's held ones locked (13 bodies).
+pub fn walk_options() -> SimOptions {
+    OpenLoopGait::sim_options(&held())
+}
+
 /// The built-in NAO with `options`.
 pub fn nao_sim(options: SimOptions) -> Simulation {
     let model = nao::model().expect("built-in model");
