@@ -521,7 +521,8 @@ pub struct EvolveArgs {
     /// alone). A gait whose score survives them is not living off one trajectory.
     #[arg(long, value_name = "K", default_value_t = 1)]
     pub perturbed_runs: usize,
-    /// How the perturbed walks' scores combine: their mean, or the worst.
+    /// How the perturbed walks' scores combine: their mean, or the worst (floored at 0, so
+    /// the first walk that scores nothing ends the course's evaluation).
     #[arg(long, value_name = "mean|worst", default_value = "mean", value_parser = named::<Robust>)]
     pub robust: Robust,
     /// Probability that two parents are crossed.

@@ -72,15 +72,22 @@ pub enum Robust {
     /// Their mean.
     #[default]
     Mean,
-    /// The worst of them: a gait scores what it does when the push hurts most.
+    /// The worst of them, and 0 if that is below 0: a gait scores what it does when the push
+    /// hurts most. Floored at 0 as roulette selection counts it by default, so that the first
+    /// walk scoring nothing settles the course and the other pushes are not walked.
     Worst,
 }
 
 impl Robust {
+    /// Whether the scores so far already fix the combination, whatever the rest would be.
+    fn settled(self, scores: &[f64]) -> bool {
+        self == Robust::Worst && scores.last().is_some_and(|&s| s <= 0.0)
+    }
+
     fn combine(self, scores: &[f64]) -> f64 {
         match self {
             Robust::Mean => scores.iter().sum::<f64>() / scores.len().max(1) as f64,
-            Robust::Worst => scores.iter().copied().fold(f64::INFINITY, f64::min),
+            Robust::Worst => scores.iter().copied().fold(f64::INFINITY, f64::min).max(0.0),
         }
     }
 }
@@ -135,6 +142,9 @@ impl WalkFitness {
                     c.pushes.extend(crate::ensemble::perturbation(k));
                     let out = walk(&self.model, params, &c, &mut |_| {})?;
                     scores.push(self.score(&out.metrics) + self.bonus(&out.metrics, course));
+                    if self.shaping.robust.settled(&scores) {
+                        break;
+                    }
                 }
                 Ok(self.shaping.robust.combine(&scores))
             })
@@ -269,5 +279,8 @@ mod tests {
     fn perturbed_runs_combine_by_mean_or_worst() {
         assert_eq!(Robust::Mean.combine(&[1.0, 0.0, 2.0]), 1.0);
         assert_eq!(Robust::Worst.combine(&[1.0, 0.0, 2.0]), 0.0);
+        assert_eq!(Robust::Worst.combine(&[1.0, -0.5, 2.0]), 0.0, "floored at 0");
+        assert!(Robust::Worst.settled(&[1.0, -0.5]) && !Robust::Worst.settled(&[1.0, 0.5]));
+        assert!(!Robust::Mean.settled(&[-1.0]), "a mean needs every walk");
     }
 }

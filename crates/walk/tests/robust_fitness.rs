@@ -38,7 +38,8 @@ fn perturbed_runs_score_the_mean_or_the_worst_of_the_pushed_walks() {
     let nominal = fitness(1, Robust::Worst).per_course(params).unwrap()[0];
     assert_eq!(nominal, by_hand[0], "one run is the nominal walk alone");
     assert!((mean - by_hand.iter().sum::<f64>() / 3.0).abs() < 1e-12);
-    assert_eq!(worst, by_hand.iter().copied().fold(f64::INFINITY, f64::min));
+    let min = by_hand.iter().copied().fold(f64::INFINITY, f64::min);
+    assert_eq!(worst, min.max(0.0), "the worst, floored at 0");
     assert!(
         by_hand.iter().any(|&s| s != by_hand[0]),
         "the pushes should change the walk"
