@@ -72,6 +72,8 @@ fn _nao_cpg(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(walk::walk_fitness, m)?)?;
     m.add_function(wrap_pyfunction!(walk::nao_urdf, m)?)?;
     m.add_function(wrap_pyfunction!(walk::spec_canonical, m)?)?;
+    m.add_function(wrap_pyfunction!(walk::spec_describe, m)?)?;
+    m.add_function(wrap_pyfunction!(walk::gait_genes, m)?)?;
     m.add_function(wrap_pyfunction!(walk::replay_spec, m)?)?;
     m.add_class::<pilot::PyPilot>()?;
     m.add_function(wrap_pyfunction!(pilot::servo_model, m)?)?;

@@ -680,6 +680,23 @@ pub fn spec_canonical(text: &str) -> PyResult<String> {
         .map_err(|e| errors::invalid(e.to_string()))
 }
 
+/// The 11 genes a `params` argument stands for (a gait file's `params`, bare genes, Table 4 for
+/// `None`), read as `walk` reads them: the MuJoCo side's reader of gait files.
+#[pyfunction]
+#[pyo3(signature = (params=None))]
+pub fn gait_genes(params: Option<&Bound<'_, PyAny>>) -> PyResult<Vec<f64>> {
+    Ok(gait_arg(params)?.params.genes().map(f64::from).to_vec())
+}
+
+/// The walk of an experiment spec's JSON in a line (`WalkSpec.describe`): `gyro 0.06, flat,
+/// dt 2 ms, 1 substep, 4 PGS, 10 ms control`, as `nao-cpg gaits` writes it.
+#[pyfunction]
+pub fn spec_describe(text: &str) -> PyResult<String> {
+    Experiment::from_json(text)
+        .map(|e| e.walk.describe())
+        .map_err(|e| errors::invalid(e.to_string()))
+}
+
 /// The built-in NAO H25 V5's URDF (what `walk` simulates without `urdf`),
 /// to edit and pass back as a file.
 #[pyfunction]

@@ -64,6 +64,15 @@ def test_a_bad_setting_is_named() -> None:
         check('{"version": 1, "walk": {"secnds": 3}}')
 
 
+def test_a_walk_describes_itself_as_the_cli_does() -> None:
+    assert WalkSpec().describe() == "open loop, flat, dt 2 ms, 1 substep, 4 PGS, 10 ms control"
+    closed = WalkSpec(seconds=8.0, feedback=Feedback(phase_reset=True, pose_control=True, ki=0.5,
+                                                       pose_reference_s=2.0, gyro=0.06))
+    assert closed.describe().startswith(
+        "phase reset (hold), pose control K1 = 10, KI = 0.5, pose reference 2 s, gyro 0.06,"
+        " flat, 8 s, dt 2 ms")
+
+
 def test_the_ga_settings_nest_as_the_rust_json_does() -> None:
     g = GaSettings(crossover=SinglePointCrossover(), mutation=GaussianMutation(sigma=0.3),
                    convergence=Convergence(epsilon=0.0, window=5))

@@ -153,6 +153,11 @@ def test_a_gait_file_is_its_genes(tmp_path: pathlib.Path) -> None:
     bad.write_text('{"params": {"kf": 0.3}}')
     with pytest.raises(nao_cpg.InvalidParameterError, match="missing field `GAIN1`"):
         nao_cpg.Pilot(bad)
+    # The MuJoCo side reads the same genes through the same reader.
+    assert nao_cpg.gait_genes(JUMP_GAIT) == [float(g) for g in genes.genes]
+    assert nao_cpg.gait_genes() == [float(g) for g in nao_cpg.CpgParams.table_4().genes]
+    with pytest.raises(nao_cpg.InvalidParameterError, match="bad.json"):
+        nao_cpg.gait_genes(bad)
 
 
 def test_time_step_and_urdf(tmp_path: pathlib.Path) -> None:

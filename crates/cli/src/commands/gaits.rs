@@ -5,7 +5,7 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use nao_walk::spec::{Feedback, Figures, GaitFile, Ground, WalkSpec, name_of};
+use nao_walk::spec::{Figures, GaitFile};
 use nao_walk::walk;
 
 use crate::args::GaitsArgs;
@@ -70,7 +70,7 @@ fn table(gaits: &[(PathBuf, GaitFile)]) -> String {
         let name = path
             .file_name()
             .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
-        let replay = describe(&gait.replay_walk());
+        let replay = gait.replay_walk().describe();
         let (d, v, fell, swings, clearance) = match &gait.metrics {
             Some(m) => (
                 format!("{:.3}", m.distance_m),
@@ -113,34 +113,4 @@ fn table(gaits: &[(PathBuf, GaitFile)]) -> String {
         );
     }
     md
-}
-
-/// `open loop, flat ground, dt 2 ms, …`.
-fn describe(w: &WalkSpec) -> String {
-    let f = &w.feedback;
-    let mut parts = Vec::new();
-    if f.phase_reset {
-        parts.push(format!("phase reset ({})", name_of(&f.reset_method)));
-    }
-    if f.pose_control {
-        parts.push(format!("pose control K1 = {}", f.k1));
-    }
-    if f.gyro != 0.0 {
-        parts.push(format!("gyro {}", f.gyro));
-    }
-    let feedback = if *f == Feedback::OPEN_LOOP || parts.is_empty() {
-        "open loop".to_owned()
-    } else {
-        parts.join(", ")
-    };
-    let ground = match &w.ground {
-        Ground::Flat => "flat".to_owned(),
-        other => other.describe(),
-    };
-    let seconds = if w.seconds == 16.0 {
-        String::new()
-    } else {
-        format!(", {} s", w.seconds)
-    };
-    format!("{feedback}, {ground}{seconds}, {}", w.physics.describe())
 }

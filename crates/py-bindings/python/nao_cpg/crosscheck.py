@@ -33,7 +33,7 @@ from typing import Any
 import nao_cpg
 from nao_cpg import mujoco_nao
 from nao_cpg.mujoco_nao import CONTACTS, Contact, GaitArg, Push
-from nao_cpg.spec import Experiment, Feedback, WalkSpec
+from nao_cpg.spec import VERSION, Experiment, Feedback, WalkSpec
 
 #: The verdict's thresholds.
 MAX_FALLS = 1
@@ -203,22 +203,8 @@ def format_table(result: dict[str, Any]) -> str:
 
 
 def describe_walk(w: dict[str, Any]) -> str:
-    """``16 s, gyro 0.06; Rapier dt 2 ms, 1 substep, 4 PGS``: a walk spec's JSON in a line."""
-    fb = w["feedback"]
-    parts = []
-    if fb["phase_reset"]:
-        parts.append(f"phase reset ({fb['reset_method']})")
-    if fb["pose_control"]:
-        parts.append(f"pose control K1 = {fb['k1']:g}" + (f", KI = {fb['ki']:g}" if fb["ki"]
-                                                           else ""))
-        if fb["pose_reference_s"]:
-            parts.append(f"pose reference {fb['pose_reference_s']:g} s")
-    if fb["gyro"]:
-        parts.append(f"gyro {fb['gyro']:g}")
-    ph = w["physics"]
-    substeps = f"{ph['substeps']} substep" + ("" if ph["substeps"] == 1 else "s")
-    return (f"{w['seconds']:g} s, {', '.join(parts) or 'open loop'}; Rapier dt"
-            f" {1000 * ph['dt']:g} ms, {substeps}, {ph['pgs_iterations']} PGS")
+    """A walk spec's JSON in a line, as ``nao-cpg gaits`` writes it (``WalkSpec.describe``)."""
+    return Experiment.from_json(json.dumps({"version": VERSION, "walk": w})).walk.describe()
 
 
 def summary_line(result: dict[str, Any]) -> str:
@@ -259,7 +245,7 @@ def write_result(path: Path, result: dict[str, Any], argv: Sequence[str]) -> Non
     doc["crosscheck"] = {
         "transfers": summary_line(result),
         "how": f"python -m nao_cpg.crosscheck {command}: {result['rapier']['runs']}"
-               f" runs, {describe_walk(result['walk'])}; MuJoCo"
+               f" runs, Rapier {describe_walk(result['walk'])}; MuJoCo"
                f" {1000 * result['mujoco_dt']:g} ms",
         "rapier": result["rapier"],
         "mujoco": result["mujoco"],

@@ -18,7 +18,6 @@ Sensors and walk metrics follow ``nao-sim``'s ``sensors.rs`` and
 
 from __future__ import annotations
 
-import json
 import math
 import xml.etree.ElementTree as ET
 from collections.abc import Mapping, Sequence
@@ -730,34 +729,9 @@ def mujoco_pushes(spec: WalkSpec) -> list[Push]:
 
 def load_genes(gait: GaitArg) -> list[float] | None:
     """The 11 genes of a gait: ``None`` (Table 4), a gait JSON file (its ``params``), 11
-    numbers or a ``CpgParams``. Raises ``ValueError``/``OSError`` naming the problem."""
-    if gait is None:
-        return None
-    if isinstance(gait, nao_cpg.CpgParams):
-        return [float(g) for g in gait.genes]
-    if isinstance(gait, (str, Path)):
-        path = Path(gait)
-        try:
-            text = path.read_text(encoding="utf-8")
-        except FileNotFoundError:
-            raise FileNotFoundError(f"gait file {path}: no such file") from None
-        except (OSError, UnicodeDecodeError) as e:
-            raise OSError(f"gait file {path}: cannot be read ({e})") from None
-        try:
-            doc = json.loads(text)
-        except json.JSONDecodeError as e:
-            raise ValueError(f"gait file {path}: not JSON ({e})") from None
-        params = doc.get("params") if isinstance(doc, dict) else None
-        if not isinstance(params, dict):
-            raise ValueError(f"gait file {path}: no `params` object of the 11 genes")
-        try:
-            return [float(g) for g in nao_cpg.CpgParams.from_dict(params).genes]
-        except (ValueError, TypeError, KeyError) as e:
-            raise ValueError(f"gait file {path}: bad `params` ({e})") from None
-    genes = [float(g) for g in gait]
-    if len(genes) != 11:
-        raise ValueError(f"a gait is 11 genes, got {len(genes)}")
-    return genes
+    numbers or a ``CpgParams``, read as ``nao_cpg.walk`` reads them. Raises ``ValueError``/
+    ``OSError`` naming the problem."""
+    return None if gait is None else nao_cpg.gait_genes(gait)
 
 
 def walk_mujoco(

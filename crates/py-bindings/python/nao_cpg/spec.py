@@ -25,7 +25,14 @@ from dataclasses import dataclass, field
 from collections.abc import Sequence
 from typing import Any, ClassVar, Literal, Union
 
-from ._nao_cpg import CpgParams, InvalidParameterError, TerrainError, replay_spec, spec_canonical
+from ._nao_cpg import (
+    CpgParams,
+    InvalidParameterError,
+    TerrainError,
+    replay_spec,
+    spec_canonical,
+    spec_describe,
+)
 
 VERSION = 1
 """The spec format's version."""
@@ -151,6 +158,11 @@ class WalkSpec:
     def to_json(self) -> str:
         """This walk as a checked spec's JSON (what ``nao_cpg.walk(params, spec)`` reads)."""
         return Experiment(walk=self).to_json()
+
+    def describe(self) -> str:
+        """This walk in a line, as ``nao-cpg gaits`` writes it: ``gyro 0.06, flat, dt 2 ms,
+        1 substep, 4 PGS, 10 ms control``."""
+        return spec_describe(self.to_json())
 
 
 @dataclass

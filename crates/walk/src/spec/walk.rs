@@ -75,6 +75,25 @@ impl WalkSpec {
     pub fn validate(&self) -> Result<(), WalkError> {
         Ok(self.config()?.sim.validate()?)
     }
+
+    /// The walk in a line for reports: `gyro 0.06, flat, dt 2 ms, 1 substep, 4 PGS, 10 ms
+    /// control` (the duration only if it is not the paper's 16 s).
+    pub fn describe(&self) -> String {
+        let ground = match &self.ground {
+            Ground::Flat => "flat".to_owned(),
+            other => other.describe(),
+        };
+        let seconds = if self.seconds == 16.0 {
+            String::new()
+        } else {
+            format!(", {} s", self.seconds)
+        };
+        format!(
+            "{}, {ground}{seconds}, {}",
+            self.feedback.describe(),
+            self.physics.describe()
+        )
+    }
 }
 
 /// The feedback around the CPG: phase resetting (§3.1), pose control (eq. 7) and the gyro
@@ -102,6 +121,35 @@ pub struct Feedback {
 }
 
 impl Feedback {
+    /// `phase reset (hold), pose control K1 = 10, KI = 0.5, pose reference 2 s, gyro 0.06`,
+    /// or `open loop`.
+    pub fn describe(&self) -> String {
+        let mut parts = Vec::new();
+        if self.phase_reset {
+            parts.push(format!(
+                "phase reset ({})",
+                super::name_of(&self.reset_method)
+            ));
+        }
+        if self.pose_control {
+            parts.push(format!("pose control K1 = {}", self.k1));
+            if self.ki != 0.0 {
+                parts.push(format!("KI = {}", self.ki));
+            }
+            if self.pose_reference_s != 0.0 {
+                parts.push(format!("pose reference {} s", self.pose_reference_s));
+            }
+        }
+        if self.gyro != 0.0 {
+            parts.push(format!("gyro {}", self.gyro));
+        }
+        if parts.is_empty() {
+            "open loop".to_owned()
+        } else {
+            parts.join(", ")
+        }
+    }
+
     /// No feedback: the paper's evaluation during the search.
     pub const OPEN_LOOP: Feedback = Feedback {
         phase_reset: false,
