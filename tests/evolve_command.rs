@@ -521,6 +521,14 @@ fn bad_evolve_input_is_named_and_keeps_finished_work() {
         ),
         (vec!["evolve", "--gamma", "-1", "--out", "g2"], "--gamma"),
         (
+            vec!["evolve", "--friction-spread", "0.9", "--out", "f1"],
+            "--friction-spread",
+        ),
+        (
+            vec!["evolve", "--friction-spread", "NaN", "--out", "f2"],
+            "--friction-spread",
+        ),
+        (
             vec!["evolve", "--clearance", "-0.01", "--out", "k2"],
             "--clearance",
         ),
@@ -653,6 +661,8 @@ fn a_perturbed_run_keeps_its_runs_and_their_combination() {
         "3",
         "--robust",
         "worst",
+        "--friction-spread",
+        "0.2",
         "--population",
         "4",
         "--generations",
@@ -667,6 +677,7 @@ fn a_perturbed_run_keeps_its_runs_and_their_combination() {
     let settings = json_file(&run, "evolve.json");
     assert_eq!(settings["search"]["fitness"]["perturbed_runs"], 3);
     assert_eq!(settings["search"]["fitness"]["robust"], "worst");
+    assert_eq!(settings["search"]["fitness"]["friction_spread"], 0.2);
     let best = json_file(&run, "best.json");
     assert_eq!(best["spec"], settings);
     assert!(best["fitness"].as_f64().unwrap() >= 0.0);

@@ -447,10 +447,10 @@ pub struct EvolveArgs {
     pub out: PathBuf,
     /// Run the search an experiment spec FILE describes (JSON, see nao_walk::spec; a run's
     /// evolve.json is one) instead of the options that set the evaluation and the GA.
-    #[arg(long, value_name = "FILE", conflicts_with_all = ["population", "generations", "seed", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "course_length", "fall_credit", "clearance", "gamma", "traverse_bonus", "perturbed_runs", "robust", "no_phase_reset", "no_pose_control", "pose_reference", "k1", "ki", "gyro", "reset_method", "crossover_probability", "mutation_probability", "crossover", "mutation", "negative_fitness", "epsilon", "window"])]
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["population", "generations", "seed", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "course_length", "fall_credit", "clearance", "gamma", "traverse_bonus", "perturbed_runs", "robust", "friction_spread", "no_phase_reset", "no_pose_control", "pose_reference", "k1", "ki", "gyro", "reset_method", "crossover_probability", "mutation_probability", "crossover", "mutation", "negative_fitness", "epsilon", "window"])]
     pub spec: Option<PathBuf>,
     /// Continue the run checkpointed in DIR (its settings are the checkpoint's); outputs go to DIR.
-    #[arg(long, value_name = "DIR", conflicts_with_all = ["spec", "population", "generations", "seed", "out", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "course_length", "fall_credit", "clearance", "gamma", "traverse_bonus", "perturbed_runs", "robust", "no_phase_reset", "no_pose_control", "pose_reference", "k1", "ki", "gyro", "reset_method", "init"])]
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["spec", "population", "generations", "seed", "out", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "course_length", "fall_credit", "clearance", "gamma", "traverse_bonus", "perturbed_runs", "robust", "friction_spread", "no_phase_reset", "no_pose_control", "pose_reference", "k1", "ki", "gyro", "reset_method", "init"])]
     pub resume: Option<PathBuf>,
     /// Seconds each individual walks (a resumed run keeps its own, from DIR/evolve.json).
     #[arg(long, default_value_t = 16.0, value_name = "T")]
@@ -525,6 +525,11 @@ pub struct EvolveArgs {
     /// the first walk that scores nothing ends the course's evaluation).
     #[arg(long, value_name = "mean|worst", default_value = "mean", value_parser = named::<Robust>)]
     pub robust: Robust,
+    /// Relative uncertainty of the ground's friction, 0 to 0.5: each course is also walked at
+    /// µ·(1 − S) and µ·(1 + S), scored with the perturbed walks (0, the paper's: µ alone). A gait
+    /// that slides its feet goes as far as the friction lets it; one that steps does not care.
+    #[arg(long, value_name = "S", default_value_t = 0.0)]
+    pub friction_spread: f64,
     /// Probability that two parents are crossed.
     #[arg(long, default_value_t = 0.8, value_name = "P")]
     pub crossover_probability: f64,

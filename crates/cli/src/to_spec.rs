@@ -12,7 +12,7 @@ use nao_walk::spec::{
 use crate::args::{EvolveArgs, FeedbackArgs};
 
 /// The spec's names of the settings that options set, and those options.
-const OPTIONS: [(&str, &str); 16] = [
+const OPTIONS: [(&str, &str); 17] = [
     ("seconds", "--seconds"),
     ("k1", "--k1"),
     ("ki", "--ki"),
@@ -28,6 +28,7 @@ const OPTIONS: [(&str, &str); 16] = [
     ("gamma", "--gamma"),
     ("traverse_bonus", "--traverse-bonus"),
     ("perturbed_runs", "--perturbed-runs"),
+    ("friction_spread", "--friction-spread"),
     ("population", "--population"),
 ];
 
@@ -136,6 +137,7 @@ impl EvolveArgs {
                 traverse_bonus: self.traverse_bonus,
                 perturbed_runs: self.perturbed_runs,
                 robust: self.robust,
+                friction_spread: self.friction_spread,
             },
             ga: GaConfig {
                 population: self.population,

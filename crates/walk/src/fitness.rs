@@ -87,7 +87,11 @@ impl Robust {
     fn combine(self, scores: &[f64]) -> f64 {
         match self {
             Robust::Mean => scores.iter().sum::<f64>() / scores.len().max(1) as f64,
-            Robust::Worst => scores.iter().copied().fold(f64::INFINITY, f64::min).max(0.0),
+            Robust::Worst => scores
+                .iter()
+                .copied()
+                .fold(f64::INFINITY, f64::min)
+                .max(0.0),
         }
     }
 }
@@ -136,10 +140,8 @@ impl WalkFitness {
             .iter()
             .map(|course| {
                 config.sim.terrain = course.clone();
-                let mut scores = Vec::with_capacity(runs);
-                for k in 0..runs {
-                    let mut c = config.clone();
-                    c.pushes.extend(crate::ensemble::perturbation(k));
+                let mut scores = Vec::with_capacity(runs + 2);
+                for c in self.variants(&config) {
                     let out = walk(&self.model, params, &c, &mut |_| {})?;
                     scores.push(self.score(&out.metrics) + self.bonus(&out.metrics, course));
                     if self.shaping.robust.settled(&scores) {
@@ -149,6 +151,29 @@ impl WalkFitness {
                 Ok(self.shaping.robust.combine(&scores))
             })
             .collect()
+    }
+
+    /// The walks that score one course: the perturbed runs, then (with a
+    /// [`friction_spread`](Shaping::friction_spread)) the nominal walk at the lower and the
+    /// higher friction.
+    pub fn variants<'a>(&'a self, config: &'a WalkConfig) -> impl Iterator<Item = WalkConfig> + 'a {
+        let pushed = (0..self.shaping.perturbed_runs.max(1)).map(move |k| {
+            let mut c = config.clone();
+            c.pushes.extend(crate::ensemble::perturbation(k));
+            c
+        });
+        let s = self.shaping.friction_spread;
+        let grips = if s > 0.0 {
+            vec![1.0 - s, 1.0 + s]
+        } else {
+            Vec::new()
+        };
+        let grips = grips.into_iter().map(move |scale| {
+            let mut c = config.clone();
+            c.sim.physics.friction = (f64::from(c.sim.physics.friction) * scale) as f32;
+            c
+        });
+        pushed.chain(grips)
     }
 
     /// Eq. 6 of one walk (with this search's γ), or its fall credit, times
@@ -276,10 +301,41 @@ mod tests {
     }
 
     #[test]
+    fn a_friction_spread_adds_an_unpushed_walk_at_each_end_of_the_grip() {
+        let fitness = |perturbed_runs, friction_spread| WalkFitness {
+            shaping: Shaping {
+                perturbed_runs,
+                friction_spread,
+                ..Shaping::default()
+            },
+            ..WalkFitness::paper(nao_sim::nao::model().unwrap(), WalkConfig::default())
+        };
+        let grip = |f: &WalkFitness| -> Vec<(f32, usize)> {
+            f.variants(&f.config)
+                .map(|c| (c.sim.physics.friction, c.pushes.len()))
+                .collect()
+        };
+        assert_eq!(
+            grip(&fitness(1, 0.0)),
+            [(1.0, 0)],
+            "the paper's: the nominal walk"
+        );
+        assert_eq!(grip(&fitness(2, 0.0)), [(1.0, 0), (1.0, 1)]);
+        assert_eq!(
+            grip(&fitness(2, 0.25)),
+            [(1.0, 0), (1.0, 1), (0.75, 0), (1.25, 0)]
+        );
+    }
+
+    #[test]
     fn perturbed_runs_combine_by_mean_or_worst() {
         assert_eq!(Robust::Mean.combine(&[1.0, 0.0, 2.0]), 1.0);
         assert_eq!(Robust::Worst.combine(&[1.0, 0.0, 2.0]), 0.0);
-        assert_eq!(Robust::Worst.combine(&[1.0, -0.5, 2.0]), 0.0, "floored at 0");
+        assert_eq!(
+            Robust::Worst.combine(&[1.0, -0.5, 2.0]),
+            0.0,
+            "floored at 0"
+        );
         assert!(Robust::Worst.settled(&[1.0, -0.5]) && !Robust::Worst.settled(&[1.0, 0.5]));
         assert!(!Robust::Mean.settled(&[-1.0]), "a mean needs every walk");
     }

@@ -183,6 +183,7 @@ class Shaping:
     traverse_bonus: float = 0.0
     perturbed_runs: int = 1
     robust: Robust = "mean"
+    friction_spread: float = 0.0
 
 
 @dataclass

@@ -94,6 +94,14 @@ pub struct Shaping {
     pub perturbed_runs: usize,
     /// How the perturbed walks' scores of a course combine.
     pub robust: Robust,
+    /// Relative uncertainty of the ground's friction, 0 to 0.5 (0: none, the paper's). With
+    /// `s` > 0 each course is also walked, unpushed, at friction µ·(1 − s) and µ·(1 + s), and
+    /// those scores combine with the perturbed walks'. Why: a gait that slides its feet makes a
+    /// distance proportional to µ (measured: 0.67, 0.80, 0.99 m at µ 0.6, 0.8, 1, a fall at
+    /// 1.25) and walks 40% shorter in MuJoCo, while stepping gaits change by ±10%; grip is the
+    /// contact model's least certain number. (Measured at paper scale with the worst of the
+    /// three, S = 0.25: the search then found a slower slide, not steps.)
+    pub friction_spread: f64,
 }
 
 impl Default for Shaping {
@@ -105,6 +113,7 @@ impl Default for Shaping {
             traverse_bonus: 0.0,
             perturbed_runs: 1,
             robust: Robust::Mean,
+            friction_spread: 0.0,
         }
     }
 }
@@ -139,6 +148,13 @@ impl Shaping {
             0.0,
             100.0,
             "must be from 0 to 100",
+        )?;
+        in_range(
+            "friction_spread",
+            self.friction_spread,
+            0.0,
+            0.5,
+            "must be from 0 to 0.5",
         )?;
         if !(1..=50).contains(&self.perturbed_runs) {
             return invalid(
