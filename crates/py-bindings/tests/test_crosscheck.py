@@ -195,4 +195,5 @@ def test_options_replace_parts_of_the_gaits_replay_and_write_stores_the_result(
     assert after == before, "--write changes the crosscheck field only"
     assert stored["transfers"] == crosscheck.summary_line(result)
     assert stored["rapier"] == result["rapier"] and stored["mujoco"] == result["mujoco"]
-    assert "--gyro 0.03" in stored["how"] and "2 s, gyro 0.03" in stored["how"], stored["how"]
+    assert "--gyro 0.03" in stored["how"], stored["how"]
+    assert "Rapier gyro 0.03, flat, 2 s," in stored["how"], stored["how"]
