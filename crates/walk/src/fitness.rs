@@ -132,15 +132,15 @@ impl WalkFitness {
     /// there are none), in course order: eq. 6, with
     /// [`fall_credit`](Shaping::fall_credit) for a fall and
     /// [`traverse_bonus`](Shaping::traverse_bonus) for a traversal, combined
-    /// over the [`perturbed_runs`](Shaping::perturbed_runs).
+    /// over the [`perturbed_runs`](Shaping::perturbed_runs) and the
+    /// [`friction_spread`](Shaping::friction_spread)'s walks.
     pub fn per_course(&self, params: CpgParams) -> Result<Vec<f64>, crate::WalkError> {
         let mut config = self.config.clone();
-        let runs = self.shaping.perturbed_runs.max(1);
         self.terrains()
             .iter()
             .map(|course| {
                 config.sim.terrain = course.clone();
-                let mut scores = Vec::with_capacity(runs + 2);
+                let mut scores = Vec::new();
                 for c in self.variants(&config) {
                     let out = walk(&self.model, params, &c, &mut |_| {})?;
                     scores.push(self.score(&out.metrics) + self.bonus(&out.metrics, course));
@@ -156,7 +156,7 @@ impl WalkFitness {
     /// The walks that score one course: the perturbed runs, then (with a
     /// [`friction_spread`](Shaping::friction_spread)) the nominal walk at the lower and the
     /// higher friction.
-    pub fn variants<'a>(&'a self, config: &'a WalkConfig) -> impl Iterator<Item = WalkConfig> + 'a {
+    fn variants<'a>(&'a self, config: &'a WalkConfig) -> impl Iterator<Item = WalkConfig> + 'a {
         let pushed = (0..self.shaping.perturbed_runs.max(1)).map(move |k| {
             let mut c = config.clone();
             c.pushes.extend(crate::ensemble::perturbation(k));

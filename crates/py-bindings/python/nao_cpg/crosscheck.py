@@ -33,6 +33,7 @@ from typing import Any
 import nao_cpg
 from nao_cpg import mujoco_nao
 from nao_cpg.mujoco_nao import CONTACTS, Contact, GaitArg, Push
+from nao_cpg._nao_cpg import spec_describe
 from nao_cpg.spec import VERSION, Experiment, Feedback, WalkSpec
 
 #: The verdict's thresholds.
@@ -204,7 +205,7 @@ def format_table(result: dict[str, Any]) -> str:
 
 def describe_walk(w: dict[str, Any]) -> str:
     """A walk spec's JSON in a line, as ``nao-cpg gaits`` writes it (``WalkSpec.describe``)."""
-    return Experiment.from_json(json.dumps({"version": VERSION, "walk": w})).walk.describe()
+    return spec_describe(json.dumps({"version": VERSION, "walk": w}))
 
 
 def summary_line(result: dict[str, Any]) -> str:
