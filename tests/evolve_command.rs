@@ -529,6 +529,10 @@ fn bad_evolve_input_is_named_and_keeps_finished_work() {
             "--friction-spread",
         ),
         (
+            vec!["evolve", "--slip-penalty", "1.5", "--out", "s1"],
+            "--slip-penalty",
+        ),
+        (
             vec!["evolve", "--clearance", "-0.01", "--out", "k2"],
             "--clearance",
         ),
@@ -663,6 +667,8 @@ fn a_perturbed_run_keeps_its_runs_and_their_combination() {
         "worst",
         "--friction-spread",
         "0.2",
+        "--slip-penalty",
+        "0.5",
         "--population",
         "4",
         "--generations",
@@ -678,6 +684,7 @@ fn a_perturbed_run_keeps_its_runs_and_their_combination() {
     assert_eq!(settings["search"]["fitness"]["perturbed_runs"], 3);
     assert_eq!(settings["search"]["fitness"]["robust"], "worst");
     assert_eq!(settings["search"]["fitness"]["friction_spread"], 0.2);
+    assert_eq!(settings["search"]["fitness"]["slip_penalty"], 0.5);
     let best = json_file(&run, "best.json");
     assert_eq!(best["spec"], settings);
     assert!(best["fitness"].as_f64().unwrap() >= 0.0);

@@ -41,6 +41,7 @@ fn every_gait_replays_the_figures_its_file_records() {
             "lateral_deviation_m",
             "fell",
             "swings",
+            "forward_slip_m",
         ] {
             assert_eq!(walked[key], recorded[key], "{}: {key}", path.display());
         }

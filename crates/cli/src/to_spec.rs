@@ -12,7 +12,7 @@ use nao_walk::spec::{
 use crate::args::{EvolveArgs, FeedbackArgs};
 
 /// The spec's names of the settings that options set, and those options.
-const OPTIONS: [(&str, &str); 17] = [
+const OPTIONS: [(&str, &str); 18] = [
     ("seconds", "--seconds"),
     ("k1", "--k1"),
     ("ki", "--ki"),
@@ -29,6 +29,7 @@ const OPTIONS: [(&str, &str); 17] = [
     ("traverse_bonus", "--traverse-bonus"),
     ("perturbed_runs", "--perturbed-runs"),
     ("friction_spread", "--friction-spread"),
+    ("slip_penalty", "--slip-penalty"),
     ("population", "--population"),
 ];
 
@@ -138,6 +139,7 @@ impl EvolveArgs {
                 perturbed_runs: self.perturbed_runs,
                 robust: self.robust,
                 friction_spread: self.friction_spread,
+                slip_penalty: self.slip_penalty,
             },
             ga: GaConfig {
                 population: self.population,

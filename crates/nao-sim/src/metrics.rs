@@ -3,6 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use rapier3d::math::Vector;
+
 use crate::sim::{Sensors, Simulation};
 
 /// Online fall detection, fed once per step.
@@ -90,6 +92,15 @@ pub struct WalkMetrics {
     pub swing_clearance_m: f64,
     /// How many swings [`Self::swing_clearance_m`] averages.
     pub swings: usize,
+    /// Forward foot slip, m: the mean over the two feet of how far along +x the sole's point
+    /// under the centre of pressure slid while the foot bore force, summed between consecutive
+    /// samples in contact (sliding back counts against it). It is the part of
+    /// [`Self::distance_m`] a gait makes by sliding its feet rather than stepping, which goes
+    /// as far as a contact model lets a foot slip. (Measured at the default physics: 0.02–0.07 m
+    /// of about 0.9 m for the stepping gaits in gaits/, 0.54 m of 0.99 m for a gait that
+    /// slides.)
+    #[serde(default)]
+    pub forward_slip_m: f64,
     /// The torso's path, `[t, x, y, z]` per sample.
     pub torso_path: Vec<[f64; 4]>,
 }
@@ -124,6 +135,11 @@ pub struct WalkRecorder {
     /// Sum and count of the finished swings' peaks.
     clearance_sum: f64,
     swings: usize,
+    /// Per foot, the world position of the last sample's centre of pressure and that point in
+    /// the foot frame, while the foot is in contact.
+    pressed: [Option<([f32; 3], [f32; 3])>; 2],
+    /// Both feet's summed forward slip, m.
+    slip_sum: f64,
 }
 
 impl WalkRecorder {
@@ -140,8 +156,31 @@ impl WalkRecorder {
         let fell = self.record_sample(t, [f64::from(p.x), f64::from(p.y), f64::from(p.z)], sensors);
         if !fell {
             self.record_feet(t, sim.sole_heights(), sensors.foot_total);
+            let poses = sim.foot_poses();
+            let centres = sim.pressure_centres();
+            for side in 0..2 {
+                let world = |c: [f32; 3]| (poses[side] * Vector::from_array(c)).to_array();
+                self.record_pressure(side, centres[side], world);
+            }
         }
         fell
+    }
+
+    /// Records one foot's centre of pressure `centre` (foot frame, `None` without contact),
+    /// with `world` placing a foot-frame point in the world at this sample, for
+    /// [`WalkMetrics::forward_slip_m`]: the point pressed at the last sample is followed to
+    /// where the foot has carried it now.
+    pub fn record_pressure(
+        &mut self,
+        side: usize,
+        centre: Option<[f32; 3]>,
+        world: impl Fn([f32; 3]) -> [f32; 3],
+    ) {
+        if let (Some((was, local)), Some(_)) = (self.pressed[side], centre) {
+            let now = world(local);
+            self.slip_sum += f64::from(now[0] - was[0]);
+        }
+        self.pressed[side] = centre.map(|c| (world(c), c));
     }
 
     /// Records the feet: time s, each sole's height above the ground plane m, each foot's
@@ -246,6 +285,7 @@ impl WalkRecorder {
                 0.0
             },
             swings: self.swings,
+            forward_slip_m: self.slip_sum / 2.0,
             torso_path: self.path.clone(),
         }
     }
@@ -287,6 +327,40 @@ mod tests {
         assert!(
             (sum / n as f64 - 0.010).abs() < 1e-6,
             "mean of 12 and 8 mm, got {sum}"
+        );
+    }
+
+    #[test]
+    fn forward_slip_follows_the_pressed_point_while_the_foot_bears_force() {
+        let mut r = WalkRecorder::new();
+        // Left foot: pressed at its heel (x = -0.03 in the foot frame) while the foot slides
+        // 1 cm forward per sample for 4 samples, then lifted and carried 5 cm (a step: no
+        // slip), then pressed again and slid 2 cm back. Right foot: pressed, still, with its
+        // centre of pressure rolling from heel to toe (no slip either).
+        let mut left_x = 0.0f32;
+        let feed = |r: &mut WalkRecorder, left_x: f32, left: Option<[f32; 3]>, cop_x: f32| {
+            r.record_pressure(0, left, |c| [c[0] + left_x, c[1], c[2]]);
+            r.record_pressure(1, Some([cop_x, 0.0, -0.04]), |c| [c[0] + 0.5, c[1], c[2]]);
+        };
+        let heel = Some([-0.03, 0.01, -0.04]);
+        for k in 0..5 {
+            feed(&mut r, left_x, heel, -0.03 + 0.01 * k as f32);
+            left_x += 0.01;
+        }
+        left_x -= 0.01;
+        for _ in 0..5 {
+            left_x += 0.01;
+            feed(&mut r, left_x, None, 0.02);
+        }
+        for _ in 0..3 {
+            feed(&mut r, left_x, heel, 0.02);
+            left_x -= 0.01;
+        }
+        // Left: +4 cm, then -2 cm; right: 0. The mean of the two feet: 1 cm.
+        assert!(
+            (r.metrics().forward_slip_m - 0.01).abs() < 1e-6,
+            "{}",
+            r.slip_sum
         );
     }
 

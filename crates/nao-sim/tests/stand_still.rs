@@ -1,5 +1,6 @@
 //! Standing in the stand pose for 10 s on flat ground, the NAO does not fall: its torso stays
-//! within 1 cm of its starting height and drifts less than 1 cm horizontally.
+//! within 1 cm of its starting height and drifts less than 1 cm horizontally, and its feet do
+//! not slip.
 mod common;
 
 #[test]
@@ -22,5 +23,10 @@ fn the_nao_stands_for_ten_seconds_without_sinking_or_drifting() {
     println!("start {start:?} end {end:?} max |dz| {max_dz:.5} m, max drift {max_dxy:.5} m");
     assert!(max_dz < 0.01, "torso height moved {max_dz} m");
     assert!(max_dxy < 0.01, "torso drifted {max_dxy} m");
+    assert!(
+        metrics.forward_slip_m.abs() < 1e-3,
+        "the standing feet slipped {} m",
+        metrics.forward_slip_m
+    );
     assert!(sim.time() >= 10.0);
 }

@@ -333,6 +333,9 @@ pub struct PyWalkResult {
     swing_clearance_m: f64,
     /// How many swings (at least 0.1 s without foot force) it averages.
     swings: usize,
+    /// The feet's mean forward slip, m: how far along +x the point under each
+    /// foot's centre of pressure slid while the foot bore force.
+    forward_slip_m: f64,
     /// Eq. 6: `80 vel - 100 dev`, 0 after a fall or strong oscillation.
     fitness: f64,
     /// Phase resets the controller started (0 open loop).
@@ -470,6 +473,7 @@ pub fn walk(
         rms_trunk_tilt: m.rms_trunk_tilt,
         swing_clearance_m: m.swing_clearance_m,
         swings: m.swings,
+        forward_slip_m: m.forward_slip_m,
         fitness: outcome.fitness,
         phase_resets: outcome.phase_resets,
         duration_s: m.duration_s,

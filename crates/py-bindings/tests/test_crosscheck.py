@@ -1,7 +1,7 @@
 """MuJoCo as a second engine (nao_cpg.mujoco_nao, nao_cpg.crosscheck): the MuJoCo robot
 stands, its servo is the closed form, its sensors are current, a foot-shuffling gait is
-reported as not transferring, a stepping gait as transferring, and bad input exits with code 2
-and a message."""
+reported as not transferring, a stepping gait as transferring, both engines measure the same
+foot slip, and bad input exits with code 2 and a message."""
 
 import json
 import math
@@ -22,6 +22,7 @@ DOCS = pathlib.Path(__file__).resolve().parents[3] / "gaits"
 SEED_2 = DOCS / "evolved-seed-2.json"
 TRAVERSE = DOCS / "traverse-gait.json"
 GYRO = DOCS / "gyro-gait.json"
+SLIDE = DOCS / "slide-gait.json"
 
 
 def test_the_mujoco_robot_stands_on_its_weight() -> None:
@@ -40,6 +41,7 @@ def test_the_mujoco_robot_stands_on_its_weight() -> None:
     assert min(late) == pytest.approx(weight, rel=0.05)
     assert max(late) == pytest.approx(weight, rel=0.05)
     assert abs(s.pitch) < 0.05 and abs(s.roll) < 0.01
+    assert abs(recorder.metrics()["forward_slip_m"]) < 1e-3, "the standing feet slipped"
 
 
 def _knee() -> mujoco_nao.ServoJoint:
@@ -121,7 +123,19 @@ def test_a_stepping_gait_with_gyro_feedback_transfers_under_both_contacts() -> N
     for contact in ("soft", "stiff"):
         assert result["verdict"][contact]["transfers"] is True, result["verdict"][contact]
         assert result["mujoco"][contact]["swings"] >= 15, result["mujoco"][contact]
+    # It walks by stepping: its feet's forward slip is under a tenth of its distance in each.
+    for s in [result["rapier"], *result["mujoco"].values()]:
+        assert abs(s["forward_slip_m"]) < 0.1 * s["distance_m"], s
     assert "transfers" in crosscheck.format_table(result)
+
+
+def test_a_gait_that_slides_its_soles_slips_for_much_of_its_distance_in_both_engines() -> None:
+    # No swing in 16 s: its soles slide, and the forward slip is over 40% of the distance in
+    # Rapier and in MuJoCo's soft contacts alike, the engines' measure of the same thing.
+    result = crosscheck.crosscheck(SLIDE, runs=1)
+    for s in (result["rapier"], result["mujoco"]["soft"]):
+        assert s["swings"] == 0, s
+        assert s["forward_slip_m"] > 0.4 * s["distance_m"] > 0.0, s
 
 
 def _run(args: list[str], tmp_path: pathlib.Path) -> tuple[int, str]:

@@ -33,7 +33,9 @@ def test_a_spec_reads_back_what_it_writes() -> None:
         walk=WalkSpec(seconds=8.0, feedback=Feedback(gyro=0.06), ground=RandomCourse(seed=3)),
         search=SearchSpec(
             courses=Courses(count=2, course=RandomCourse(obstacles=3, length_m=0.8)),
-            fitness=Shaping(perturbed_runs=3, robust="worst", friction_spread=0.25),
+            fitness=Shaping(
+                perturbed_runs=3, robust="worst", friction_spread=0.25, slip_penalty=1.0
+            ),
             ga=GaSettings(population=40, mutation=GaussianMutation(sigma=0.2)),
         ),
     )
@@ -60,6 +62,8 @@ def test_a_bad_setting_is_named() -> None:
         Experiment(search=SearchSpec(fitness=Shaping(gamma=5000.0))).to_json()
     with pytest.raises(nao_cpg.InvalidParameterError, match="friction_spread"):
         Experiment(search=SearchSpec(fitness=Shaping(friction_spread=0.9))).to_json()
+    with pytest.raises(nao_cpg.InvalidParameterError, match="slip_penalty"):
+        Experiment(search=SearchSpec(fitness=Shaping(slip_penalty=float("nan")))).to_json()
     with pytest.raises(nao_cpg.InvalidParameterError, match="version"):
         check('{"version": 7}')
     with pytest.raises(nao_cpg.InvalidParameterError, match="secnds"):

@@ -181,18 +181,27 @@ impl WalkFitness {
     pub fn score(&self, m: &WalkMetrics) -> f64 {
         let seconds = self.config.seconds;
         let Shaping {
-            fall_credit, gamma, ..
+            fall_credit,
+            gamma,
+            slip_penalty,
+            ..
         } = self.shaping;
+        let slipped = slip_penalty * m.forward_slip_m.max(0.0);
         let score = if !m.fell {
             if m.strongly_oscillates {
                 0.0
             } else {
-                ALPHA * m.velocity_mps - gamma * m.lateral_deviation_m
+                let vel = if slipped > 0.0 && m.duration_s > 0.0 {
+                    (m.distance_m - slipped) / m.duration_s
+                } else {
+                    m.velocity_mps
+                };
+                ALPHA * vel - gamma * m.lateral_deviation_m
             }
         } else if fall_credit == 0.0 {
             0.0
         } else {
-            let vel = m.distance_m / seconds;
+            let vel = (m.distance_m - slipped) / seconds;
             (fall_credit * (ALPHA * vel - gamma * m.lateral_deviation_m)).max(0.0)
         };
         score * clearance_factor(m, self.shaping.clearance_m, seconds)
@@ -240,6 +249,7 @@ mod tests {
             rms_trunk_tilt: 0.0,
             swing_clearance_m: clearance_m,
             swings,
+            forward_slip_m: 0.0,
             torso_path: Vec::new(),
         }
     }
@@ -275,6 +285,31 @@ mod tests {
         // A fall keeps its credit of the distance over the whole walk's 16 s.
         let credited = 0.5 * (ALPHA * 1.6 / 16.0 - 10.0 * 0.05);
         assert!((search(10.0, 0.5).score(&m) - credited).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_slip_penalty_takes_the_feet_s_forward_slip_off_the_distance() {
+        let search = |slip_penalty, fall_credit| WalkFitness {
+            shaping: Shaping {
+                slip_penalty,
+                fall_credit,
+                ..Shaping::default()
+            },
+            ..WalkFitness::paper(nao_sim::nao::model().unwrap(), WalkConfig::default())
+        };
+        let mut m = metrics(0.0, 0); // 1.6 m in 16 s
+        m.forward_slip_m = 0.8;
+        assert_eq!(search(0.0, 0.0).score(&m), fitness(&m), "the paper's: none");
+        assert!((search(1.0, 0.0).score(&m) - ALPHA * 0.8 / 16.0).abs() < 1e-12);
+        assert!((search(0.5, 0.0).score(&m) - ALPHA * 1.2 / 16.0).abs() < 1e-12);
+        // Feet slipping back are not credited as steps.
+        m.forward_slip_m = -0.4;
+        assert_eq!(search(1.0, 0.0).score(&m), fitness(&m));
+        // A fall keeps its credit of the distance it stepped.
+        m.forward_slip_m = 0.8;
+        m.fell = true;
+        let credited = 0.5 * ALPHA * 0.8 / 16.0;
+        assert!((search(1.0, 0.5).score(&m) - credited).abs() < 1e-12);
     }
 
     #[test]

@@ -242,6 +242,7 @@ pub fn run(args: &WalkArgs) -> Result<()> {
             "strongly_oscillates": m.strongly_oscillates,
             "swing_clearance_m": m.swing_clearance_m,
             "swings": m.swings,
+            "forward_slip_m": m.forward_slip_m,
             "fitness": out.fitness,
             "phase_resets": out.phase_resets,
             "closed_loop": spec.feedback.is_closed_loop(),

@@ -65,43 +65,11 @@ impl Simulation {
         let mut fsr = [[0.0; 4]; 2];
         let mut foot_total = [0.0; 2];
         let mut centre_of_pressure = [None; 2];
-        let substep_dt = self.options.physics.dt / self.options.physics.substeps as f32;
-        for (side, foot) in self.feet.iter().enumerate() {
-            let (mut total, mut moment) = (0.0f32, Vector::ZERO);
-            for &ch in &foot.colliders {
-                let Some(collider) = self.colliders.get(ch) else {
-                    continue;
-                };
-                let in_link = foot.link_in_body.inverse()
-                    * collider
-                        .position_wrt_parent()
-                        .copied()
-                        .unwrap_or(Pose::IDENTITY);
-                for pair in self.narrow_phase.contact_pairs_with(ch) {
-                    let foot_is_first = pair.collider1 == ch;
-                    for manifold in pair.solver_manifolds() {
-                        for point in &manifold.points {
-                            let force = point.data.impulse / substep_dt;
-                            if force.is_nan() || force <= 0.0 {
-                                continue;
-                            }
-                            let local = if foot_is_first {
-                                point.local_p1
-                            } else {
-                                point.local_p2
-                            };
-                            let p = in_link * local;
-                            total += force;
-                            moment += p * force;
-                            share(&mut fsr[side], &foot.fsr, p.x, p.y, force);
-                        }
-                    }
-                }
-            }
-            foot_total[side] = total;
-            if total > 0.0 {
-                centre_of_pressure[side] = Some([moment.x / total, moment.y / total]);
-            }
+        for side in 0..2 {
+            let load = self.foot_load(side);
+            fsr[side] = load.fsr;
+            foot_total[side] = load.total;
+            centre_of_pressure[side] = load.centre().map(|c| [c.x, c.y]);
         }
         let torso = &self.bodies[self.torso];
         let (_, pitch, roll) = torso.rotation().to_euler(EulerRot::ZYX);
@@ -115,6 +83,75 @@ impl Simulation {
             gyro: gyro.to_array(),
             joint_angles: self.joint_angles(),
         }
+    }
+}
+
+/// The contact forces under one foot, as of the last step.
+struct FootLoad {
+    /// Per FSR, N.
+    fsr: [f32; 4],
+    /// Total normal force, N.
+    total: f32,
+    /// Sum of force × contact point in the foot frame, N m.
+    moment: Vector,
+}
+
+impl FootLoad {
+    /// The centre of pressure in the foot frame, m, if the foot bears any force.
+    fn centre(&self) -> Option<Vector> {
+        (self.total > 0.0).then(|| self.moment / self.total)
+    }
+}
+
+impl Simulation {
+    /// Each foot's centre of pressure in its foot (ankle) frame, m, `[x, y, z]`, left then
+    /// right; `None` for a foot that bears no force. Unlike
+    /// [`Sensors::centre_of_pressure`] it keeps the height, so that the point can be followed
+    /// as the foot tilts.
+    pub fn pressure_centres(&self) -> [Option<[f32; 3]>; 2] {
+        [0, 1].map(|side| self.foot_load(side).centre().map(|c| c.to_array()))
+    }
+
+    /// The normal forces of the last step's contacts under foot `side`, shared among its FSRs.
+    fn foot_load(&self, side: usize) -> FootLoad {
+        let foot = &self.feet[side];
+        let substep_dt = self.options.physics.dt / self.options.physics.substeps as f32;
+        let mut load = FootLoad {
+            fsr: [0.0; 4],
+            total: 0.0,
+            moment: Vector::ZERO,
+        };
+        for &ch in &foot.colliders {
+            let Some(collider) = self.colliders.get(ch) else {
+                continue;
+            };
+            let in_link = foot.link_in_body.inverse()
+                * collider
+                    .position_wrt_parent()
+                    .copied()
+                    .unwrap_or(Pose::IDENTITY);
+            for pair in self.narrow_phase.contact_pairs_with(ch) {
+                let foot_is_first = pair.collider1 == ch;
+                for manifold in pair.solver_manifolds() {
+                    for point in &manifold.points {
+                        let force = point.data.impulse / substep_dt;
+                        if force.is_nan() || force <= 0.0 {
+                            continue;
+                        }
+                        let local = if foot_is_first {
+                            point.local_p1
+                        } else {
+                            point.local_p2
+                        };
+                        let p = in_link * local;
+                        load.total += force;
+                        load.moment += p * force;
+                        share(&mut load.fsr, &foot.fsr, p.x, p.y, force);
+                    }
+                }
+            }
+        }
+        load
     }
 }
 

@@ -67,6 +67,7 @@ def _summary(runs: list[dict[str, Any]]) -> dict[str, Any]:
         "distance_m": median("distance_m"),
         "swings": median("swings"),
         "swing_clearance_m": median("swing_clearance_m"),
+        "forward_slip_m": median("forward_slip_m"),
         "lateral_deviation_m": median("lateral_deviation_m"),
         "phase_resets": median("phase_resets"),
     }
@@ -105,6 +106,7 @@ def _rapier_metrics(r: Any) -> dict[str, Any]:
         "swings": int(r.swings),
         "phase_resets": int(r.phase_resets),
         "swing_clearance_m": float(r.swing_clearance_m),
+        "forward_slip_m": float(r.forward_slip_m),
     }
 
 
@@ -186,6 +188,7 @@ def format_table(result: dict[str, Any]) -> str:
         ("median distance (m)", lambda s: f"{s['distance_m']:.3f}"),
         ("median swings", lambda s: f"{s['swings']:.0f}"),
         ("median clearance (mm)", lambda s: f"{1000 * s['swing_clearance_m']:.1f}"),
+        ("median forward slip (m)", lambda s: f"{s['forward_slip_m']:.3f}"),
         ("median lateral dev. (m)", lambda s: f"{s['lateral_deviation_m']:.3f}"),
         ("median phase resets", lambda s: f"{s['phase_resets']:.0f}"),
     ]

@@ -466,6 +466,27 @@ class Sensors:
     gyro: tuple[float, float, float]
     sole_m: tuple[float, float]
     torso: tuple[float, float, float]
+    feet: tuple[FootFrame, FootFrame] | None = None
+    pressure: tuple[Point | None, Point | None] = (None, None)
+
+
+Point = tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class FootFrame:
+    """A foot body's pose: its origin (m, world) and rotation (world from body)."""
+
+    origin: npt.NDArray[np.float64]
+    rotation: npt.NDArray[np.float64]
+
+    def to_world(self, local: Point) -> Point:
+        p = self.origin + self.rotation @ np.asarray(local)
+        return (float(p[0]), float(p[1]), float(p[2]))
+
+    def to_local(self, world: npt.NDArray[np.float64]) -> Point:
+        p = self.rotation.T @ (world - self.origin)
+        return (float(p[0]), float(p[1]), float(p[2]))
 
 
 class NaoMujoco:
@@ -501,6 +522,7 @@ class NaoMujoco:
         self.dof_idx = np.array([m.jnt_dofadr[i] for i in ids])
         self.torso_id = mj.mj_name2id(m, mj.mjtObj.mjOBJ_BODY, self.robot.root)
         foot_bodies = [mj.mj_name2id(m, mj.mjtObj.mjOBJ_BODY, n) for n in FOOT_LINKS]
+        self.foot_bodies = foot_bodies
         self.foot_geoms = [
             [g for g in range(m.ngeom) if m.geom_bodyid[g] == b] for b in foot_bodies
         ]
@@ -584,6 +606,7 @@ class NaoMujoco:
         m, d = self.model, self.data
         mj.mj_forward(m, d)
         force = [0.0, 0.0]
+        moment = [np.zeros(3), np.zeros(3)]
         f6 = np.zeros(6)
         for i in range(d.ncon):
             c = d.contact[i]
@@ -593,6 +616,14 @@ class NaoMujoco:
             mj.mj_contactForce(m, d, i, f6)
             if f6[0] > 0.0:
                 force[side] += float(f6[0])
+                moment[side] += float(f6[0]) * np.asarray(c.pos)
+        frames = tuple(
+            FootFrame(d.xpos[b].copy(), d.xmat[b].reshape(3, 3).copy()) for b in self.foot_bodies
+        )
+        feet = (frames[0], frames[1])
+        pressure = tuple(
+            feet[k].to_local(moment[k] / force[k]) if force[k] > 0.0 else None for k in (0, 1)
+        )
         r = d.xmat[self.torso_id].reshape(3, 3)
         # z-y-x Euler angles: R = Rz(yaw) Ry(pitch) Rx(roll).
         pitch = math.asin(max(-1.0, min(1.0, -float(r[2, 0]))))
@@ -607,6 +638,8 @@ class NaoMujoco:
             gyro=(float(w[0]), float(w[1]), float(w[2])),
             sole_m=self.sole_heights(),
             torso=(float(p[0]), float(p[1]), float(p[2])),
+            feet=feet,
+            pressure=(pressure[0], pressure[1]),
         )
 
     def step_control(self, pushes: Sequence[Push] = ()) -> Sensors:
@@ -635,6 +668,8 @@ class WalkRecorder:
     swing: list[tuple[float, float] | None] = field(default_factory=lambda: [None, None])
     clearance_sum: float = 0.0
     swings: int = 0
+    pressed: list[tuple[Point, Point] | None] = field(default_factory=lambda: [None, None])
+    slip_sum: float = 0.0
 
     def record(self, t: float, s: Sensors) -> bool:
         """Records a sample; returns whether the robot has fallen."""
@@ -667,6 +702,14 @@ class WalkRecorder:
                     self.clearance_sum += swing[1]
                     self.swings += 1
                 self.swing[side] = None
+            # Forward slip: the point pressed at the last sample, followed with the foot.
+            frame, centre, was = s.feet[side] if s.feet else None, s.pressure[side], self.pressed[side]
+            if frame is None or centre is None:
+                self.pressed[side] = None
+                continue
+            if was is not None:
+                self.slip_sum += frame.to_world(was[1])[0] - was[0][0]
+            self.pressed[side] = (frame.to_world(centre), centre)
         return False
 
     def metrics(self) -> dict[str, Any]:
@@ -683,6 +726,7 @@ class WalkRecorder:
             "fall_time_s": self.fall_time,
             "swings": self.swings,
             "swing_clearance_m": self.clearance_sum / self.swings if self.swings else 0.0,
+            "forward_slip_m": self.slip_sum / 2.0,
         }
 
 

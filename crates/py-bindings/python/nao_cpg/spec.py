@@ -184,6 +184,7 @@ class Shaping:
     perturbed_runs: int = 1
     robust: Robust = "mean"
     friction_spread: float = 0.0
+    slip_penalty: float = 0.0
 
 
 @dataclass

@@ -52,6 +52,9 @@ pub struct Figures {
     /// Swings of either foot.
     #[serde(default)]
     pub swings: usize,
+    /// The feet's mean forward slip, m.
+    #[serde(default)]
+    pub forward_slip_m: f64,
 }
 
 impl From<&WalkMetrics> for Figures {
@@ -64,6 +67,7 @@ impl From<&WalkMetrics> for Figures {
             strongly_oscillates: m.strongly_oscillates,
             swing_clearance_m: m.swing_clearance_m,
             swings: m.swings,
+            forward_slip_m: m.forward_slip_m,
         }
     }
 }

@@ -102,6 +102,14 @@ pub struct Shaping {
     /// contact model's least certain number. (Measured at paper scale with the worst of the
     /// three, S = 0.25: the search then found a slower slide, not steps.)
     pub friction_spread: f64,
+    /// How much of the feet's forward slip ([`WalkMetrics::forward_slip_m`]) is taken off the
+    /// distance eq. 6 credits, 0 to 1 (0, the paper's: none). With `w` the velocity scored is
+    /// `(d − w·max(s, 0))/T`. Why: a gait that slides its feet makes its distance from how far
+    /// the contact model lets a loaded foot slip, which is what two engines (and Rapier at two
+    /// step sizes) agree on least; a stepping gait hardly slips and keeps its score.
+    ///
+    /// [`WalkMetrics::forward_slip_m`]: nao_sim::WalkMetrics::forward_slip_m
+    pub slip_penalty: f64,
 }
 
 impl Default for Shaping {
@@ -114,6 +122,7 @@ impl Default for Shaping {
             perturbed_runs: 1,
             robust: Robust::Mean,
             friction_spread: 0.0,
+            slip_penalty: 0.0,
         }
     }
 }
@@ -155,6 +164,13 @@ impl Shaping {
             0.0,
             0.5,
             "must be from 0 to 0.5",
+        )?;
+        in_range(
+            "slip_penalty",
+            self.slip_penalty,
+            0.0,
+            1.0,
+            "must be from 0 to 1",
         )?;
         if !(1..=50).contains(&self.perturbed_runs) {
             return invalid(
