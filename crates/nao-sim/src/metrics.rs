@@ -96,8 +96,8 @@ pub struct WalkMetrics {
     /// under the centre of pressure slid while the foot bore force, summed between consecutive
     /// samples in contact (sliding back counts against it). It is the part of
     /// [`Self::distance_m`] a gait makes by sliding its feet rather than stepping, which goes
-    /// as far as a contact model lets a foot slip. (Measured at the default physics: 0.02–0.07 m
-    /// of about 0.9 m for the stepping gaits in gaits/, 0.54 m of 0.99 m for a gait that
+    /// as far as a contact model lets a foot slip. (Measured at the default physics: 0.07–0.13 m
+    /// of 0.7–1.1 m for the stepping gaits in gaits/, 0.54 m of 0.99 m for the one that
     /// slides.)
     #[serde(default)]
     pub forward_slip_m: f64,

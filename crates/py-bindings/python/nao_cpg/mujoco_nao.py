@@ -458,7 +458,8 @@ def build_mjcf(
 class Sensors:
     """One reading: each foot's total normal force (N, left then right), trunk pitch and
     roll (rad), the gyrometer (torso angular velocity in the torso frame, rad/s), each
-    sole's height above z = 0 (m), the torso frame's position (m)."""
+    sole's height above z = 0 (m), the torso frame's position (m), each foot body's frame and
+    its centre of pressure in that frame (m, None for a foot without contact)."""
 
     foot_n: tuple[float, float]
     pitch: float
