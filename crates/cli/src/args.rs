@@ -532,7 +532,7 @@ pub struct EvolveArgs {
     pub friction_spread: f64,
     /// How much of the feet's forward slip is taken off each walk's distance, 0 to 1 (0, the
     /// paper's: none). A gait that slides its feet goes as far as the contact model lets them
-    /// slip; at 1 only the progress made by stepping counts.
+    /// slip; at 1 only the distance made without slipping counts.
     #[arg(long, value_name = "W", default_value_t = 0.0)]
     pub slip_penalty: f64,
     /// Probability that two parents are crossed.

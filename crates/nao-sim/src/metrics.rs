@@ -156,11 +156,9 @@ impl WalkRecorder {
         let fell = self.record_sample(t, [f64::from(p.x), f64::from(p.y), f64::from(p.z)], sensors);
         if !fell {
             self.record_feet(t, sim.sole_heights(), sensors.foot_total);
-            let poses = sim.foot_poses();
-            let centres = sim.pressure_centres();
-            for side in 0..2 {
-                let world = |c: [f32; 3]| (poses[side] * Vector::from_array(c)).to_array();
-                self.record_pressure(side, centres[side], world);
+            for (side, pose) in sim.foot_poses().into_iter().enumerate() {
+                let world = |c: [f32; 3]| (pose * Vector::from_array(c)).to_array();
+                self.record_pressure(side, sensors.centre_of_pressure[side], world);
             }
         }
         fell

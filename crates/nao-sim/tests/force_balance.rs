@@ -37,7 +37,7 @@ fn the_fsrs_weigh_the_robot_and_the_centres_of_pressure_lie_in_the_soles() {
             "foot {side} carries {} N",
             last.foot_total[side]
         );
-        let [x, y] = last.centre_of_pressure[side].expect("the foot is loaded");
+        let [x, y, _] = last.centre_of_pressure[side].expect("the foot is loaded");
         let [x0, x1, y0, y1] = nao::SOLE_OUTLINE[side];
         println!("foot {side}: CoP ({x:.4}, {y:.4}) in [{x0}, {x1}] x [{y0}, {y1}]");
         assert!(

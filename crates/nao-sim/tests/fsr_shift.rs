@@ -15,7 +15,7 @@ fn lean(delta: f32) -> [(f32, f32); 2] {
     assert!(!metrics.fell, "leaning by {delta} rad toppled the robot");
     let s = sim.sensors();
     [0, 1].map(|side| {
-        let [x, _] = s.centre_of_pressure[side].expect("loaded foot");
+        let [x, _, _] = s.centre_of_pressure[side].expect("loaded foot");
         let f = s.fsr[side];
         (x, (f[0] + f[1]) / s.foot_total[side])
     })

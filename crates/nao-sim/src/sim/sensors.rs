@@ -24,9 +24,10 @@ pub struct Sensors {
     pub fsr: [[f32; 4]; 2],
     /// Total normal force under each foot, N.
     pub foot_total: [f32; 2],
-    /// Centre of pressure of each foot in the foot (ankle) frame, m, `(x, y)`: the
-    /// force-weighted mean of the contact points. `None` when the foot bears no force.
-    pub centre_of_pressure: [Option<[f32; 2]>; 2],
+    /// Centre of pressure of each foot in the foot (ankle) frame, m, `(x, y, z)`: the
+    /// force-weighted mean of the contact points (z, the sole's height in that frame, lets
+    /// the point be followed as the foot tilts). `None` when the foot bears no force.
+    pub centre_of_pressure: [Option<[f32; 3]>; 2],
     /// Trunk pitch, rad: rotation about the world-horizontal y axis, positive leaning forward
     /// (z-y-x Euler angles of the torso frame).
     pub trunk_pitch: f32,
@@ -69,7 +70,7 @@ impl Simulation {
             let load = self.foot_load(side);
             fsr[side] = load.fsr;
             foot_total[side] = load.total;
-            centre_of_pressure[side] = load.centre().map(|c| [c.x, c.y]);
+            centre_of_pressure[side] = load.centre().map(|c| c.to_array());
         }
         let torso = &self.bodies[self.torso];
         let (_, pitch, roll) = torso.rotation().to_euler(EulerRot::ZYX);
@@ -104,14 +105,6 @@ impl FootLoad {
 }
 
 impl Simulation {
-    /// Each foot's centre of pressure in its foot (ankle) frame, m, `[x, y, z]`, left then
-    /// right; `None` for a foot that bears no force. Unlike
-    /// [`Sensors::centre_of_pressure`] it keeps the height, so that the point can be followed
-    /// as the foot tilts.
-    pub fn pressure_centres(&self) -> [Option<[f32; 3]>; 2] {
-        [0, 1].map(|side| self.foot_load(side).centre().map(|c| c.to_array()))
-    }
-
     /// The normal forces of the last step's contacts under foot `side`, shared among its FSRs.
     fn foot_load(&self, side: usize) -> FootLoad {
         let foot = &self.feet[side];
