@@ -533,6 +533,10 @@ fn bad_evolve_input_is_named_and_keeps_finished_work() {
             "--slip-penalty",
         ),
         (
+            vec!["evolve", "--credit", "feet", "--out", "c1"],
+            "--credit",
+        ),
+        (
             vec!["evolve", "--clearance", "-0.01", "--out", "k2"],
             "--clearance",
         ),
@@ -669,6 +673,8 @@ fn a_perturbed_run_keeps_its_runs_and_their_combination() {
         "0.2",
         "--slip-penalty",
         "0.5",
+        "--credit",
+        "steps",
         "--population",
         "4",
         "--generations",
@@ -685,6 +691,7 @@ fn a_perturbed_run_keeps_its_runs_and_their_combination() {
     assert_eq!(settings["search"]["fitness"]["robust"], "worst");
     assert_eq!(settings["search"]["fitness"]["friction_spread"], 0.2);
     assert_eq!(settings["search"]["fitness"]["slip_penalty"], 0.5);
+    assert_eq!(settings["search"]["fitness"]["credit"], "steps");
     let best = json_file(&run, "best.json");
     assert_eq!(best["spec"], settings);
     assert!(best["fitness"].as_f64().unwrap() >= 0.0);

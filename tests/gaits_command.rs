@@ -42,6 +42,7 @@ fn every_gait_replays_the_figures_its_file_records() {
             "fell",
             "swings",
             "forward_slip_m",
+            "swing_advance_m",
         ] {
             assert_eq!(walked[key], recorded[key], "{}: {key}", path.display());
         }

@@ -7,8 +7,8 @@ use clap::{Args, Parser, Subcommand};
 use cpg_core::ResetMethod;
 use ga::{Crossover, Mutation, NegativeFitness};
 use nao_cpg_plots::Size;
-use nao_walk::Robust;
 use nao_walk::spec::Preset;
+use nao_walk::{Credit, Robust};
 
 use crate::to_spec::named;
 
@@ -447,10 +447,10 @@ pub struct EvolveArgs {
     pub out: PathBuf,
     /// Run the search an experiment spec FILE describes (JSON, see nao_walk::spec; a run's
     /// evolve.json is one) instead of the options that set the evaluation and the GA.
-    #[arg(long, value_name = "FILE", conflicts_with_all = ["population", "generations", "seed", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "course_length", "fall_credit", "clearance", "gamma", "traverse_bonus", "perturbed_runs", "robust", "friction_spread", "slip_penalty", "no_phase_reset", "no_pose_control", "pose_reference", "k1", "ki", "gyro", "reset_method", "crossover_probability", "mutation_probability", "crossover", "mutation", "negative_fitness", "epsilon", "window"])]
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["population", "generations", "seed", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "course_length", "fall_credit", "clearance", "gamma", "traverse_bonus", "perturbed_runs", "robust", "friction_spread", "slip_penalty", "credit", "no_phase_reset", "no_pose_control", "pose_reference", "k1", "ki", "gyro", "reset_method", "crossover_probability", "mutation_probability", "crossover", "mutation", "negative_fitness", "epsilon", "window"])]
     pub spec: Option<PathBuf>,
     /// Continue the run checkpointed in DIR (its settings are the checkpoint's); outputs go to DIR.
-    #[arg(long, value_name = "DIR", conflicts_with_all = ["spec", "population", "generations", "seed", "out", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "course_length", "fall_credit", "clearance", "gamma", "traverse_bonus", "perturbed_runs", "robust", "friction_spread", "slip_penalty", "no_phase_reset", "no_pose_control", "pose_reference", "k1", "ki", "gyro", "reset_method", "init"])]
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["spec", "population", "generations", "seed", "out", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "course_length", "fall_credit", "clearance", "gamma", "traverse_bonus", "perturbed_runs", "robust", "friction_spread", "slip_penalty", "credit", "no_phase_reset", "no_pose_control", "pose_reference", "k1", "ki", "gyro", "reset_method", "init"])]
     pub resume: Option<PathBuf>,
     /// Seconds each individual walks (a resumed run keeps its own, from DIR/evolve.json).
     #[arg(long, default_value_t = 16.0, value_name = "T")]
@@ -535,6 +535,11 @@ pub struct EvolveArgs {
     /// slip; at 1 only the distance made without slipping counts.
     #[arg(long, value_name = "W", default_value_t = 0.0)]
     pub slip_penalty: f64,
+    /// Which distance eq. 6 credits: the torso's (the paper's), or no more than the distance
+    /// the feet are carried in their swings (steps), so that sliding the feet or chattering
+    /// (unloading them for less than 0.1 s) makes no progress that counts.
+    #[arg(long, value_name = "torso|steps", default_value = "torso", value_parser = named::<Credit>)]
+    pub credit: Credit,
     /// Probability that two parents are crossed.
     #[arg(long, default_value_t = 0.8, value_name = "P")]
     pub crossover_probability: f64,

@@ -140,6 +140,7 @@ impl EvolveArgs {
                 robust: self.robust,
                 friction_spread: self.friction_spread,
                 slip_penalty: self.slip_penalty,
+                credit: self.credit,
             },
             ga: GaConfig {
                 population: self.population,

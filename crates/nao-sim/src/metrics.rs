@@ -101,6 +101,12 @@ pub struct WalkMetrics {
     /// slides.)
     #[serde(default)]
     pub forward_slip_m: f64,
+    /// Swing advance, m: the mean over the two feet of how far along +x each was carried in its
+    /// swings (from lifting off to touching down, swings as [`Self::swing_clearance_m`] counts
+    /// them). A walk that steps makes its distance here; one that slides or chatters (unloads a
+    /// foot for less than `MIN_SWING_S`) makes it elsewhere, in what the contact model allows.
+    #[serde(default)]
+    pub swing_advance_m: f64,
     /// The torso's path, `[t, x, y, z]` per sample.
     pub torso_path: Vec<[f64; 4]>,
 }
@@ -114,10 +120,12 @@ pub const OSCILLATION_RMS_TILT: f64 = 0.2;
 /// contact chatter, not steps.
 pub const MIN_SWING_S: f64 = 0.1;
 
-/// One foot's swing in progress: when it left the ground and its highest sole height since.
+/// One foot's swing in progress: when and where (x, m) it left the ground, and its highest
+/// sole height since.
 #[derive(Clone, Copy, Debug)]
 struct Swing {
     start_s: f64,
+    start_x_m: f64,
     peak_m: f64,
 }
 
@@ -135,6 +143,8 @@ pub struct WalkRecorder {
     /// Sum and count of the finished swings' peaks.
     clearance_sum: f64,
     swings: usize,
+    /// Both feet's summed forward travel in those swings, m.
+    advance_sum: f64,
     /// Per foot, the world position of the last sample's centre of pressure and that point in
     /// the foot frame, while the foot is in contact.
     pressed: [Option<([f32; 3], [f32; 3])>; 2],
@@ -155,8 +165,10 @@ impl WalkRecorder {
         let p = sim.torso_pose().translation;
         let fell = self.record_sample(t, [f64::from(p.x), f64::from(p.y), f64::from(p.z)], sensors);
         if !fell {
-            self.record_feet(t, sim.sole_heights(), sensors.foot_total);
-            for (side, pose) in sim.foot_poses().into_iter().enumerate() {
+            let feet = sim.foot_poses();
+            let foot_x = feet.map(|pose| pose.translation.x);
+            self.record_feet(t, sim.sole_heights(), foot_x, sensors.foot_total);
+            for (side, pose) in feet.into_iter().enumerate() {
                 let world = |c: [f32; 3]| (pose * Vector::from_array(c)).to_array();
                 self.record_pressure(side, sensors.centre_of_pressure[side], world);
             }
@@ -182,14 +194,23 @@ impl WalkRecorder {
     }
 
     /// Records the feet: time s, each sole's height above the ground plane m, each foot's
-    /// force N (left, right), for [`WalkMetrics::swing_clearance_m`].
-    pub fn record_feet(&mut self, t: f64, sole_heights_m: [f32; 2], foot_force_n: [f32; 2]) {
+    /// position along x m, each foot's force N (left, right), for
+    /// [`WalkMetrics::swing_clearance_m`] and [`WalkMetrics::swing_advance_m`].
+    pub fn record_feet(
+        &mut self,
+        t: f64,
+        sole_heights_m: [f32; 2],
+        foot_x_m: [f32; 2],
+        foot_force_n: [f32; 2],
+    ) {
         for side in 0..2 {
             let height = f64::from(sole_heights_m[side]);
+            let x = f64::from(foot_x_m[side]);
             match (&mut self.swing[side], foot_force_n[side] > 0.0) {
                 (None, false) => {
                     self.swing[side] = Some(Swing {
                         start_s: t,
+                        start_x_m: x,
                         peak_m: height,
                     })
                 }
@@ -198,6 +219,7 @@ impl WalkRecorder {
                     if t - swing.start_s >= MIN_SWING_S && swing.peak_m.is_finite() {
                         self.clearance_sum += swing.peak_m;
                         self.swings += 1;
+                        self.advance_sum += x - swing.start_x_m;
                     }
                     self.swing[side] = None;
                 }
@@ -284,6 +306,7 @@ impl WalkRecorder {
             },
             swings: self.swings,
             forward_slip_m: self.slip_sum / 2.0,
+            swing_advance_m: self.advance_sum / 2.0,
             torso_path: self.path.clone(),
         }
     }
@@ -304,11 +327,12 @@ mod tests {
     }
 
     #[test]
-    fn swing_clearance_is_the_mean_peak_of_the_swings_long_enough_to_count() {
+    fn swing_clearance_and_advance_count_the_swings_long_enough_to_count() {
         let mut r = WalkRecorder::new();
         let dt = 0.01;
         // Left foot: a 0.2 s swing peaking at 12 mm, then a 0.05 s flicker (chatter) at 30 mm,
-        // then a 0.3 s swing peaking at 8 mm. Right foot stands throughout.
+        // then a 0.3 s swing peaking at 8 mm, carried 2 mm forward per sample while unloaded.
+        // Right foot stands throughout.
         let mut heights = vec![0.0; 5];
         heights.extend((0..20).map(|i| 0.012 * (1.0 - ((i as f32 - 10.0) / 10.0).abs())));
         heights.extend([0.0; 5]);
@@ -316,15 +340,25 @@ mod tests {
         heights.extend([0.0; 5]);
         heights.extend((0..30).map(|i| 0.008 * (1.0 - ((i as f32 - 15.0) / 15.0).abs())));
         heights.extend([0.0; 5]);
+        let mut x = 0.0;
         for (k, &h) in heights.iter().enumerate() {
             let force = if h > 0.0 { 0.0 } else { 20.0 };
-            r.record_feet(k as f64 * dt, [h, 0.0], [force, 20.0]);
+            r.record_feet(k as f64 * dt, [h, 0.0], [x, 0.0], [force, 20.0]);
+            if h > 0.0 {
+                x += 0.002;
+            }
         }
         let (sum, n) = (r.clearance_sum, r.swings);
         assert_eq!(n, 2, "the 0.05 s flicker is not a swing");
         assert!(
             (sum / n as f64 - 0.010).abs() < 1e-6,
             "mean of 12 and 8 mm, got {sum}"
+        );
+        // 19 and 29 unloaded samples in the two swings; the flicker's 5 are chatter.
+        let advance = r.metrics().swing_advance_m;
+        assert!(
+            (advance - 0.002 * 48.0 / 2.0).abs() < 1e-6,
+            "the left foot's swings over two feet, got {advance}"
         );
     }
 

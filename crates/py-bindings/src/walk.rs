@@ -336,6 +336,8 @@ pub struct PyWalkResult {
     /// The feet's mean forward slip, m: how far along +x the point under each
     /// foot's centre of pressure slid while the foot bore force.
     forward_slip_m: f64,
+    /// How far along +x the feet were carried in their swings, m (mean of the two).
+    swing_advance_m: f64,
     /// Eq. 6: `80 vel - 100 dev`, 0 after a fall or strong oscillation.
     fitness: f64,
     /// Phase resets the controller started (0 open loop).
@@ -474,6 +476,7 @@ pub fn walk(
         swing_clearance_m: m.swing_clearance_m,
         swings: m.swings,
         forward_slip_m: m.forward_slip_m,
+        swing_advance_m: m.swing_advance_m,
         fitness: outcome.fitness,
         phase_resets: outcome.phase_resets,
         duration_s: m.duration_s,

@@ -123,9 +123,11 @@ def test_a_stepping_gait_with_gyro_feedback_transfers_under_both_contacts() -> N
     for contact in ("soft", "stiff"):
         assert result["verdict"][contact]["transfers"] is True, result["verdict"][contact]
         assert result["mujoco"][contact]["swings"] >= 15, result["mujoco"][contact]
-    # It walks by stepping: its feet's forward slip is under a tenth of its distance in each.
+    # It walks by stepping: its feet's forward slip is under a tenth of its distance in each,
+    # and most of the distance is made in the feet's swings.
     for s in [result["rapier"], *result["mujoco"].values()]:
         assert abs(s["forward_slip_m"]) < 0.1 * s["distance_m"], s
+        assert s["swing_advance_m"] > 0.7 * s["distance_m"], s
     assert "transfers" in crosscheck.format_table(result)
 
 
@@ -136,6 +138,7 @@ def test_a_gait_that_slides_its_soles_slips_for_much_of_its_distance_in_both_eng
     for s in (result["rapier"], result["mujoco"]["soft"]):
         assert s["swings"] == 0, s
         assert s["forward_slip_m"] > 0.4 * s["distance_m"] > 0.0, s
+        assert s["swing_advance_m"] == 0.0, s
 
 
 def _run(args: list[str], tmp_path: pathlib.Path) -> tuple[int, str]:

@@ -34,7 +34,11 @@ def test_a_spec_reads_back_what_it_writes() -> None:
         search=SearchSpec(
             courses=Courses(count=2, course=RandomCourse(obstacles=3, length_m=0.8)),
             fitness=Shaping(
-                perturbed_runs=3, robust="worst", friction_spread=0.25, slip_penalty=1.0
+                perturbed_runs=3,
+                robust="worst",
+                friction_spread=0.25,
+                slip_penalty=1.0,
+                credit="steps",
             ),
             ga=GaSettings(population=40, mutation=GaussianMutation(sigma=0.2)),
         ),
@@ -64,6 +68,8 @@ def test_a_bad_setting_is_named() -> None:
         Experiment(search=SearchSpec(fitness=Shaping(friction_spread=0.9))).to_json()
     with pytest.raises(nao_cpg.InvalidParameterError, match="slip_penalty"):
         Experiment(search=SearchSpec(fitness=Shaping(slip_penalty=float("nan")))).to_json()
+    with pytest.raises(TypeError, match="fitness.credit must be 'torso' or 'steps'"):
+        Experiment(search=SearchSpec(fitness=Shaping(credit="feet"))).to_json()  # type: ignore[arg-type]
     with pytest.raises(nao_cpg.InvalidParameterError, match="version"):
         check('{"version": 7}')
     with pytest.raises(nao_cpg.InvalidParameterError, match="secnds"):

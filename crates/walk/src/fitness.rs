@@ -96,6 +96,20 @@ impl Robust {
     }
 }
 
+/// Which of a walk's distances eq. 6 credits ([`Shaping::credit`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Credit {
+    /// The torso's displacement (the paper's).
+    #[default]
+    Torso,
+    /// The torso's, but no more than the feet's [swing advance]: what a walk makes by sliding
+    /// its feet or by contact chatter earns nothing.
+    ///
+    /// [swing advance]: nao_sim::WalkMetrics::swing_advance_m
+    Steps,
+}
+
 /// The factor by which [`Shaping::clearance_m`] scales a walk's score.
 pub fn clearance_factor(m: &WalkMetrics, target_m: f64, seconds: f64) -> f64 {
     if target_m <= 0.0 {
@@ -184,15 +198,20 @@ impl WalkFitness {
             fall_credit,
             gamma,
             slip_penalty,
+            credit,
             ..
         } = self.shaping;
-        let slipped = slip_penalty * m.forward_slip_m.max(0.0);
+        let mut credited = m.distance_m - slip_penalty * m.forward_slip_m.max(0.0);
+        if credit == Credit::Steps {
+            credited = credited.min(m.swing_advance_m);
+        }
         let score = if !m.fell {
             if m.strongly_oscillates {
                 0.0
             } else {
-                let vel = if slipped > 0.0 && m.duration_s > 0.0 {
-                    (m.distance_m - slipped) / m.duration_s
+                // The paper's eq. 6 bit for bit when nothing is taken off.
+                let vel = if credited != m.distance_m && m.duration_s > 0.0 {
+                    credited / m.duration_s
                 } else {
                     m.velocity_mps
                 };
@@ -201,7 +220,7 @@ impl WalkFitness {
         } else if fall_credit == 0.0 {
             0.0
         } else {
-            let vel = (m.distance_m - slipped) / seconds;
+            let vel = credited / seconds;
             (fall_credit * (ALPHA * vel - gamma * m.lateral_deviation_m)).max(0.0)
         };
         score * clearance_factor(m, self.shaping.clearance_m, seconds)
@@ -250,6 +269,7 @@ mod tests {
             swing_clearance_m: clearance_m,
             swings,
             forward_slip_m: 0.0,
+            swing_advance_m: 1.6,
             torso_path: Vec::new(),
         }
     }
@@ -310,6 +330,37 @@ mod tests {
         m.fell = true;
         let credited = 0.5 * ALPHA * 0.8 / 16.0;
         assert!((search(1.0, 0.5).score(&m) - credited).abs() < 1e-12);
+    }
+
+    #[test]
+    fn crediting_steps_caps_the_distance_at_the_feet_s_swing_advance() {
+        let search = |credit, slip_penalty| WalkFitness {
+            shaping: Shaping {
+                credit,
+                slip_penalty,
+                ..Shaping::default()
+            },
+            ..WalkFitness::paper(nao_sim::nao::model().unwrap(), WalkConfig::default())
+        };
+        let mut m = metrics(0.02, 30); // 1.6 m in 16 s, all of it in swings
+        let paper = search(Credit::Torso, 0.0).score(&m);
+        assert_eq!(
+            search(Credit::Steps, 0.0).score(&m),
+            paper,
+            "a stepper keeps eq. 6"
+        );
+        m.swing_advance_m = 0.4; // the rest made by chatter or sliding
+        assert_eq!(search(Credit::Torso, 0.0).score(&m), paper);
+        let steps = search(Credit::Steps, 0.0).score(&m);
+        assert!((steps - ALPHA * 0.4 / 16.0).abs() < 1e-12, "{steps}");
+        m.swing_advance_m = 2.0; // feet carried further than the torso went: no bonus
+        assert_eq!(search(Credit::Steps, 0.0).score(&m), paper);
+        m.forward_slip_m = 0.5; // with the slip penalty, the smaller of the two
+        let both = search(Credit::Steps, 1.0).score(&m);
+        assert!((both - ALPHA * 1.1 / 16.0).abs() < 1e-12, "{both}");
+        m.fell = true;
+        m.swing_advance_m = -0.2;
+        assert_eq!(search(Credit::Steps, 0.0).score(&m), 0.0, "a fall scores 0");
     }
 
     #[test]

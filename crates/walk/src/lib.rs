@@ -30,7 +30,8 @@ pub mod spec;
 pub use config::{Push, WalkConfig, cpg_sim_options};
 pub use error::WalkError;
 pub use fitness::{
-    ALPHA, GAMMA, Robust, WalkFitness, clearance_factor, fitness, gene_bounds, params_from_genes,
+    ALPHA, Credit, GAMMA, Robust, WalkFitness, clearance_factor, fitness, gene_bounds,
+    params_from_genes,
 };
 pub use pilot::Pilot;
 pub use run::{Controller, StepView, WalkOutcome, walk, walk_with};

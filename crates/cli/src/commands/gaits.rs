@@ -63,15 +63,15 @@ fn table(gaits: &[(PathBuf, GaitFile)]) -> String {
          and what the replay measured (`metrics`: Rapier, 16 s unless said); `crosscheck` says\n\
          whether the replay also walks in MuJoCo, 7 perturbed runs under soft and stiff contacts\n\
          (written by `python -m nao_cpg.crosscheck FILE --contact both --write`).\n\n\
-         | gait | replays | distance, m | velocity, m/s | fell | swings | clearance, mm | forward slip, m | walks in MuJoCo | evolved by | parents |\n\
-         |---|---|---|---|---|---|---|---|---|---|---|\n",
+         | gait | replays | distance, m | velocity, m/s | fell | swings | clearance, mm | forward slip, m | swing advance, m | walks in MuJoCo | evolved by | parents |\n\
+         |---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for (path, gait) in gaits {
         let name = path
             .file_name()
             .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
         let replay = gait.replay_walk().describe();
-        let (d, v, fell, swings, clearance, slip) = match &gait.metrics {
+        let (d, v, fell, swings, clearance, slip, advance) = match &gait.metrics {
             Some(m) => (
                 format!("{:.3}", m.distance_m),
                 format!("{:.3}", m.velocity_mps),
@@ -79,10 +79,11 @@ fn table(gaits: &[(PathBuf, GaitFile)]) -> String {
                 m.swings.to_string(),
                 format!("{:.1}", m.swing_clearance_m * 1e3),
                 format!("{:.3}", m.forward_slip_m),
+                format!("{:.3}", m.swing_advance_m),
             ),
             None => {
                 let dash = || "–".to_owned();
-                (dash(), dash(), dash(), dash(), dash(), dash())
+                (dash(), dash(), dash(), dash(), dash(), dash(), dash())
             }
         };
         let text = |key: &str| {
@@ -112,7 +113,7 @@ fn table(gaits: &[(PathBuf, GaitFile)]) -> String {
             .unwrap_or("not checked");
         let _ = writeln!(
             md,
-            "| [{name}]({name}) | {replay} | {d} | {v} | {fell} | {swings} | {clearance} | {slip} | {crosscheck} | {command} | {} |",
+            "| [{name}]({name}) | {replay} | {d} | {v} | {fell} | {swings} | {clearance} | {slip} | {advance} | {crosscheck} | {command} | {} |",
             text("parents")
         );
     }

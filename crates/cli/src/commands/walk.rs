@@ -243,6 +243,7 @@ pub fn run(args: &WalkArgs) -> Result<()> {
             "swing_clearance_m": m.swing_clearance_m,
             "swings": m.swings,
             "forward_slip_m": m.forward_slip_m,
+            "swing_advance_m": m.swing_advance_m,
             "fitness": out.fitness,
             "phase_resets": out.phase_resets,
             "closed_loop": spec.feedback.is_closed_loop(),

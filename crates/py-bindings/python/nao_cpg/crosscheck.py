@@ -68,6 +68,7 @@ def _summary(runs: list[dict[str, Any]]) -> dict[str, Any]:
         "swings": median("swings"),
         "swing_clearance_m": median("swing_clearance_m"),
         "forward_slip_m": median("forward_slip_m"),
+        "swing_advance_m": median("swing_advance_m"),
         "lateral_deviation_m": median("lateral_deviation_m"),
         "phase_resets": median("phase_resets"),
     }
@@ -107,6 +108,7 @@ def _rapier_metrics(r: Any) -> dict[str, Any]:
         "phase_resets": int(r.phase_resets),
         "swing_clearance_m": float(r.swing_clearance_m),
         "forward_slip_m": float(r.forward_slip_m),
+        "swing_advance_m": float(r.swing_advance_m),
     }
 
 
@@ -189,6 +191,7 @@ def format_table(result: dict[str, Any]) -> str:
         ("median swings", lambda s: f"{s['swings']:.0f}"),
         ("median clearance (mm)", lambda s: f"{1000 * s['swing_clearance_m']:.1f}"),
         ("median forward slip (m)", lambda s: f"{s['forward_slip_m']:.3f}"),
+        ("median swing advance (m)", lambda s: f"{s['swing_advance_m']:.3f}"),
         ("median lateral dev. (m)", lambda s: f"{s['lateral_deviation_m']:.3f}"),
         ("median phase resets", lambda s: f"{s['phase_resets']:.0f}"),
     ]

@@ -666,9 +666,11 @@ class WalkRecorder:
     path: list[tuple[float, float, float, float]] = field(default_factory=list)
     start_height: float | None = None
     fall_time: float | None = None
-    swing: list[tuple[float, float] | None] = field(default_factory=lambda: [None, None])
+    #: Per foot, the swing in progress: when it started, its peak height, its start x (m).
+    swing: list[tuple[float, float, float] | None] = field(default_factory=lambda: [None, None])
     clearance_sum: float = 0.0
     swings: int = 0
+    advance_sum: float = 0.0
     pressed: list[tuple[Point, Point] | None] = field(default_factory=lambda: [None, None])
     slip_sum: float = 0.0
 
@@ -693,15 +695,17 @@ class WalkRecorder:
             return True
         for side in (0, 1):
             height, loaded = s.sole_m[side], s.foot_n[side] > 0.0
+            foot_x = float(s.feet[side].origin[0]) if s.feet else 0.0
             swing = self.swing[side]
             if swing is None and not loaded:
-                self.swing[side] = (t, height)
+                self.swing[side] = (t, height, foot_x)
             elif swing is not None and not loaded:
-                self.swing[side] = (swing[0], max(swing[1], height))
+                self.swing[side] = (swing[0], max(swing[1], height), swing[2])
             elif swing is not None and loaded:
                 if t - swing[0] >= MIN_SWING_S and math.isfinite(swing[1]):
                     self.clearance_sum += swing[1]
                     self.swings += 1
+                    self.advance_sum += foot_x - swing[2]
                 self.swing[side] = None
             # Forward slip: the point pressed at the last sample, followed with the foot.
             frame, centre, was = s.feet[side] if s.feet else None, s.pressure[side], self.pressed[side]
@@ -728,6 +732,7 @@ class WalkRecorder:
             "swings": self.swings,
             "swing_clearance_m": self.clearance_sum / self.swings if self.swings else 0.0,
             "forward_slip_m": self.slip_sum / 2.0,
+            "swing_advance_m": self.advance_sum / 2.0,
         }
 
 

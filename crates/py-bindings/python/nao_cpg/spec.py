@@ -39,6 +39,7 @@ VERSION = 1
 
 ResetMethod = Literal["hold", "jump"]
 Robust = Literal["mean", "worst"]
+Credit = Literal["torso", "steps"]
 
 
 @dataclass
@@ -185,6 +186,8 @@ class Shaping:
     robust: Robust = "mean"
     friction_spread: float = 0.0
     slip_penalty: float = 0.0
+    #: The distance eq. 6 credits: the torso's, or no more than the feet's swing advance.
+    credit: Credit = "torso"
 
 
 @dataclass

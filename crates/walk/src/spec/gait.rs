@@ -55,6 +55,9 @@ pub struct Figures {
     /// The feet's mean forward slip, m.
     #[serde(default)]
     pub forward_slip_m: f64,
+    /// The distance the feet were carried in their swings, m (mean of the two).
+    #[serde(default)]
+    pub swing_advance_m: f64,
 }
 
 impl From<&WalkMetrics> for Figures {
@@ -68,6 +71,7 @@ impl From<&WalkMetrics> for Figures {
             swing_clearance_m: m.swing_clearance_m,
             swings: m.swings,
             forward_slip_m: m.forward_slip_m,
+            swing_advance_m: m.swing_advance_m,
         }
     }
 }

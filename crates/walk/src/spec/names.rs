@@ -71,6 +71,11 @@ named!(
     [crate::Robust::Mean, crate::Robust::Worst,]
 );
 named!(
+    crate::Credit,
+    "distance to credit",
+    [crate::Credit::Torso, crate::Credit::Steps,]
+);
+named!(
     ga::Crossover,
     "crossover",
     [

@@ -7,7 +7,7 @@ use nao_sim::RobotModel;
 use serde::{Deserialize, Serialize};
 
 use super::{Experiment, RandomCourse, WalkSpec, invalid};
-use crate::{GAMMA, Robust, WalkError, WalkFitness, gene_bounds};
+use crate::{Credit, GAMMA, Robust, WalkError, WalkFitness, gene_bounds};
 
 /// A search over the CPG's genes. `{}` is the paper's: each individual scored by eq. 6 on the
 /// walk's own ground, the GA's defaults.
@@ -110,6 +110,12 @@ pub struct Shaping {
     ///
     /// [`WalkMetrics::forward_slip_m`]: nao_sim::WalkMetrics::forward_slip_m
     pub slip_penalty: f64,
+    /// Which distance eq. 6 credits: the torso's (the paper's), or no more than the feet's
+    /// swing advance ([`Credit::Steps`]). Why: a search that the slip penalty stops from
+    /// sliding finds gaits that chatter instead, carrying their feet forward through
+    /// unloadings shorter than a step (measured: 1.59 of 2.47 m), which no second engine
+    /// reproduces; a stepping gait makes its distance in its swings and keeps its score.
+    pub credit: Credit,
 }
 
 impl Default for Shaping {
@@ -123,6 +129,7 @@ impl Default for Shaping {
             robust: Robust::Mean,
             friction_spread: 0.0,
             slip_penalty: 0.0,
+            credit: Credit::Torso,
         }
     }
 }
