@@ -254,6 +254,14 @@ impl ga::Fitness for WalkFitness {
 mod tests {
     use super::*;
 
+    /// The paper's search with `shaping` instead of eq. 6 alone.
+    fn shaped(shaping: Shaping) -> WalkFitness {
+        WalkFitness {
+            shaping,
+            ..WalkFitness::paper(nao_sim::nao::model().unwrap(), WalkConfig::default())
+        }
+    }
+
     fn metrics(clearance_m: f64, swings: usize) -> WalkMetrics {
         WalkMetrics {
             distance_m: 1.6,
@@ -288,13 +296,12 @@ mod tests {
 
     #[test]
     fn the_score_is_eq_6_with_the_searchs_gamma_and_the_paper_s_by_default() {
-        let search = |gamma, fall_credit| WalkFitness {
-            shaping: Shaping {
+        let search = |gamma, fall_credit| {
+            shaped(Shaping {
                 fall_credit,
                 gamma,
                 ..Shaping::default()
-            },
-            ..WalkFitness::paper(nao_sim::nao::model().unwrap(), WalkConfig::default())
+            })
         };
         let mut m = metrics(0.02, 30);
         m.lateral_deviation_m = 0.05;
@@ -309,13 +316,12 @@ mod tests {
 
     #[test]
     fn the_slip_penalty_takes_the_feet_s_forward_slip_off_the_distance() {
-        let search = |slip_penalty, fall_credit| WalkFitness {
-            shaping: Shaping {
+        let search = |slip_penalty, fall_credit| {
+            shaped(Shaping {
                 slip_penalty,
                 fall_credit,
                 ..Shaping::default()
-            },
-            ..WalkFitness::paper(nao_sim::nao::model().unwrap(), WalkConfig::default())
+            })
         };
         let mut m = metrics(0.0, 0); // 1.6 m in 16 s
         m.forward_slip_m = 0.8;
@@ -334,13 +340,12 @@ mod tests {
 
     #[test]
     fn crediting_steps_caps_the_distance_at_the_feet_s_swing_advance() {
-        let search = |credit, slip_penalty| WalkFitness {
-            shaping: Shaping {
+        let search = |credit, slip_penalty| {
+            shaped(Shaping {
                 credit,
                 slip_penalty,
                 ..Shaping::default()
-            },
-            ..WalkFitness::paper(nao_sim::nao::model().unwrap(), WalkConfig::default())
+            })
         };
         let mut m = metrics(0.02, 30); // 1.6 m in 16 s, all of it in swings
         let paper = search(Credit::Torso, 0.0).score(&m);
@@ -365,13 +370,10 @@ mod tests {
 
     #[test]
     fn a_traversal_earns_the_bonus_and_nothing_else_does() {
-        let search = WalkFitness {
-            shaping: Shaping {
-                traverse_bonus: 3.0,
-                ..Shaping::default()
-            },
-            ..WalkFitness::paper(nao_sim::nao::model().unwrap(), WalkConfig::default())
-        };
+        let search = shaped(Shaping {
+            traverse_bonus: 3.0,
+            ..Shaping::default()
+        });
         // One obstacle centred at 1 m, 40 mm wide: traversed past 1.02 m.
         let course: ObstacleCourse = serde_json::from_str(
             r#"{"obstacles": [{"shape": "rectangular", "x": 1.0, "height": 0.01, "width": 0.04}]}"#,
@@ -388,13 +390,12 @@ mod tests {
 
     #[test]
     fn a_friction_spread_adds_an_unpushed_walk_at_each_end_of_the_grip() {
-        let fitness = |perturbed_runs, friction_spread| WalkFitness {
-            shaping: Shaping {
+        let fitness = |perturbed_runs, friction_spread| {
+            shaped(Shaping {
                 perturbed_runs,
                 friction_spread,
                 ..Shaping::default()
-            },
-            ..WalkFitness::paper(nao_sim::nao::model().unwrap(), WalkConfig::default())
+            })
         };
         let grip = |f: &WalkFitness| -> Vec<(f32, usize)> {
             f.variants(&f.config)
