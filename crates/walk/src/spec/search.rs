@@ -113,8 +113,9 @@ pub struct Shaping {
     /// Which distance eq. 6 credits: the torso's (the paper's), or no more than the feet's
     /// swing advance ([`Credit::Steps`]). Why: a search that the slip penalty stops from
     /// sliding finds gaits that chatter instead, carrying their feet forward through
-    /// unloadings shorter than a step (measured: 1.59 of 2.47 m), which no second engine
-    /// reproduces; a stepping gait makes its distance in its swings and keeps its score.
+    /// unloadings shorter than a step (measured: 1.59 of 2.47 m), a walk MuJoCo drops (7 of 7
+    /// falls with stiff contacts); a stepping gait makes its distance in its swings and keeps
+    /// its score. (Measured at paper scale, seeds 0–4: every best steps, at 0.04–0.09 m/s.)
     pub credit: Credit,
 }
 
