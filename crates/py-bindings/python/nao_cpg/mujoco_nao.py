@@ -695,7 +695,8 @@ class WalkRecorder:
             return True
         for side in (0, 1):
             height, loaded = s.sole_m[side], s.foot_n[side] > 0.0
-            foot_x = float(s.feet[side].origin[0]) if s.feet else 0.0
+            frame = s.feet[side] if s.feet else None
+            foot_x = float(frame.origin[0]) if frame is not None else 0.0
             swing = self.swing[side]
             if swing is None and not loaded:
                 self.swing[side] = (t, height, foot_x)
@@ -708,7 +709,7 @@ class WalkRecorder:
                     self.advance_sum += foot_x - swing[2]
                 self.swing[side] = None
             # Forward slip: the point pressed at the last sample, followed with the foot.
-            frame, centre, was = s.feet[side] if s.feet else None, s.pressure[side], self.pressed[side]
+            centre, was = s.pressure[side], self.pressed[side]
             if frame is None or centre is None:
                 self.pressed[side] = None
                 continue
