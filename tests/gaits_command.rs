@@ -74,5 +74,19 @@ fn a_gait_file_is_the_spec_of_its_own_search() {
     printed["walk"]["physics"]["dt"] = file["spec"]["walk"]["physics"]["dt"].clone();
     printed["walk"]["physics"]["control_period_s"] =
         file["spec"]["walk"]["physics"]["control_period_s"].clone();
+    // A setting added after the file was written, inert without stabilization passes.
+    assert_eq!(
+        file["spec"]["walk"]["physics"]["stabilization_iterations"],
+        0
+    );
+    if file["spec"]["walk"]["physics"]
+        .get("friction_in_bias_pass")
+        .is_none()
+    {
+        printed["walk"]["physics"]
+            .as_object_mut()
+            .unwrap()
+            .remove("friction_in_bias_pass");
+    }
     assert_eq!(printed, file["spec"]);
 }

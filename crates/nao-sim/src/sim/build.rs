@@ -242,6 +242,7 @@ pub(super) fn build(model: &RobotModel, options: SimOptions) -> Result<Simulatio
         num_internal_pgs_iterations: options.physics.pgs_iterations,
         normalized_allowed_linear_error: 0.001,
         num_internal_stabilization_iterations: options.physics.stabilization_iterations,
+        friction_in_bias_pass: options.physics.friction_in_bias_pass,
         ..IntegrationParameters::default()
     };
     let targets = joints

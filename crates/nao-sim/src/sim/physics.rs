@@ -22,10 +22,16 @@ pub struct Physics {
     /// Projected Gauss-Seidel iterations per substep (Rapier's
     /// `num_internal_pgs_iterations`). Default 4.
     pub pgs_iterations: usize,
-    /// Rapier's `num_internal_stabilization_iterations`: extra velocity passes without the
-    /// position-correction bias. Default 0: with one, friction (solved only in that pass) lets
-    /// the standing feet creep about 1 mm/s.
+    /// Rapier's `num_internal_stabilization_iterations`: velocity passes without the
+    /// position-correction bias after each substep's solve. Default 0, the convergence study's
+    /// choice; without them the velocity a contact gets from correcting its penetration stays
+    /// in the bodies, and the steadiest gaits that walk at 2 ms fall at 0.25 ms (with one, and
+    /// [`Self::friction_in_bias_pass`], they walk at every step down to 0.25 ms).
     pub stabilization_iterations: usize,
+    /// Rapier's `friction_in_bias_pass`: with stabilization passes, friction is solved in the
+    /// biased pass too, not only in them. No effect without stabilization passes. Default
+    /// true.
+    pub friction_in_bias_pass: bool,
     /// Position gain of every joint servo, N m/rad. Default 60.
     pub motor_stiffness: f32,
     /// Velocity gain of every joint servo, N m s/rad, as the joint feels it at any time step.
@@ -49,6 +55,7 @@ impl Default for Physics {
             substeps: 1,
             pgs_iterations: 4,
             stabilization_iterations: 0,
+            friction_in_bias_pass: true,
             motor_stiffness: 60.0,
             motor_damping: 0.6,
             speed_limited: true,
@@ -103,10 +110,16 @@ impl Physics {
         (self.control_period_s / self.dt).round() as usize
     }
 
-    /// `dt 2 ms, 1 substep, 4 PGS, 10 ms control`: what a figure must say it holds at.
+    /// `dt 2 ms, 1 substep, 4 PGS, 10 ms control`: what a figure must say it holds at
+    /// (stabilization passes named when there are any).
     pub fn describe(&self) -> String {
+        let stabilization = match (self.stabilization_iterations, self.friction_in_bias_pass) {
+            (0, _) => String::new(),
+            (n, true) => format!(" + {n} stabilization"),
+            (n, false) => format!(" + {n} stabilization (friction only there)"),
+        };
         format!(
-            "dt {} ms, {} substep{}, {} PGS, {} ms control",
+            "dt {} ms, {} substep{}, {} PGS{stabilization}, {} ms control",
             self.dt * 1e3,
             self.substeps,
             if self.substeps == 1 { "" } else { "s" },

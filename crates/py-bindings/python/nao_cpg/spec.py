@@ -127,6 +127,7 @@ class Physics:
     substeps: int = 1
     pgs_iterations: int = 4
     stabilization_iterations: int = 0
+    friction_in_bias_pass: bool = True
     motor_stiffness: float = 60.0
     motor_damping: float = 0.6
     speed_limited: bool = True
