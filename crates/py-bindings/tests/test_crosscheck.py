@@ -23,6 +23,7 @@ SEED_2 = DOCS / "evolved-seed-2.json"
 TRAVERSE = DOCS / "traverse-gait.json"
 GYRO = DOCS / "gyro-gait.json"
 SLIDE = DOCS / "slide-gait.json"
+JUMP = DOCS / "jump-gait.json"
 
 
 def test_the_mujoco_robot_stands_on_its_weight() -> None:
@@ -139,6 +140,28 @@ def test_a_gait_that_slides_its_soles_slips_for_much_of_its_distance_in_both_eng
         assert s["swings"] == 0, s
         assert s["forward_slip_m"] > 0.4 * s["distance_m"] > 0.0, s
         assert s["swing_advance_m"] == 0.0, s
+
+
+def test_the_rigid_contacts_are_the_limit_of_stiffening_mujocos_contact() -> None:
+    # The jump gait's nominal walk: at the rigid contacts' step (0.25 ms, time constant 1 ms)
+    # and at half of it the swings carry the feet as far (within 5%), where the stiff
+    # contacts' 4 ms time constant at 1 ms carries them much less far; and Rapier's swings
+    # carry them as far as MuJoCo's rigid ones do.
+    def walk(contact: mujoco_nao.Contact, dt: float) -> dict[str, float]:
+        return mujoco_nao.walk_mujoco(JUMP, sim=mujoco_nao.NaoMujoco(contact=contact, dt=dt))
+
+    rigid = walk("rigid", mujoco_nao.RIGID_DT)
+    finer = walk("rigid", mujoco_nao.RIGID_DT / 2)
+    stiff = walk("stiff", mujoco_nao.PHYSICS_DT)
+    for m in (rigid, finer):
+        assert not m["fell"] and m["swings"] >= 40, m
+    gap = abs(rigid["swing_advance_m"] - finer["swing_advance_m"])
+    assert gap < 0.05 * rigid["swing_advance_m"], (rigid, finer)
+    assert abs(stiff["swing_advance_m"] - rigid["swing_advance_m"]) > 3 * gap, (stiff, rigid)
+    rapier = crosscheck.crosscheck(JUMP, runs=1, contacts=())["rapier"]
+    assert rapier["swing_advance_m"] == pytest.approx(rigid["swing_advance_m"], rel=0.1)
+    with pytest.raises(ValueError, match="rigid contacts need a physics step"):
+        mujoco_nao.NaoMujoco(contact="rigid", dt=mujoco_nao.PHYSICS_DT)
 
 
 def _run(args: list[str], tmp_path: pathlib.Path) -> tuple[int, str]:

@@ -8,14 +8,21 @@ median distance is at least 60% of Rapier's.
 
     python -m nao_cpg.crosscheck GAIT.json [--runs 7] [--open-loop | --closed-loop]
         [--gyro 0.06 --reset-method jump --no-phase-reset --no-pose-control --k1 10 --ki 0
-        --pose-reference 2] [--seconds 16] [--contact soft|stiff|both] [--mujoco-dt 0.001]
-        [--json] [--write]
+        --pose-reference 2] [--seconds 16] [--contact soft|stiff|rigid|both|all]
+        [--mujoco-dt 0.001] [--json] [--write]
 
 Both engines walk what the gait replays (``nao-cpg walk --params GAIT.json``: the file's
 own feedback and duration; for ``table4``, the paper's Table 4, phase resetting and pose
 control); each option replaces its part, as ``nao-cpg walk``'s do. ``--write`` stores the
 result in the gait file's ``crosscheck`` (``nao-cpg gaits`` shows it). Exit code 0 whatever
 the verdict, 2 on bad input.
+
+MuJoCo's contacts: ``soft`` (MuJoCo's default, time constant 20 ms), ``stiff`` (4 ms, elliptic
+cone) and ``rigid`` (4 steps, at most 0.25 ms: 1 ms), ``both`` the first two, ``all`` the three.
+A walk's distance in MuJoCo changes with the contact's softness by up to half until the time
+constant is about 1 ms; ``rigid`` is that limit, and the contact model Rapier's is (a
+velocity-level constraint). The rigid contacts walk at the smaller of ``--mujoco-dt`` and
+0.25 ms.
 """
 
 from __future__ import annotations
@@ -123,7 +130,8 @@ def crosscheck(
     """Runs ``gait`` (see :func:`nao_cpg.mujoco_nao.load_genes`) ``runs`` times in Rapier
     and in MuJoCo under each of ``contacts``, with the same perturbations, as ``spec`` says
     (by default the walk the gait replays, :func:`nao_cpg.spec.replay`); ``mujoco_dt`` is
-    MuJoCo's physics step (s). Returns ``{"rapier": summary, "mujoco": {contact: summary},
+    MuJoCo's physics step (s; the rigid contacts walk at the smaller of it and
+    :data:`~nao_cpg.mujoco_nao.RIGID_DT`). Returns ``{"rapier": summary, "mujoco": {contact: summary},
     "verdict": {contact: {"transfers", "reason"}}, "per_run": ...}``, a summary being falls
     and medians. Raises :class:`InputError` on bad input."""
     for c in contacts:
@@ -166,12 +174,13 @@ def crosscheck(
         "per_run": {"rapier": rapier_runs, "mujoco": {}},
     }
     for contact in contacts:
-        sim = mujoco_nao.NaoMujoco(contact=contact, dt=mujoco_dt)
+        dt = min(mujoco_dt, mujoco_nao.RIGID_DT) if contact == "rigid" else mujoco_dt
+        sim = mujoco_nao.NaoMujoco(contact=contact, dt=dt)
         mj_runs = [
             mujoco_nao.walk_mujoco(genes, spec=spec, pushes=p, sim=sim)
             for p in pushes
         ]
-        summary = _summary(mj_runs)
+        summary = {**_summary(mj_runs), "dt": dt}
         ok, reason = verdict(rapier, summary)
         out["mujoco"][contact] = summary
         out["verdict"][contact] = {"transfers": ok, "reason": reason}
@@ -185,7 +194,9 @@ def format_table(result: dict[str, Any]) -> str:
         (f"MuJoCo {c}", s) for c, s in result["mujoco"].items()
     ]
     n = result["rapier"]["runs"]
+    rapier_dt = float(result["walk"]["physics"]["dt"])
     rows: list[tuple[str, Callable[[dict[str, Any]], str]]] = [
+        ("physics step (ms)", lambda s: f"{1000 * float(s.get('dt', rapier_dt)):g}"),
         ("falls", lambda s: f"{s['falls']} of {n}"),
         ("median distance (m)", lambda s: f"{s['distance_m']:.3f}"),
         ("median swings", lambda s: f"{s['swings']:.0f}"),
@@ -197,8 +208,7 @@ def format_table(result: dict[str, Any]) -> str:
     ]
     width = max(len(r[0]) for r in rows)
     lines = [
-        f"{result['gait']} ({describe_walk(result['walk'])}), {n} runs,"
-        f" MuJoCo step {1000 * result['mujoco_dt']:g} ms"
+        f"{result['gait']} ({describe_walk(result['walk'])}), {n} runs"
     ]
     lines.append(" " * width + "".join(f"  {name:>14}" for name, _ in cols))
     for label, cell in rows:
@@ -252,8 +262,9 @@ def write_result(path: Path, result: dict[str, Any], argv: Sequence[str]) -> Non
     doc["crosscheck"] = {
         "transfers": summary_line(result),
         "how": f"python -m nao_cpg.crosscheck {command}: {result['rapier']['runs']}"
-               f" runs, Rapier {describe_walk(result['walk'])}; MuJoCo"
-               f" {1000 * result['mujoco_dt']:g} ms",
+               f" runs, Rapier {describe_walk(result['walk'])}; MuJoCo "
+               + ", ".join(f"{c} {1000 * float(m.get('dt', result['mujoco_dt'])):g} ms"
+                           for c, m in result["mujoco"].items()),
         "rapier": result["rapier"],
         "mujoco": result["mujoco"],
     }
@@ -284,8 +295,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--pose-reference", type=float, help="seconds")
     p.add_argument("--gyro", type=float, help="gyro feedback gain K_G, s")
     p.add_argument("--seconds", type=float, help="physics time per walk")
-    p.add_argument("--contact", default="soft", choices=(*CONTACTS, "both"),
-                   help="MuJoCo contacts")
+    p.add_argument("--contact", default="soft", choices=(*CONTACTS, "both", "all"),
+                   help="MuJoCo contacts: both = soft and stiff, all = the three")
     p.add_argument("--mujoco-dt", type=float, default=mujoco_nao.PHYSICS_DT,
                    help="MuJoCo's physics step, s (divides the 10 ms control period)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
@@ -324,7 +335,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         args = _parser().parse_args(argv)
         if args.runs < 1:
             raise InputError(f"--runs must be at least 1, got {args.runs}")
-        contacts: tuple[Contact, ...] = CONTACTS if args.contact == "both" else (args.contact,)
+        contacts: tuple[Contact, ...] = (
+            CONTACTS if args.contact == "all"
+            else ("soft", "stiff") if args.contact == "both" else (args.contact,)
+        )
         gait: GaitArg = None if args.gait == "table4" else Path(args.gait)
         if args.write and gait is None:
             raise InputError("--write needs a gait file, not table4")

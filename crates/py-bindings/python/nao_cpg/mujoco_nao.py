@@ -37,14 +37,19 @@ try:
 except ImportError:  # reported by require_mujoco, so that the package imports without it
     mujoco = None
 
-Contact = Literal["soft", "stiff"]
-CONTACTS: tuple[Contact, ...] = ("soft", "stiff")
+Contact = Literal["soft", "stiff", "rigid"]
+CONTACTS: tuple[Contact, ...] = ("soft", "stiff", "rigid")
 F64 = npt.NDArray[np.float64]
 Push = tuple[float, Sequence[float]]
 GaitArg = Union[None, str, Path, Sequence[float], "nao_cpg.CpgParams"]
 
 #: Physics time step, s (the default of :class:`NaoMujoco`).
 PHYSICS_DT = 0.001
+#: The longest step of the rigid contacts, s: their time constant is
+#: :data:`RIGID_TIMECONST_STEPS` steps, and converged figures need it at 1 ms or less.
+RIGID_DT = 0.00025
+#: The rigid contacts' time constant in physics steps (MuJoCo asks for at least 2).
+RIGID_TIMECONST_STEPS = 4
 #: How often the joint targets change, s (the NAO motion board's 100 Hz).
 CONTROL_DT = 0.01
 GRAVITY = 9.81
@@ -55,6 +60,11 @@ FALL_HEIGHT_FRACTION = 0.6
 FALL_TILT_RAD = 0.8
 #: The shortest interval without foot force that counts as a swing, s.
 MIN_SWING_S = 0.1
+
+
+def default_dt(contact: Contact) -> float:
+    """The physics step a contact setting walks at by default, s."""
+    return RIGID_DT if contact == "rigid" else PHYSICS_DT
 
 
 class MujocoMissingError(ImportError):
@@ -397,7 +407,10 @@ def build_mjcf(
     is a hinge with its limits and the servo's damping (integrated implicitly, see
     :class:`NaoMujoco`); other movable joints are welded at 0. The robot's geoms collide
     only with the ground. ``contact``: ``"soft"`` is MuJoCo's default contact, ``"stiff"``
-    an elliptic friction cone with ``solref="0.004 1"``.
+    an elliptic friction cone with ``solref="0.004 1"``, ``"rigid"`` the same cone with a time
+    constant of :data:`RIGID_TIMECONST_STEPS` steps (1 ms at :data:`RIGID_DT`): the limit in
+    which MuJoCo's walks stop changing with the contact's softness, and Rapier's contact model
+    (a velocity-level constraint).
     """
     if contact not in CONTACTS:
         raise ValueError(f"contact must be one of {CONTACTS}, got {contact!r}")
@@ -409,13 +422,15 @@ def build_mjcf(
         mj, "option", timestep=f"{dt}", gravity=f"0 0 {-GRAVITY}",
         integrator="implicitfast",
     )
-    if contact == "stiff":
+    if contact in ("stiff", "rigid"):
         opt.set("cone", "elliptic")
     default = ET.SubElement(mj, "default")
     # Sliding friction only (Rapier has no torsional or rolling friction).
     dgeom = ET.SubElement(default, "geom", friction=f"{FRICTION} 0 0", condim="3")
     if contact == "stiff":
         dgeom.set("solref", "0.004 1")
+    elif contact == "rigid":
+        dgeom.set("solref", f"{RIGID_TIMECONST_STEPS * dt:.9g} 1")
     world = ET.SubElement(mj, "worldbody")
     # The ground collides with the robot (contype 1); the robot's geoms not with each other.
     ET.SubElement(world, "geom", name="ground", type="plane", size="50 50 0.1",
@@ -499,8 +514,12 @@ class NaoMujoco:
     ``servo_torque + kd qd``, as a generalized force.
     """
 
-    def __init__(self, *, contact: Contact = "soft", dt: float = PHYSICS_DT) -> None:
+    def __init__(self, *, contact: Contact = "soft", dt: float | None = None) -> None:
         mj = require_mujoco()
+        dt = default_dt(contact) if dt is None else dt
+        if contact == "rigid" and not dt <= RIGID_DT:
+            raise ValueError(f"the rigid contacts need a physics step of at most {RIGID_DT} s,"
+                             f" got {dt} s")
         per_control = CONTROL_DT / dt if dt > 0 else 0.0
         if not (math.isfinite(per_control) and per_control >= 1
                 and abs(per_control - round(per_control)) < 1e-6):
@@ -791,7 +810,7 @@ def walk_mujoco(
     spec: WalkSpec | None = None,
     pushes: Sequence[Push] = (),
     contact: Contact = "soft",
-    dt: float = PHYSICS_DT,
+    dt: float | None = None,
     sim: NaoMujoco | None = None,
     trace: list[Sensors] | None = None,
 ) -> dict[str, Any]:
@@ -803,8 +822,8 @@ def walk_mujoco(
     ``phase_resets``.
 
     The spec's ground must be flat and its control period MuJoCo's ``CONTROL_DT``; its
-    physics settings are Rapier's and do not apply here. ``dt`` is MuJoCo's physics step (s).
-    ``sim`` reuses a :class:`NaoMujoco` (reset first; its contact and step then apply);
+    physics settings are Rapier's and do not apply here. ``dt`` is MuJoCo's physics step (s;
+    by default :func:`default_dt` of the contact). ``sim`` reuses a :class:`NaoMujoco` (reset first; its contact and step then apply);
     ``trace`` collects the sensors read after each control period (the first: the initial
     standing state). Raises ``ValueError`` naming what MuJoCo cannot walk.
     """
