@@ -18,11 +18,11 @@ result in the gait file's ``crosscheck`` (``nao-cpg gaits`` shows it). Exit code
 the verdict, 2 on bad input.
 
 MuJoCo's contacts: ``soft`` (MuJoCo's default, time constant 20 ms), ``stiff`` (4 ms, elliptic
-cone) and ``rigid`` (4 steps, at most 0.25 ms: 1 ms), ``both`` the first two, ``all`` the three.
-A walk's distance in MuJoCo changes with the contact's softness by up to half until the time
-constant is about 1 ms; ``rigid`` is that limit, and the contact model Rapier's is (a
-velocity-level constraint). The rigid contacts walk at the smaller of ``--mujoco-dt`` and
-0.25 ms.
+cone) and ``rigid`` (a time constant of 4 steps, at a step of at most 0.25 ms: 1 ms); ``both``
+is the first two, ``all`` the three. A walk's distance in MuJoCo changes with the contact's
+softness by up to half until the time constant is about 1 ms; ``rigid`` is that limit, and the
+kind of contact Rapier's is (a velocity-level constraint). The rigid contacts walk at the
+smaller of ``--mujoco-dt`` and 0.25 ms.
 """
 
 from __future__ import annotations
@@ -131,9 +131,10 @@ def crosscheck(
     and in MuJoCo under each of ``contacts``, with the same perturbations, as ``spec`` says
     (by default the walk the gait replays, :func:`nao_cpg.spec.replay`); ``mujoco_dt`` is
     MuJoCo's physics step (s; the rigid contacts walk at the smaller of it and
-    :data:`~nao_cpg.mujoco_nao.RIGID_DT`). Returns ``{"rapier": summary, "mujoco": {contact: summary},
-    "verdict": {contact: {"transfers", "reason"}}, "per_run": ...}``, a summary being falls
-    and medians. Raises :class:`InputError` on bad input."""
+    :data:`~nao_cpg.mujoco_nao.RIGID_DT`). Returns ``{"rapier": summary, "mujoco": {contact:
+    summary}, "verdict": {contact: {"transfers", "reason"}}, "per_run": ...}``, a summary
+    being falls and medians (MuJoCo's with the ``dt`` it walked at). Raises
+    :class:`InputError` on bad input."""
     for c in contacts:
         if c not in CONTACTS:
             raise InputError(f"contact must be one of {CONTACTS}, got {c!r}")
@@ -298,7 +299,8 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--contact", default="soft", choices=(*CONTACTS, "both", "all"),
                    help="MuJoCo contacts: both = soft and stiff, all = the three")
     p.add_argument("--mujoco-dt", type=float, default=mujoco_nao.PHYSICS_DT,
-                   help="MuJoCo's physics step, s (divides the 10 ms control period)")
+                   help="MuJoCo's physics step, s (divides the 10 ms control period; the"
+                        " rigid contacts take the smaller of it and 0.00025)")
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.add_argument("--write", action="store_true",
                    help="store the result in the gait file's `crosscheck`")

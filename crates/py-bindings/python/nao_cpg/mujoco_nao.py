@@ -43,7 +43,7 @@ F64 = npt.NDArray[np.float64]
 Push = tuple[float, Sequence[float]]
 GaitArg = Union[None, str, Path, Sequence[float], "nao_cpg.CpgParams"]
 
-#: Physics time step, s (the default of :class:`NaoMujoco`).
+#: Physics time step, s (the default of the soft and stiff contacts).
 PHYSICS_DT = 0.001
 #: The longest step of the rigid contacts, s: their time constant is
 #: :data:`RIGID_TIMECONST_STEPS` steps, and converged figures need it at 1 ms or less.
