@@ -22,6 +22,12 @@ fn firmware() -> Option<String> {
     None
 }
 
+/// The firmware-controller options: the image, and a reply timeout long enough for a loaded
+/// machine to boot the emulator (these tests are about the walk, not the latency).
+fn on_firmware<'a>(args: &mut Vec<&'a str>, controller: &'a str) {
+    args.extend(["--controller", controller, "--firmware-timeout", "30000"]);
+}
+
 fn json(text: &str) -> serde_json::Value {
     serde_json::from_str(text).unwrap()
 }
@@ -46,7 +52,7 @@ fn walk_with_the_firmware_is_the_host_walk_and_reports_the_mcu() {
     ];
     let host = json(&ok(dir.path(), &walk));
     let mut args = walk.to_vec();
-    args.extend(["--controller", &controller]);
+    on_firmware(&mut args, &controller);
     let mcu = json(&ok(dir.path(), &args));
     for key in [
         "distance_m",
@@ -73,7 +79,7 @@ fn walk_with_the_firmware_is_the_host_walk_and_reports_the_mcu() {
     assert!(f["stack_bytes"].as_u64().is_some_and(|b| b > 1024), "{f}");
 
     let mut text = walk[..walk.len() - 1].to_vec();
-    text.extend(["--controller", &controller]);
+    on_firmware(&mut text, &controller);
     let out = ok(dir.path(), &text);
     assert!(
         out.contains("controller: firmware (emulated Cortex-M4F)"),
@@ -103,7 +109,7 @@ fn robustness_with_the_firmware_is_the_host_run() {
     ];
     let host = json(&ok(dir.path(), &run));
     let mut args = run.to_vec();
-    args.extend(["--controller", &controller]);
+    on_firmware(&mut args, &controller);
     let mcu = json(&ok(dir.path(), &args));
     assert_eq!(host["runs"], mcu["runs"]);
 }
