@@ -62,8 +62,8 @@ fn table(gaits: &[(PathBuf, GaitFile)]) -> String {
          (`replay`: `nao-cpg walk --params FILE` walks it), where it came from (`provenance`)\n\
          and what the replay measured (`metrics`: Rapier, 16 s unless said); `crosscheck` says\n\
          whether the replay also walks in MuJoCo, 7 perturbed runs under soft, stiff and rigid\n\
-         contacts (written by `python -m nao_cpg.crosscheck FILE --contact all --write`; rigid is\n\
-         MuJoCo's converged limit, see docs/experiments/fidelity.md).\n\n\
+         contacts (written by `python -m nao_cpg.crosscheck FILE --contact all --write`; stiffer\n\
+         contacts than rigid change MuJoCo's walks little, see docs/experiments/fidelity.md).\n\n\
          | gait | replays | distance, m | velocity, m/s | fell | swings | clearance, mm | forward slip, m | swing advance, m | walks in MuJoCo | evolved by | parents |\n\
          |---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
