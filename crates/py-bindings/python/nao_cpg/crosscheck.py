@@ -175,7 +175,7 @@ def crosscheck(
         "per_run": {"rapier": rapier_runs, "mujoco": {}},
     }
     for contact in contacts:
-        dt = min(mujoco_dt, mujoco_nao.RIGID_DT) if contact == "rigid" else mujoco_dt
+        dt = mujoco_nao.step_for(contact, mujoco_dt)
         sim = mujoco_nao.NaoMujoco(contact=contact, dt=dt)
         mj_runs = [
             mujoco_nao.walk_mujoco(genes, spec=spec, pushes=p, sim=sim)
@@ -264,7 +264,7 @@ def write_result(path: Path, result: dict[str, Any], argv: Sequence[str]) -> Non
         "transfers": summary_line(result),
         "how": f"python -m nao_cpg.crosscheck {command}: {result['rapier']['runs']}"
                f" runs, Rapier {describe_walk(result['walk'])}; MuJoCo "
-               + ", ".join(f"{c} {1000 * float(m.get('dt', result['mujoco_dt'])):g} ms"
+               + ", ".join(f"{c} {1000 * float(m['dt']):g} ms"
                            for c, m in result["mujoco"].items()),
         "rapier": result["rapier"],
         "mujoco": result["mujoco"],

@@ -62,9 +62,10 @@ FALL_TILT_RAD = 0.8
 MIN_SWING_S = 0.1
 
 
-def default_dt(contact: Contact) -> float:
-    """The physics step a contact setting walks at by default, s."""
-    return RIGID_DT if contact == "rigid" else PHYSICS_DT
+def step_for(contact: Contact, dt: float = PHYSICS_DT) -> float:
+    """The physics step ``contact`` walks at when ``dt`` is asked for, s: the rigid contacts'
+    is at most :data:`RIGID_DT`."""
+    return min(dt, RIGID_DT) if contact == "rigid" else dt
 
 
 class MujocoMissingError(ImportError):
@@ -399,9 +400,10 @@ def build_mjcf(
     walking: Sequence[ServoJoint],
     locked: Mapping[str, float],
     contact: Contact = "soft",
-    dt: float = PHYSICS_DT,
+    dt: float | None = None,
 ) -> str:
-    """The MJCF text of the reduced robot on a ground plane, time step ``dt`` (s).
+    """The MJCF text of the reduced robot on a ground plane, time step ``dt`` (s; by default
+    the contact's :func:`step_for`).
 
     Locked joints (and fixed ones) weld their child at the lock angle; each walking joint
     is a hinge with its limits and the servo's damping (integrated implicitly, see
@@ -414,6 +416,10 @@ def build_mjcf(
     """
     if contact not in CONTACTS:
         raise ValueError(f"contact must be one of {CONTACTS}, got {contact!r}")
+    dt = step_for(contact) if dt is None else dt
+    if contact == "rigid" and not dt <= RIGID_DT:
+        raise ValueError(f"the rigid contacts need a physics step of at most {RIGID_DT} s,"
+                         f" got {dt} s")
     robot = parse_urdf(urdf_text)
     servos = {s.name: s for s in walking}
     mj = ET.Element("mujoco", model="nao_reduced")
@@ -516,10 +522,7 @@ class NaoMujoco:
 
     def __init__(self, *, contact: Contact = "soft", dt: float | None = None) -> None:
         mj = require_mujoco()
-        dt = default_dt(contact) if dt is None else dt
-        if contact == "rigid" and not dt <= RIGID_DT:
-            raise ValueError(f"the rigid contacts need a physics step of at most {RIGID_DT} s,"
-                             f" got {dt} s")
+        dt = step_for(contact) if dt is None else dt
         per_control = CONTROL_DT / dt if dt > 0 else 0.0
         if not (math.isfinite(per_control) and per_control >= 1
                 and abs(per_control - round(per_control)) < 1e-6):
@@ -823,7 +826,8 @@ def walk_mujoco(
 
     The spec's ground must be flat and its control period MuJoCo's ``CONTROL_DT``; its
     physics settings are Rapier's and do not apply here. ``dt`` is MuJoCo's physics step (s;
-    by default :func:`default_dt` of the contact). ``sim`` reuses a :class:`NaoMujoco` (reset first; its contact and step then apply);
+    by default the contact's :func:`step_for`). ``sim`` reuses a :class:`NaoMujoco` (reset
+    first; its contact and step then apply);
     ``trace`` collects the sensors read after each control period (the first: the initial
     standing state). Raises ``ValueError`` naming what MuJoCo cannot walk.
     """
