@@ -3,20 +3,14 @@
 //! at the default 2 ms step, falls at 0.25 ms; with one pass, and friction solved in the biased
 //! pass too, it walks at both steps and about as far.
 
-use cpg_core::{ControllerConfig, CpgParams};
+mod common;
+
+use cpg_core::ControllerConfig;
 use nao_sim::{Physics, WalkMetrics};
 use nao_walk::ensemble::walk_perturbed;
-use nao_walk::spec::GaitFile;
 use nao_walk::{WalkConfig, cpg_sim_options};
 
-fn jump_gait() -> CpgParams {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../gaits/jump-gait.json");
-    GaitFile::from_json(&std::fs::read_to_string(path).unwrap())
-        .unwrap()
-        .params
-}
-
-/// The nominal open-loop walk at `physics`.
+/// The jump gait's nominal open-loop walk at `physics`.
 fn nominal(physics: Physics) -> WalkMetrics {
     let model = nao_sim::nao::model().unwrap();
     let mut config = WalkConfig {
@@ -25,7 +19,7 @@ fn nominal(physics: Physics) -> WalkMetrics {
         ..WalkConfig::default()
     };
     config.sim.physics = physics;
-    let mut out = walk_perturbed(&model, jump_gait(), &config, 1).unwrap();
+    let mut out = walk_perturbed(&model, common::walking_gait(), &config, 1).unwrap();
     out.remove(0).metrics
 }
 
