@@ -79,14 +79,18 @@ fn a_gait_file_is_the_spec_of_its_own_search() {
         file["spec"]["walk"]["physics"]["stabilization_iterations"],
         0
     );
-    if file["spec"]["walk"]["physics"]
-        .get("friction_in_bias_pass")
-        .is_none()
-    {
-        printed["walk"]["physics"]
-            .as_object_mut()
-            .unwrap()
-            .remove("friction_in_bias_pass");
+    // Settings added after the file was written: absent, they are the defaults it was walked
+    // at (no effect without stabilization passes; Rapier's own contact).
+    let defaults = [
+        ("friction_in_bias_pass", serde_json::json!(true)),
+        ("contact_frequency_hz", serde_json::json!(60.0)),
+        ("contact_damping_ratio", serde_json::json!(10.0)),
+    ];
+    for (name, default) in defaults {
+        if file["spec"]["walk"]["physics"].get(name).is_none() {
+            let physics = printed["walk"]["physics"].as_object_mut().unwrap();
+            assert_eq!(physics.remove(name), Some(default), "{name}");
+        }
     }
     assert_eq!(printed, file["spec"]);
 }

@@ -61,6 +61,6 @@ pub use metrics::{FallDetector, WalkMetrics, WalkRecorder};
 pub use model::{Collision, Joint, JointKind, Limits, Link, Mimic, RobotModel, Shape};
 /// The physics engine, for its math types ([`rapier3d::math::Vector`], [`rapier3d::math::Pose`]) in this API.
 pub use rapier3d;
-pub use sim::{JointId, Physics, Sensors, SimOptions, Simulation};
+pub use sim::{FootContact, JointId, Physics, Sensors, SimOptions, Simulation};
 pub use terrain::{CourseSpec, Obstacle, ObstacleCourse, ObstacleShape};
 pub use urdf_rs;

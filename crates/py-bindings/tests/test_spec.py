@@ -14,6 +14,7 @@ from nao_cpg.spec import (
     Experiment,
     Feedback,
     BlendCrossover,
+    Physics,
     Convergence,
     GaSettings,
     GaussianMutation,
@@ -70,6 +71,8 @@ def test_a_bad_setting_is_named() -> None:
         Experiment(search=SearchSpec(fitness=Shaping(slip_penalty=float("nan")))).to_json()
     with pytest.raises(TypeError, match="fitness.credit must be 'torso' or 'steps'"):
         Experiment(search=SearchSpec(fitness=Shaping(credit="feet"))).to_json()  # type: ignore[arg-type]
+    with pytest.raises(nao_cpg.InvalidParameterError, match="contact_frequency_hz"):
+        WalkSpec(physics=Physics(contact_frequency_hz=float("nan"))).to_json()
     with pytest.raises(nao_cpg.InvalidParameterError, match="version"):
         check('{"version": 7}')
     with pytest.raises(nao_cpg.InvalidParameterError, match="secnds"):
@@ -83,6 +86,9 @@ def test_a_walk_describes_itself_as_the_cli_does() -> None:
     assert closed.describe().startswith(
         "phase reset (hold), pose control K1 = 10, KI = 0.5, pose reference 2 s, gyro 0.06,"
         " flat, 8 s, dt 2 ms")
+    rigid = WalkSpec(physics=Physics(contact_frequency_hz=160.0, contact_damping_ratio=1.0))
+    assert rigid.describe() == ("open loop, flat, dt 2 ms, 1 substep, 4 PGS, 160 Hz contact"
+                                " (damping ratio 1), 10 ms control")
 
 
 def test_the_ga_settings_nest_as_the_rust_json_does() -> None:

@@ -1,5 +1,6 @@
 //! The convergence study: each gait given, walked open loop 7 times (nominal + six small pushes)
-//! at each physics setting given as `dt_ms:substeps:pgs`, one line per gait and setting.
+//! at each physics setting given as `dt_ms:substeps:pgs[:contact_hz[:damping_ratio]]`, one line
+//! per gait and setting.
 //!
 //! `cargo run --release -p nao-cpg-experiments --bin convergence -- 1:1:4 5:1:4 -- gaits/*.json table4`
 //! (`RUNS=N` for another ensemble size). docs/experiments/fidelity.md holds its tables.
@@ -18,26 +19,35 @@ struct Setting {
     dt_s: f32,
     substeps: usize,
     pgs_iterations: usize,
+    contact_hz: f32,
+    contact_damping_ratio: f32,
 }
 
 impl Setting {
-    /// `dt_ms[:substeps[:pgs]]`, e.g. `2:1:4`; substeps default to 1, PGS iterations to 4.
+    /// `dt_ms[:substeps[:pgs[:contact_hz[:damping_ratio]]]]`, e.g. `2:1:4`; the fields left out
+    /// take the defaults (1 substep, 4 PGS iterations, the default contact).
     fn parse(text: &str) -> anyhow::Result<Self> {
+        let physics = nao_sim::Physics::default();
         let mut parts = text.split(':');
-        let field = |part: Option<&str>, default: &str| part.unwrap_or(default).to_owned();
-        let (dt, substeps, pgs) = (
-            field(parts.next(), ""),
-            field(parts.next(), "1"),
-            field(parts.next(), "4"),
+        let field = |part: Option<&str>, default: String| part.map_or(default, str::to_owned);
+        let (dt, substeps, pgs, hz, zeta) = (
+            field(parts.next(), String::new()),
+            field(parts.next(), "1".into()),
+            field(parts.next(), "4".into()),
+            field(parts.next(), physics.contact_frequency_hz.to_string()),
+            field(parts.next(), physics.contact_damping_ratio.to_string()),
         );
         if parts.next().is_some() {
-            bail!("setting {text:?} has more than dt_ms:substeps:pgs");
+            bail!("setting {text:?} has more than dt_ms:substeps:pgs:contact_hz:damping_ratio");
         }
-        let context = || format!("setting {text:?} is not dt_ms:substeps:pgs");
+        let context =
+            || format!("setting {text:?} is not dt_ms:substeps:pgs:contact_hz:damping_ratio");
         Ok(Setting {
             dt_s: dt.parse::<f32>().with_context(context)? / 1000.0,
             substeps: substeps.parse().with_context(context)?,
             pgs_iterations: pgs.parse().with_context(context)?,
+            contact_hz: hz.parse().with_context(context)?,
+            contact_damping_ratio: zeta.parse().with_context(context)?,
         })
     }
 }
@@ -45,7 +55,9 @@ impl Setting {
 fn main() -> anyhow::Result<()> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let Some(split) = args.iter().position(|a| a == "--") else {
-        bail!("usage: convergence SETTING... -- GAIT...   (SETTING: dt_ms:substeps:pgs)");
+        bail!(
+            "usage: convergence SETTING... -- GAIT...   (SETTING: dt_ms:substeps:pgs:contact_hz:damping_ratio)"
+        );
     };
     let settings: Vec<Setting> = args[..split]
         .iter()
@@ -68,15 +80,19 @@ fn main() -> anyhow::Result<()> {
             config.sim.physics.dt = s.dt_s;
             config.sim.physics.substeps = s.substeps;
             config.sim.physics.pgs_iterations = s.pgs_iterations;
+            config.sim.physics.contact_frequency_hz = s.contact_hz;
+            config.sim.physics.contact_damping_ratio = s.contact_damping_ratio;
             let t = Instant::now();
             let out = walk_perturbed(&model, params, &config, runs)?;
             let summary = EnsembleSummary::of(&out);
             let sim_s: f64 = out.iter().map(|o| o.metrics.duration_s).sum();
             println!(
-                "{gait:32} dt {:4.1} ms x{} pgs {:2}: falls {}/{} median {:.3} m swings {:4.0} clearance {:5.1} mm lat {:.3} | {:5.0}x rt ({} threads)",
+                "{gait:32} dt {:4.1} ms x{} pgs {:2} {:3} Hz/{}: falls {}/{} median {:.3} m swings {:4.0} clearance {:5.1} mm lat {:.3} | {:5.0}x rt ({} threads)",
                 s.dt_s * 1000.0,
                 s.substeps,
                 s.pgs_iterations,
+                s.contact_hz,
+                s.contact_damping_ratio,
                 summary.falls,
                 summary.runs,
                 summary.median_distance_m,

@@ -236,6 +236,12 @@ pub(super) fn build(model: &RobotModel, options: SimOptions) -> Result<Simulatio
         }
     });
 
+    // The terrain is fixed and self-collisions are off: only the softness against fixed bodies
+    // is felt.
+    let contact = SpringCoefficients {
+        natural_frequency: options.physics.contact_frequency_hz,
+        damping_ratio: options.physics.contact_damping_ratio,
+    };
     let params = IntegrationParameters {
         dt: options.physics.dt,
         num_solver_iterations: options.physics.substeps,
@@ -243,6 +249,7 @@ pub(super) fn build(model: &RobotModel, options: SimOptions) -> Result<Simulatio
         normalized_allowed_linear_error: 0.001,
         num_internal_stabilization_iterations: options.physics.stabilization_iterations,
         friction_in_bias_pass: options.physics.friction_in_bias_pass,
+        static_contact_softness: contact,
         ..IntegrationParameters::default()
     };
     let targets = joints

@@ -10,7 +10,7 @@ use std::collections::HashMap;
 use rapier3d::prelude::*;
 
 pub use physics::Physics;
-pub use sensors::Sensors;
+pub use sensors::{FootContact, Sensors};
 
 use crate::model::RobotModel;
 use crate::terrain::ObstacleCourse;

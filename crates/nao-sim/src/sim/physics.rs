@@ -45,6 +45,15 @@ pub struct Physics {
     pub armature: f32,
     /// Coulomb friction coefficient between the robot and the terrain. Default 1.0.
     pub friction: f32,
+    /// Natural frequency of the contact between the robot and the terrain, Hz: Rapier's
+    /// contact is a spring-damper on the penetration, scaled to each contact point's effective
+    /// mass, as MuJoCo's is (a time constant of 1 ms there is 1/(2π · 1 ms) ≈ 160 Hz here).
+    /// Default 60, Rapier's own against fixed bodies, with [`Self::contact_damping_ratio`] 10:
+    /// overdamped, it settles a penetration in about 50 ms, and a lightly loaded foot can drag
+    /// along the ground. [`Self::RIGID_CONTACT`] is the cross-check's rigid MuJoCo contact.
+    pub contact_frequency_hz: f32,
+    /// Damping ratio of that spring-damper. Default 10, Rapier's own.
+    pub contact_damping_ratio: f32,
 }
 
 impl Default for Physics {
@@ -61,11 +70,20 @@ impl Default for Physics {
             speed_limited: true,
             armature: 0.0,
             friction: 1.0,
+            contact_frequency_hz: Self::RAPIER_CONTACT.0,
+            contact_damping_ratio: Self::RAPIER_CONTACT.1,
         }
     }
 }
 
 impl Physics {
+    /// Rapier's own contact against fixed bodies, `(Hz, damping ratio)`: the default.
+    pub const RAPIER_CONTACT: (f32, f32) = (60.0, 10.0);
+
+    /// The contact of the cross-check's rigid MuJoCo, `(Hz, damping ratio)`: a time constant
+    /// of 1 ms, critically damped.
+    pub const RIGID_CONTACT: (f32, f32) = (160.0, 1.0);
+
     /// Checks the settings; the first bad one is named.
     pub fn validate(&self) -> Result<()> {
         let bad = |option, detail: String| Err(Error::BadOption { option, detail });
@@ -102,6 +120,14 @@ impl Physics {
                 return bad(option, format!("{v} must be finite and non-negative"));
             }
         }
+        for (option, v) in [
+            ("contact_frequency_hz", self.contact_frequency_hz),
+            ("contact_damping_ratio", self.contact_damping_ratio),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return bad(option, format!("{v} must be finite and positive"));
+            }
+        }
         Ok(())
     }
 
@@ -111,15 +137,21 @@ impl Physics {
     }
 
     /// `dt 2 ms, 1 substep, 4 PGS, 10 ms control`: what a figure must say it holds at
-    /// (stabilization passes named when there are any).
+    /// (stabilization passes named when there are any, the contact when it is not Rapier's).
     pub fn describe(&self) -> String {
         let stabilization = match (self.stabilization_iterations, self.friction_in_bias_pass) {
             (0, _) => String::new(),
             (n, true) => format!(" + {n} stabilization"),
             (n, false) => format!(" + {n} stabilization (friction only there)"),
         };
+        let contact = (self.contact_frequency_hz, self.contact_damping_ratio);
+        let contact = if contact == Self::RAPIER_CONTACT {
+            String::new()
+        } else {
+            format!(", {} Hz contact (damping ratio {})", contact.0, contact.1)
+        };
         format!(
-            "dt {} ms, {} substep{}, {} PGS{stabilization}, {} ms control",
+            "dt {} ms, {} substep{}, {} PGS{stabilization}{contact}, {} ms control",
             self.dt * 1e3,
             self.substeps,
             if self.substeps == 1 { "" } else { "s" },

@@ -87,6 +87,62 @@ impl Simulation {
     }
 }
 
+/// One contact point under a foot, as of the last step: what the foot's friction had to hold.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FootContact {
+    /// The point on the foot, world frame, m.
+    pub point: Vector,
+    /// Normal force, N.
+    pub normal_force: f32,
+    /// Magnitude of the friction force, N (at most the friction coefficient times
+    /// [`Self::normal_force`] in Coulomb's law).
+    pub friction_force: f32,
+    /// Velocity of the foot at the point, world frame, m/s (its horizontal part is the slip).
+    pub velocity: Vector,
+}
+
+impl Simulation {
+    /// The contact points under foot `side` (0 left, 1 right) that bore a force in the last
+    /// step. Empty for a side other than 0 or 1.
+    pub fn foot_contacts(&self, side: usize) -> Vec<FootContact> {
+        let Some(foot) = self.feet.get(side) else {
+            return Vec::new();
+        };
+        let substep_dt = self.options.physics.dt / self.options.physics.substeps as f32;
+        let body = &self.bodies[foot.body];
+        let mut out = Vec::new();
+        for &ch in &foot.colliders {
+            for pair in self.narrow_phase.contact_pairs_with(ch) {
+                let foot_is_first = pair.collider1 == ch;
+                let Some(collider) = self.colliders.get(ch) else {
+                    continue;
+                };
+                for manifold in pair.solver_manifolds() {
+                    for point in &manifold.points {
+                        let normal_force = point.data.impulse / substep_dt;
+                        if normal_force.is_nan() || normal_force <= 0.0 {
+                            continue;
+                        }
+                        let local = if foot_is_first {
+                            point.local_p1
+                        } else {
+                            point.local_p2
+                        };
+                        let world = *collider.position() * local;
+                        out.push(FootContact {
+                            point: world,
+                            normal_force,
+                            friction_force: point.data.tangent_impulse.norm() / substep_dt,
+                            velocity: body.velocity_at_point(world),
+                        });
+                    }
+                }
+            }
+        }
+        out
+    }
+}
+
 /// The contact forces under one foot, as of the last step.
 struct FootLoad {
     /// Per FSR, N.
