@@ -5,9 +5,11 @@
 //! With rigid MuJoCo's contact law in Rapier (160 Hz, critically damped: a 1 ms time constant)
 //! the lightly loaded feet slide a tenth as far, and it walks as far as in MuJoCo.
 
-use cpg_core::{ControllerConfig, CpgParams};
+mod common;
+
+use cpg_core::CpgParams;
 use nao_sim::Physics;
-use nao_walk::{WalkConfig, cpg_sim_options, walk};
+use nao_walk::walk;
 
 /// Found by `nao-cpg evolve --seed 2` with Rapier's own contact and one stabilization pass
 /// (genes in `Gene::ALL` order: kf, GAIN1–6, BIAS1–4).
@@ -32,12 +34,7 @@ const LIGHT_N: f32 = 5.0;
 /// while bearing less than [`LIGHT_N`], m.
 fn drag(physics: Physics) -> (f64, f64) {
     let model = nao_sim::nao::model().unwrap();
-    let mut config = WalkConfig {
-        control: ControllerConfig::open_loop(),
-        sim: cpg_sim_options(),
-        ..WalkConfig::default()
-    };
-    config.sim.physics = physics;
+    let config = common::open_loop(physics);
     let period = f64::from(physics.control_period_s);
     let mut slid = 0.0;
     let params = CpgParams::new(DRAG_GAIT).unwrap();

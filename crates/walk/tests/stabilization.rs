@@ -5,20 +5,13 @@
 
 mod common;
 
-use cpg_core::ControllerConfig;
 use nao_sim::{Physics, WalkMetrics};
 use nao_walk::ensemble::walk_perturbed;
-use nao_walk::{WalkConfig, cpg_sim_options};
 
 /// The jump gait's nominal open-loop walk at `physics`.
 fn nominal(physics: Physics) -> WalkMetrics {
     let model = nao_sim::nao::model().unwrap();
-    let mut config = WalkConfig {
-        control: ControllerConfig::open_loop(),
-        sim: cpg_sim_options(),
-        ..WalkConfig::default()
-    };
-    config.sim.physics = physics;
+    let config = common::open_loop(physics);
     let mut out = walk_perturbed(&model, common::walking_gait(), &config, 1).unwrap();
     out.remove(0).metrics
 }

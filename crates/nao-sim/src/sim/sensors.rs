@@ -97,7 +97,8 @@ pub struct FootContact {
     /// Magnitude of the friction force, N (at most the friction coefficient times
     /// [`Self::normal_force`] in Coulomb's law).
     pub friction_force: f32,
-    /// Velocity of the foot at the point, world frame, m/s (its horizontal part is the slip).
+    /// Velocity of the foot at the point at the end of the step, world frame, m/s (its
+    /// horizontal part is the slip).
     pub velocity: Vector,
 }
 
@@ -108,19 +109,53 @@ impl Simulation {
         let Some(foot) = self.feet.get(side) else {
             return Vec::new();
         };
-        let substep_dt = self.options.physics.dt / self.options.physics.substeps as f32;
-        let body = &self.bodies[foot.body];
+        let (linvel, angvel) = self.body_velocity(foot.body);
+        let com = self.bodies[foot.body].center_of_mass();
         let mut out = Vec::new();
+        self.each_loaded_point(foot, |collider, local, normal_force, friction_force| {
+            let point = *collider.position() * local;
+            out.push(FootContact {
+                point,
+                normal_force,
+                friction_force,
+                velocity: linvel + angvel.cross(point - com),
+            });
+        });
+        out
+    }
+
+    /// A body's velocity at the end of the last step, world frame: its centre of mass's, m/s,
+    /// and its angular velocity, rad/s. Read from the multibody's generalized velocities, since
+    /// a link body's own velocity is a step old (see [`Self::torso_angvel`]).
+    fn body_velocity(&self, body: RigidBodyHandle) -> (Vector, Vector) {
+        let link = self.multibody_joints.rigid_body_link(body);
+        let multibody = link.and_then(|l| self.multibody_joints.get_multibody(l.multibody));
+        match (link, multibody) {
+            (Some(link), Some(mb)) => {
+                let v = mb.body_jacobian(link.id) * mb.generalized_velocity();
+                (Vector::new(v[0], v[1], v[2]), Vector::new(v[3], v[4], v[5]))
+            }
+            _ => {
+                let rb = &self.bodies[body];
+                (rb.linvel(), rb.angvel())
+            }
+        }
+    }
+
+    /// Calls `visit(collider, point in the collider's frame, normal force N, friction force N)`
+    /// for each of the last step's contact points under `foot` that bore a force.
+    fn each_loaded_point(&self, foot: &Foot, mut visit: impl FnMut(&Collider, Vector, f32, f32)) {
+        let substep_dt = self.options.physics.dt / self.options.physics.substeps as f32;
         for &ch in &foot.colliders {
+            let Some(collider) = self.colliders.get(ch) else {
+                continue;
+            };
             for pair in self.narrow_phase.contact_pairs_with(ch) {
                 let foot_is_first = pair.collider1 == ch;
-                let Some(collider) = self.colliders.get(ch) else {
-                    continue;
-                };
                 for manifold in pair.solver_manifolds() {
                     for point in &manifold.points {
-                        let normal_force = point.data.impulse / substep_dt;
-                        if normal_force.is_nan() || normal_force <= 0.0 {
+                        let force = point.data.impulse / substep_dt;
+                        if force.is_nan() || force <= 0.0 {
                             continue;
                         }
                         let local = if foot_is_first {
@@ -128,18 +163,12 @@ impl Simulation {
                         } else {
                             point.local_p2
                         };
-                        let world = *collider.position() * local;
-                        out.push(FootContact {
-                            point: world,
-                            normal_force,
-                            friction_force: point.data.tangent_impulse.norm() / substep_dt,
-                            velocity: body.velocity_at_point(world),
-                        });
+                        let friction = point.data.tangent_impulse.norm() / substep_dt;
+                        visit(collider, local, force, friction);
                     }
                 }
             }
         }
-        out
     }
 }
 
@@ -164,42 +193,23 @@ impl Simulation {
     /// The normal forces of the last step's contacts under foot `side`, shared among its FSRs.
     fn foot_load(&self, side: usize) -> FootLoad {
         let foot = &self.feet[side];
-        let substep_dt = self.options.physics.dt / self.options.physics.substeps as f32;
         let mut load = FootLoad {
             fsr: [0.0; 4],
             total: 0.0,
             moment: Vector::ZERO,
         };
-        for &ch in &foot.colliders {
-            let Some(collider) = self.colliders.get(ch) else {
-                continue;
-            };
-            let in_link = foot.link_in_body.inverse()
+        let link_in_body = foot.link_in_body.inverse();
+        self.each_loaded_point(foot, |collider, local, force, _| {
+            let in_link = link_in_body
                 * collider
                     .position_wrt_parent()
                     .copied()
                     .unwrap_or(Pose::IDENTITY);
-            for pair in self.narrow_phase.contact_pairs_with(ch) {
-                let foot_is_first = pair.collider1 == ch;
-                for manifold in pair.solver_manifolds() {
-                    for point in &manifold.points {
-                        let force = point.data.impulse / substep_dt;
-                        if force.is_nan() || force <= 0.0 {
-                            continue;
-                        }
-                        let local = if foot_is_first {
-                            point.local_p1
-                        } else {
-                            point.local_p2
-                        };
-                        let p = in_link * local;
-                        load.total += force;
-                        load.moment += p * force;
-                        share(&mut load.fsr, &foot.fsr, p.x, p.y, force);
-                    }
-                }
-            }
-        }
+            let p = in_link * local;
+            load.total += force;
+            load.moment += p * force;
+            share(&mut load.fsr, &foot.fsr, p.x, p.y, force);
+        });
         load
     }
 }

@@ -16,3 +16,15 @@ pub fn gait(name: &str) -> CpgParams {
 pub fn walking_gait() -> CpgParams {
     gait("jump-gait")
 }
+
+/// A 16 s open-loop walk of the CPG's body on flat ground at `physics`.
+#[allow(dead_code)]
+pub fn open_loop(physics: nao_sim::Physics) -> nao_walk::WalkConfig {
+    let mut config = nao_walk::WalkConfig {
+        control: cpg_core::ControllerConfig::open_loop(),
+        sim: nao_walk::cpg_sim_options(),
+        ..nao_walk::WalkConfig::default()
+    };
+    config.sim.physics = physics;
+    config
+}
