@@ -23,31 +23,30 @@ struct Setting {
     contact_damping_ratio: f32,
 }
 
+/// Field `i` of a setting parsed, `default` when the setting stops before it, `None` when it
+/// does not parse.
+fn field<T: std::str::FromStr>(parts: &[&str], i: usize, default: T) -> Option<T> {
+    parts.get(i).map_or(Some(default), |p| p.parse().ok())
+}
+
 impl Setting {
     /// `dt_ms[:substeps[:pgs[:contact_hz[:damping_ratio]]]]`, e.g. `2:1:4`; the fields left out
     /// take the defaults (1 substep, 4 PGS iterations, the default contact).
     fn parse(text: &str) -> anyhow::Result<Self> {
-        let physics = nao_sim::Physics::default();
-        let mut parts = text.split(':');
-        let field = |part: Option<&str>, default: String| part.map_or(default, str::to_owned);
-        let (dt, substeps, pgs, hz, zeta) = (
-            field(parts.next(), String::new()),
-            field(parts.next(), "1".into()),
-            field(parts.next(), "4".into()),
-            field(parts.next(), physics.contact_frequency_hz.to_string()),
-            field(parts.next(), physics.contact_damping_ratio.to_string()),
-        );
-        if parts.next().is_some() {
+        let parts: Vec<&str> = text.split(':').collect();
+        if parts.len() > 5 {
             bail!("setting {text:?} has more than dt_ms:substeps:pgs:contact_hz:damping_ratio");
         }
         let context =
             || format!("setting {text:?} is not dt_ms:substeps:pgs:contact_hz:damping_ratio");
+        let physics = nao_sim::Physics::default();
         Ok(Setting {
-            dt_s: dt.parse::<f32>().with_context(context)? / 1000.0,
-            substeps: substeps.parse().with_context(context)?,
-            pgs_iterations: pgs.parse().with_context(context)?,
-            contact_hz: hz.parse().with_context(context)?,
-            contact_damping_ratio: zeta.parse().with_context(context)?,
+            dt_s: parts[0].parse::<f32>().ok().with_context(context)? / 1000.0,
+            substeps: field(&parts, 1, 1).with_context(context)?,
+            pgs_iterations: field(&parts, 2, 4).with_context(context)?,
+            contact_hz: field(&parts, 3, physics.contact_frequency_hz).with_context(context)?,
+            contact_damping_ratio: field(&parts, 4, physics.contact_damping_ratio)
+                .with_context(context)?,
         })
     }
 }
