@@ -70,27 +70,24 @@ fn a_gait_file_is_the_spec_of_its_own_search() {
     let mut args: Vec<&str> = command.split_whitespace().skip(1).collect();
     args.push("--print-spec");
     let mut printed: serde_json::Value = serde_json::from_str(&ok(&root, &args)).unwrap();
-    // Evolved at the old 15 ms step, which the spec records.
-    printed["walk"]["physics"]["dt"] = file["spec"]["walk"]["physics"]["dt"].clone();
-    printed["walk"]["physics"]["control_period_s"] =
-        file["spec"]["walk"]["physics"]["control_period_s"].clone();
-    // A setting added after the file was written, inert without stabilization passes.
+    // Evolved at the old 15 ms step and with Rapier's own contact, which the spec records.
+    let physics = &file["spec"]["walk"]["physics"];
     assert_eq!(
-        file["spec"]["walk"]["physics"]["stabilization_iterations"],
-        0
+        (
+            &physics["contact_frequency_hz"],
+            &physics["contact_damping_ratio"]
+        ),
+        (&serde_json::json!(60.0), &serde_json::json!(10.0))
     );
-    // Settings added after the file was written: absent, they are the defaults it was walked
-    // at (no effect without stabilization passes; Rapier's own contact).
-    let defaults = [
-        ("friction_in_bias_pass", serde_json::json!(true)),
-        ("contact_frequency_hz", serde_json::json!(60.0)),
-        ("contact_damping_ratio", serde_json::json!(10.0)),
-    ];
-    for (name, default) in defaults {
-        if file["spec"]["walk"]["physics"].get(name).is_none() {
-            let physics = printed["walk"]["physics"].as_object_mut().unwrap();
-            assert_eq!(physics.remove(name), Some(default), "{name}");
-        }
+    for name in [
+        "dt",
+        "control_period_s",
+        "contact_frequency_hz",
+        "contact_damping_ratio",
+    ] {
+        printed["walk"]["physics"][name] = physics[name].clone();
     }
+    // A setting added after the file was written, inert without stabilization passes.
+    assert_eq!(physics["stabilization_iterations"], 0);
     assert_eq!(printed, file["spec"]);
 }

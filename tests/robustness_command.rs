@@ -222,14 +222,13 @@ fn walk_replays_a_robustness_course_by_its_seed() {
 }
 
 #[test]
-fn with_gyro_feedback_the_gyro_gait_falls_far_less_than_open_loop() {
-    // gaits/gyro-gait.json, evolved (at the old 15 ms physics) with --gyro 0.05 and jump resets
-    // on short courses up to 10 mm. Closed loop here is the gyro feedback alone at K_G =
-    // 0.06 s. Measured on these 40 courses at the default physics: up to 10 mm it falls on 12
-    // against 40 open loop (it does not walk open loop at all now); it makes 0.38 m in 16 s,
-    // so it gets across only 1 of them (it crossed 35 at 15 ms).
+fn with_gyro_feedback_a_stepping_gait_falls_far_less_than_open_loop() {
+    // gaits/step-credit-gait.json, evolved open loop on flat ground; closed loop here is the
+    // gyro feedback alone at K_G = 0.06 s, with which it also walks in MuJoCo. Measured on
+    // these 40 courses up to 10 mm at the default physics: it falls on 2 against 29 open loop
+    // (p < 1e-7); it gets across none of them (0.17 m on average: it stands at an obstacle).
     let gyro = ["--no-phase-reset", "--gyro", "0.06"];
-    let v = short_courses("gaits/gyro-gait.json", "0.01", &gyro);
+    let v = short_courses("gaits/step-credit-gait.json", "0.01", &gyro);
     let (open, closed) = (&v["open_loop"]["fall_rate"], &v["closed_loop"]["fall_rate"]);
     assert!(
         closed["high"].as_f64().unwrap() < open["low"].as_f64().unwrap(),

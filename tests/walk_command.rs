@@ -49,7 +49,14 @@ fn open_loop_and_obstacles_change_the_walk() {
     let dir = tempfile::tempdir().unwrap();
     let closed = json(
         dir.path(),
-        &["walk", "--seconds", "3", "--json", "--no-stop-on-fall"],
+        &[
+            "walk",
+            "--seconds",
+            "3",
+            "--json",
+            "--closed-loop",
+            "--no-stop-on-fall",
+        ],
     );
     let open = json(
         dir.path(),
@@ -205,7 +212,7 @@ fn walk_with_no_options_is_the_best_gait_walking_and_table_4_says_what_it_does()
         String::from_utf8_lossy(&out.stderr),
     );
     assert!(
-        stderr.contains("preset best") && stderr.contains("gyro"),
+        stderr.contains("preset best") && stderr.contains("seed-3-gait"),
         "{stderr}"
     );
     assert!(
@@ -220,14 +227,14 @@ fn walk_with_no_options_is_the_best_gait_walking_and_table_4_says_what_it_does()
             "walk",
             "--params",
             common::repo_root()
-                .join("gaits/gyro-gait.json")
+                .join("gaits/seed-3-gait.json")
                 .to_str()
                 .unwrap(),
             "--json",
         ],
     );
     assert_eq!(preset, file);
-    assert!(preset["distance_m"].as_f64().unwrap() > 0.8, "{preset}");
+    assert!(preset["distance_m"].as_f64().unwrap() > 1.6, "{preset}");
     // Table 4 with the paper's feedback falls here, when its description says.
     let out = nao_cpg(dir.path(), &["walk", "--preset", "table4", "--json"]);
     let stderr = String::from_utf8_lossy(&out.stderr);
@@ -252,10 +259,27 @@ fn print_spec_shows_the_walk_and_the_options_override_it() {
     assert_eq!(best["version"], 1);
     let fb = &best["walk"]["feedback"];
     assert_eq!(
-        (&fb["phase_reset"], &fb["pose_control"]),
-        (&false.into(), &false.into())
+        (&fb["phase_reset"], &fb["pose_control"], &fb["gyro"]),
+        (&false.into(), &false.into(), &0.0.into())
     );
-    assert!(fb["gyro"].as_f64().unwrap() > 0.05);
+    // The default contact is rigid MuJoCo's: 160 Hz, critically damped.
+    let physics = &best["walk"]["physics"];
+    assert_eq!(
+        (
+            &physics["contact_frequency_hz"],
+            &physics["contact_damping_ratio"]
+        ),
+        (&160.0.into(), &1.0.into())
+    );
+    // A gait that replays with gyro feedback.
+    let gyro_gait = common::repo_root().join("gaits/gyro-gait.json");
+    let gyro_gait = gyro_gait.to_str().unwrap();
+    let spec = |extra: &[&str]| -> serde_json::Value {
+        let mut args = vec!["walk", "--params", gyro_gait, "--print-spec"];
+        args.extend(extra);
+        json(dir.path(), &args)
+    };
+    assert!(spec(&[])["walk"]["feedback"]["gyro"].as_f64().unwrap() > 0.05);
     let changed = spec(&[
         "--seconds",
         "4",

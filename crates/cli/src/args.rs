@@ -104,7 +104,7 @@ pub enum Command {
     ///
     /// Examples:
     ///   nao-cpg robustness --params evolve-out/best.json --courses 100 --seed 1 --json
-    ///   nao-cpg robustness --params gaits/gyro-gait.json --obstacles 3 --course-length 0.8 \
+    ///   nao-cpg robustness --params gaits/step-credit-gait.json --obstacles 3 --course-length 0.8 \
     ///       --max-height 0.01 --no-phase-reset --no-pose-control --gyro 0.06   # gyro alone
     #[command(verbatim_doc_comment)]
     Robustness(RobustnessArgs),

@@ -1,6 +1,6 @@
 //! The contact's stiffness: standing, the cross-check's rigid MuJoCo contact (160 Hz, critically
-//! damped) lets the soles sink a fraction of what Rapier's own (60 Hz, damping ratio 10, the
-//! default) does, and a foot reports its contacts' forces.
+//! damped, the default) lets the soles sink a fraction of what Rapier's own (60 Hz, damping
+//! ratio 10) does, and a foot reports its contacts' forces.
 mod common;
 
 use nao_sim::{Physics, SimOptions, Simulation};
@@ -16,16 +16,21 @@ fn stand(physics: Physics) -> (f32, Simulation) {
     (sink, sim)
 }
 
-#[test]
-fn a_stiff_contact_holds_the_standing_feet_near_the_surface() {
-    let (hz, zeta) = Physics::RIGID_CONTACT;
-    let (stiff, sim) = stand(Physics {
+/// The default physics with the contact `(Hz, damping ratio)`.
+fn with_contact((hz, zeta): (f32, f32)) -> Physics {
+    Physics {
         contact_frequency_hz: hz,
         contact_damping_ratio: zeta,
         ..Physics::default()
-    });
-    let (soft, _) = stand(Physics::default());
-    println!("sink standing: {hz} Hz contact {stiff:.6} m, Rapier's contact {soft:.6} m");
+    }
+}
+
+#[test]
+fn a_stiff_contact_holds_the_standing_feet_near_the_surface() {
+    assert_eq!(with_contact(Physics::RIGID_CONTACT), Physics::default());
+    let (stiff, sim) = stand(Physics::default());
+    let (soft, _) = stand(with_contact(Physics::RAPIER_CONTACT));
+    println!("sink standing: default contact {stiff:.6} m, Rapier's own {soft:.6} m");
     assert!(stiff > 0.0, "the soles do not touch: {stiff} m");
     assert!(stiff < 0.3 * soft, "{stiff} m against {soft} m");
 

@@ -86,8 +86,11 @@ def test_a_walk_describes_itself_as_the_cli_does() -> None:
     assert closed.describe().startswith(
         "phase reset (hold), pose control K1 = 10, KI = 0.5, pose reference 2 s, gyro 0.06,"
         " flat, 8 s, dt 2 ms")
-    rigid = WalkSpec(physics=Physics(contact_frequency_hz=160.0, contact_damping_ratio=1.0))
-    assert rigid.describe() == ("open loop, flat, dt 2 ms, 1 substep, 4 PGS, 160 Hz contact"
+    rapier = WalkSpec(physics=Physics(contact_frequency_hz=60.0, contact_damping_ratio=10.0))
+    assert rapier.describe() == ("open loop, flat, dt 2 ms, 1 substep, 4 PGS, Rapier's own"
+                                 " contact (60 Hz, damping ratio 10), 10 ms control")
+    other = WalkSpec(physics=Physics(contact_frequency_hz=240.0))
+    assert other.describe() == ("open loop, flat, dt 2 ms, 1 substep, 4 PGS, 240 Hz contact"
                                 " (damping ratio 1), 10 ms control")
 
 
@@ -117,7 +120,7 @@ def test_a_field_of_the_wrong_type_is_named() -> None:
 
 
 def test_a_walk_given_as_a_spec_is_the_walk_its_settings_describe() -> None:
-    gait = str(GAITS / "gyro-gait.json")
+    gait = str(GAITS / "step-credit-gait.json")
     spec = WalkSpec(seconds=4.0, feedback=Feedback(gyro=0.06))
     by_spec = nao_cpg.walk(gait, spec)
     by_text = nao_cpg.walk(gait, spec.to_json())

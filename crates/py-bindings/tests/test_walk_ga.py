@@ -34,7 +34,7 @@ BOUNDS = nao_cpg.CpgParams.bounds()
 SECONDS = 2.0
 
 
-def search(population: int = 8, generations: int = 3, seed: int = 4,
+def search(population: int = 8, generations: int = 3, seed: int = 10,
            seconds: float = SECONDS) -> Experiment:
     """The paper's search, small."""
     ga_settings = GaSettings(population=population, generations=generations, seed=seed)

@@ -1,9 +1,10 @@
 //! What a soft contact lets a search exploit. The best gait of a paper-scale search run with
-//! Rapier's own contact (60 Hz, damping ratio 10, the default) walks 1.41 m in Rapier but 0.89 m
-//! in the cross-check's rigid MuJoCo: in Rapier its feet sink a millimetre under load and drag
-//! along the ground at the start of each swing, bearing a few newtons, and that drag carries it.
-//! With rigid MuJoCo's contact law in Rapier (160 Hz, critically damped: a 1 ms time constant)
-//! the lightly loaded feet slide a tenth as far, and it walks as far as in MuJoCo.
+//! Rapier's own contact (60 Hz, damping ratio 10, the default then) walks 1.41 m in Rapier but
+//! 0.89 m in the cross-check's rigid MuJoCo: in Rapier its feet sink a millimetre under load and
+//! drag along the ground at the start of each swing, bearing a few newtons, and that drag
+//! carries it. With rigid MuJoCo's contact law in Rapier (160 Hz, critically damped: a 1 ms time
+//! constant; the default now) the lightly loaded feet slide a tenth as far, and it walks as far
+//! as in MuJoCo.
 
 mod common;
 
@@ -59,16 +60,16 @@ fn drag(physics: Physics) -> (f64, f64) {
 
 #[test]
 fn a_stiff_contact_does_not_let_a_lightly_loaded_foot_carry_the_walk() {
-    let (soft_distance, soft_drag) = drag(Physics::default());
-    let (hz, zeta) = Physics::RIGID_CONTACT;
-    let (distance, dragged) = drag(Physics {
+    let (hz, zeta) = Physics::RAPIER_CONTACT;
+    let (soft_distance, soft_drag) = drag(Physics {
         contact_frequency_hz: hz,
         contact_damping_ratio: zeta,
         ..Physics::default()
     });
+    let (distance, dragged) = drag(Physics::default());
     println!(
         "Rapier's own contact: {soft_distance:.3} m, {soft_drag:.3} m dragged under {LIGHT_N} N; \
-         {hz} Hz: {distance:.3} m, {dragged:.3} m"
+         the default: {distance:.3} m, {dragged:.3} m"
     );
     assert!(soft_drag > 0.5, "{soft_drag} m");
     assert!(

@@ -38,10 +38,11 @@ fn image() -> Option<PathBuf> {
 }
 
 /// A shipped gait closed loop: phase resetting, pose control and gyro feedback, on an
-/// obstacle course (`nao-cpg walk --params gaits/gyro-gait.json --gyro 0.06 --pose-reference 2
-/// --obstacles 3 --seed 1 --max-height 0.008`: 16 s without a fall).
+/// obstacle course (`nao-cpg walk --params gaits/jump-gait.json --closed-loop --gyro 0.06
+/// --pose-reference 2 --obstacles 3 --seed 1 --max-height 0.008`: 16 s without a fall, 7 phase
+/// resets).
 fn gait_on_course(seconds: f64) -> (CpgParams, WalkConfig) {
-    let text = include_str!("../../../gaits/gyro-gait.json");
+    let text = include_str!("../../../gaits/jump-gait.json");
     let json: serde_json::Value = serde_json::from_str(text).unwrap();
     let params: CpgParams = serde_json::from_value(json["params"].clone()).unwrap();
     let mut config = WalkConfig {
@@ -56,7 +57,7 @@ fn gait_on_course(seconds: f64) -> (CpgParams, WalkConfig) {
         height_range: (0.002, 0.008),
         ..CourseSpec::default()
     };
-    // Eq. 7 against the gait's own mean pitch: against the stand pose's this gait falls.
+    // Eq. 7 against the gait's own mean pitch: against the stand pose's this gait falls at 3.2 s.
     config.pose_reference_s = 2.0;
     config.sim.terrain = ObstacleCourse::random(1, 3, &spec);
     (params, config)

@@ -137,13 +137,21 @@ fn a_steady_push_delivers_its_impulse_over_its_duration() {
         x(&steady, 1.995),
         "pushed before its start"
     );
-    // Part way through, the torso has moved less than it does by the end.
-    let (mid, end) = (
-        x(&steady, 2.1) - x(&plain, 2.1),
-        x(&steady, 2.5) - x(&plain, 2.5),
+    // A tenth of the way through, the steady push has moved the torso, by far less than the
+    // same impulse as a blow has.
+    let blow = WalkConfig {
+        pushes: vec![Push::blow(2.0, [0.5, 0.0, 0.0])],
+        ..plain.clone()
+    };
+    let (steady_moved, blow_moved) = (
+        x(&steady, 2.05) - x(&plain, 2.05),
+        x(&blow, 2.05) - x(&plain, 2.05),
     );
-    println!("steady push: torso {mid:.4} m ahead at 2.1 s, {end:.4} m at 2.5 s");
-    assert!(end > 0.002 && mid > 0.0 && mid < end, "{mid} {end}");
+    println!("at 2.05 s the torso is {steady_moved:.4} m ahead, {blow_moved:.4} m after a blow");
+    assert!(
+        steady_moved > 0.0 && steady_moved < 0.3 * blow_moved,
+        "{steady_moved} {blow_moved}"
+    );
     let bad = WalkConfig {
         pushes: vec![Push {
             duration_s: f64::NAN,

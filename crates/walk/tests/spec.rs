@@ -197,9 +197,11 @@ fn gait_files_replay_their_walk() {
         Ground::Random(c) => assert_eq!(c.seed, 9),
         other => panic!("replays {other:?}"),
     }
-    // The best preset is the shipped gyro gait with its gyro feedback.
+    // The best preset is the default search's seed-3 best, open loop, at the default physics.
     let preset = Preset::Best.gait();
-    assert!(preset.replay_walk().feedback.gyro > 0.0);
+    assert_eq!(preset.replay_walk().feedback, Feedback::default());
+    assert_eq!(preset.replay_walk().physics, nao_sim::Physics::default());
+    assert!(preset.knows_its_walk());
     assert_eq!(Preset::Table4.gait().params, CpgParams::TABLE_4);
     let bad = GaitFile::from_json(r#"{"params": {"kf": 1}}"#).unwrap_err();
     assert!(bad.to_string().contains("missing field"), "{bad}");

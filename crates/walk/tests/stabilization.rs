@@ -1,15 +1,23 @@
-//! Rapier's stabilization pass: without it (the default) the velocity a contact gets from
-//! correcting its penetration stays in the bodies, and the steadiest shipped gait, which walks
-//! at the default 2 ms step, falls at 0.25 ms; with one pass, and friction solved in the biased
-//! pass too, it walks at both steps and about as far.
+//! Rapier's stabilization pass, with Rapier's own contact (60 Hz, damping ratio 10), where it was
+//! studied: without it (the default) the velocity a contact gets from correcting its penetration
+//! stays in the bodies, and the steadiest shipped gait, which walks at the default 2 ms step,
+//! falls at 0.25 ms; with one pass, and friction solved in the biased pass too, it walks at both
+//! steps and about as far. (With the default 160 Hz contact the stabilized walks are not
+//! converged in the step: docs/experiments/fidelity.md.)
 
 mod common;
 
 use nao_sim::{Physics, WalkMetrics};
 use nao_walk::ensemble::walk_perturbed;
 
-/// The jump gait's nominal open-loop walk at `physics`.
+/// The jump gait's nominal open-loop walk at `physics`, with Rapier's own contact.
 fn nominal(physics: Physics) -> WalkMetrics {
+    let (contact_frequency_hz, contact_damping_ratio) = Physics::RAPIER_CONTACT;
+    let physics = Physics {
+        contact_frequency_hz,
+        contact_damping_ratio,
+        ..physics
+    };
     let model = nao_sim::nao::model().unwrap();
     let config = common::open_loop(physics);
     let mut out = walk_perturbed(&model, common::walking_gait(), &config, 1).unwrap();

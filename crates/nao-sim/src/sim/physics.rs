@@ -48,11 +48,12 @@ pub struct Physics {
     /// Natural frequency of the contact between the robot and the terrain, Hz: Rapier's
     /// contact is a spring-damper on the penetration, scaled to each contact point's effective
     /// mass, as MuJoCo's is (a time constant of 1 ms there is 1/(2π · 1 ms) ≈ 160 Hz here).
-    /// Default 60, Rapier's own against fixed bodies, with [`Self::contact_damping_ratio`] 10:
-    /// overdamped, it settles a penetration in about 50 ms, and a lightly loaded foot can drag
-    /// along the ground. [`Self::RIGID_CONTACT`] is the cross-check's rigid MuJoCo contact.
+    /// Default 160 with [`Self::contact_damping_ratio`] 1 ([`Self::RIGID_CONTACT`], the
+    /// cross-check's rigid MuJoCo contact). Rapier's own, [`Self::RAPIER_CONTACT`], is
+    /// overdamped: it settles a penetration in about 50 ms, and a lightly loaded foot drags
+    /// along the ground, which the search learnt to use.
     pub contact_frequency_hz: f32,
-    /// Damping ratio of that spring-damper. Default 10, Rapier's own.
+    /// Damping ratio of that spring-damper. Default 1, critical.
     pub contact_damping_ratio: f32,
 }
 
@@ -70,18 +71,19 @@ impl Default for Physics {
             speed_limited: true,
             armature: 0.0,
             friction: 1.0,
-            contact_frequency_hz: Self::RAPIER_CONTACT.0,
-            contact_damping_ratio: Self::RAPIER_CONTACT.1,
+            contact_frequency_hz: Self::RIGID_CONTACT.0,
+            contact_damping_ratio: Self::RIGID_CONTACT.1,
         }
     }
 }
 
 impl Physics {
-    /// Rapier's own contact against fixed bodies, `(Hz, damping ratio)`: the default.
+    /// Rapier's own contact against fixed bodies, `(Hz, damping ratio)`: what every gait
+    /// evolved before the contact was a setting was evolved with.
     pub const RAPIER_CONTACT: (f32, f32) = (60.0, 10.0);
 
     /// The contact of the cross-check's rigid MuJoCo, `(Hz, damping ratio)`: a time constant
-    /// of 1 ms, critically damped.
+    /// of 1 ms, critically damped: the default.
     pub const RIGID_CONTACT: (f32, f32) = (160.0, 1.0);
 
     /// Checks the settings; the first bad one is named.
@@ -137,18 +139,19 @@ impl Physics {
     }
 
     /// `dt 2 ms, 1 substep, 4 PGS, 10 ms control`: what a figure must say it holds at
-    /// (stabilization passes named when there are any, the contact when it is not Rapier's).
+    /// (stabilization passes named when there are any, the contact when it is not the default).
     pub fn describe(&self) -> String {
         let stabilization = match (self.stabilization_iterations, self.friction_in_bias_pass) {
             (0, _) => String::new(),
             (n, true) => format!(" + {n} stabilization"),
             (n, false) => format!(" + {n} stabilization (friction only there)"),
         };
-        let contact = (self.contact_frequency_hz, self.contact_damping_ratio);
-        let contact = if contact == Self::RAPIER_CONTACT {
-            String::new()
-        } else {
-            format!(", {} Hz contact (damping ratio {})", contact.0, contact.1)
+        let contact = match (self.contact_frequency_hz, self.contact_damping_ratio) {
+            c if c == Self::RIGID_CONTACT => String::new(),
+            (hz, zeta) if (hz, zeta) == Self::RAPIER_CONTACT => {
+                format!(", Rapier's own contact ({hz} Hz, damping ratio {zeta})")
+            }
+            (hz, zeta) => format!(", {hz} Hz contact (damping ratio {zeta})"),
         };
         format!(
             "dt {} ms, {} substep{}, {} PGS{stabilization}{contact}, {} ms control",

@@ -133,8 +133,8 @@ class Physics:
     speed_limited: bool = True
     armature: float = 0.0
     friction: float = 1.0
-    contact_frequency_hz: float = 60.0
-    contact_damping_ratio: float = 10.0
+    contact_frequency_hz: float = 160.0
+    contact_damping_ratio: float = 1.0
 
 
 @dataclass

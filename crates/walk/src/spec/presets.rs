@@ -9,17 +9,17 @@ use super::{Feedback, GaitFile, Named, WalkSpec};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Preset {
-    /// The project's best gait (gaits/gyro-gait.json) with the feedback it walks with: the
-    /// gyro feedback to the ankles, the one gait that walks in both engines.
+    /// The project's best gait (gaits/seed-3-gait.json): the default search's best for seed
+    /// 3, open loop, the fastest gait that walks in Rapier and in stiff and rigid MuJoCo.
     #[default]
     Best,
     /// The paper's Table 4 genes with the paper's feedback (phase resetting, eq. 7 with
-    /// `K1` = 10). On this simulated NAO it falls at 2.7 s: Table 4 was tuned for Webots'
+    /// `K1` = 10). On this simulated NAO it falls at 3.1 s: Table 4 was tuned for Webots'
     /// NAO, and the search finds other genes here.
     Table4,
 }
 
-const BEST: &str = include_str!("../../../../gaits/gyro-gait.json");
+const BEST: &str = include_str!("../../../../gaits/seed-3-gait.json");
 
 impl Preset {
     /// The gait file.
@@ -43,10 +43,10 @@ impl Preset {
     pub fn about(self) -> &'static str {
         match self {
             Preset::Best => {
-                "the project's best gait (gaits/gyro-gait.json) with gyro feedback: walks in Rapier and MuJoCo"
+                "the project's best gait (gaits/seed-3-gait.json), open loop: walks in Rapier and in stiff and rigid MuJoCo"
             }
             Preset::Table4 => {
-                "the paper's Table 4 with its feedback (K1 = 10): on this simulated NAO it falls at 2.7 s"
+                "the paper's Table 4 with its feedback (K1 = 10): on this simulated NAO it falls at 3.1 s"
             }
         }
     }
