@@ -80,9 +80,9 @@ fn compares_falls(refs: &References) -> bool {
 }
 
 /// Whether a gait's distance is held to the references': it walks at 1 ms and 1 ms agrees
-/// with itself on it. The distance is that of 4 and 8 PGS iterations: 2 substeps move every
-/// walk's distance more (they integrate the contact's spring twice a step), and a band that
-/// wide holds even a 10 ms step.
+/// with itself on it. The distance is that of 4 and 8 PGS iterations: 2 substeps move the
+/// distances more (seed-3-gait: 1.383 m against 1.66 m), and a band that wide holds even a
+/// 10 ms step.
 fn compares_distance(refs: &References) -> bool {
     refs.iter().all(|r| r.falls <= 1) && compares_falls(refs) && distances_agree(&refs[1], &refs[0])
 }
