@@ -250,12 +250,7 @@ fn walk_with_no_options_is_the_best_gait_walking_and_table_4_says_what_it_does()
 #[test]
 fn print_spec_shows_the_walk_and_the_options_override_it() {
     let dir = tempfile::tempdir().unwrap();
-    let spec = |extra: &[&str]| -> serde_json::Value {
-        let mut args = vec!["walk", "--print-spec"];
-        args.extend(extra);
-        json(dir.path(), &args)
-    };
-    let best = spec(&[]);
+    let best = json(dir.path(), &["walk", "--print-spec"]);
     assert_eq!(best["version"], 1);
     let fb = &best["walk"]["feedback"];
     assert_eq!(

@@ -16,20 +16,12 @@ fn stand(physics: Physics) -> (f32, Simulation) {
     (sink, sim)
 }
 
-/// The default physics with the contact `(Hz, damping ratio)`.
-fn with_contact((hz, zeta): (f32, f32)) -> Physics {
-    Physics {
-        contact_frequency_hz: hz,
-        contact_damping_ratio: zeta,
-        ..Physics::default()
-    }
-}
-
 #[test]
 fn a_stiff_contact_holds_the_standing_feet_near_the_surface() {
-    assert_eq!(with_contact(Physics::RIGID_CONTACT), Physics::default());
-    let (stiff, sim) = stand(Physics::default());
-    let (soft, _) = stand(with_contact(Physics::RAPIER_CONTACT));
+    let default = Physics::default();
+    assert_eq!(default.with_contact(Physics::RIGID_CONTACT), default);
+    let (stiff, sim) = stand(default);
+    let (soft, _) = stand(default.with_contact(Physics::RAPIER_CONTACT));
     println!("sink standing: default contact {stiff:.6} m, Rapier's own {soft:.6} m");
     assert!(stiff > 0.0, "the soles do not touch: {stiff} m");
     assert!(stiff < 0.3 * soft, "{stiff} m against {soft} m");
@@ -58,11 +50,7 @@ fn a_contact_that_is_not_a_spring_is_refused() {
         (160.0, -1.0),
         (160.0, f32::INFINITY),
     ] {
-        let physics = Physics {
-            contact_frequency_hz: hz,
-            contact_damping_ratio: zeta,
-            ..Physics::default()
-        };
+        let physics = Physics::default().with_contact((hz, zeta));
         let err = physics.validate().unwrap_err().to_string();
         assert!(err.contains("contact_"), "{hz} Hz, {zeta}: {err}");
     }

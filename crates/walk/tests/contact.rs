@@ -60,12 +60,7 @@ fn drag(physics: Physics) -> (f64, f64) {
 
 #[test]
 fn a_stiff_contact_does_not_let_a_lightly_loaded_foot_carry_the_walk() {
-    let (hz, zeta) = Physics::RAPIER_CONTACT;
-    let (soft_distance, soft_drag) = drag(Physics {
-        contact_frequency_hz: hz,
-        contact_damping_ratio: zeta,
-        ..Physics::default()
-    });
+    let (soft_distance, soft_drag) = drag(Physics::default().with_contact(Physics::RAPIER_CONTACT));
     let (distance, dragged) = drag(Physics::default());
     println!(
         "Rapier's own contact: {soft_distance:.3} m, {soft_drag:.3} m dragged under {LIGHT_N} N; \

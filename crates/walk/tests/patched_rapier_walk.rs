@@ -23,8 +23,7 @@ fn the_jump_gait_walks_open_loop_as_with_upstream_rapier() {
         control: ControllerConfig::open_loop(),
         ..WalkConfig::default()
     };
-    let physics = &mut config.sim.physics;
-    (physics.contact_frequency_hz, physics.contact_damping_ratio) = Physics::RAPIER_CONTACT;
+    config.sim.physics = config.sim.physics.with_contact(Physics::RAPIER_CONTACT);
     let out = walk(&model, common::walking_gait(), &config, &mut |_| {}).unwrap();
     let m = &out.metrics;
     println!(

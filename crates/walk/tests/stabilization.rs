@@ -12,12 +12,7 @@ use nao_walk::ensemble::walk_perturbed;
 
 /// The jump gait's nominal open-loop walk at `physics`, with Rapier's own contact.
 fn nominal(physics: Physics) -> WalkMetrics {
-    let (contact_frequency_hz, contact_damping_ratio) = Physics::RAPIER_CONTACT;
-    let physics = Physics {
-        contact_frequency_hz,
-        contact_damping_ratio,
-        ..physics
-    };
+    let physics = physics.with_contact(Physics::RAPIER_CONTACT);
     let model = nao_sim::nao::model().unwrap();
     let config = common::open_loop(physics);
     let mut out = walk_perturbed(&model, common::walking_gait(), &config, 1).unwrap();

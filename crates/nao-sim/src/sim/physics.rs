@@ -86,6 +86,15 @@ impl Physics {
     /// of 1 ms, critically damped: the default.
     pub const RIGID_CONTACT: (f32, f32) = (160.0, 1.0);
 
+    /// These settings with the contact `(Hz, damping ratio)`, e.g. [`Self::RAPIER_CONTACT`].
+    pub fn with_contact(self, (hz, zeta): (f32, f32)) -> Self {
+        Physics {
+            contact_frequency_hz: hz,
+            contact_damping_ratio: zeta,
+            ..self
+        }
+    }
+
     /// Checks the settings; the first bad one is named.
     pub fn validate(&self) -> Result<()> {
         let bad = |option, detail: String| Err(Error::BadOption { option, detail });
