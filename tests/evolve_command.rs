@@ -465,6 +465,18 @@ fn bad_evolve_input_is_named_and_keeps_finished_work() {
         (
             vec![
                 "evolve",
+                "--population",
+                "6",
+                "--elites",
+                "6",
+                "--out",
+                "e6",
+            ],
+            "invalid --elites",
+        ),
+        (
+            vec![
+                "evolve",
                 "--obstacles",
                 "2",
                 "--courses",
@@ -805,6 +817,8 @@ fn a_spec_file_runs_the_search_its_flags_describe() {
         "0.06",
         "--mutation",
         "gaussian",
+        "--elites",
+        "2",
     ];
     let mut print = vec!["evolve"];
     print.extend(flags);
@@ -825,6 +839,7 @@ fn a_spec_file_runs_the_search_its_flags_describe() {
     assert_eq!(a["fitness"], b["fitness"]);
     assert_eq!(a["spec"], b["spec"]);
     assert_eq!(a["spec"]["search"]["ga"]["mutation"]["kind"], "gaussian");
+    assert_eq!(a["spec"]["search"]["ga"]["elites"], 2);
     // A gait file is a spec too: its search again, to the same bits.
     ok(
         dir.path(),

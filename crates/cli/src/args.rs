@@ -447,7 +447,7 @@ pub struct EvolveArgs {
     pub out: PathBuf,
     /// Run the search an experiment spec FILE describes (JSON, see nao_walk::spec; a run's
     /// evolve.json is one) instead of the options that set the evaluation and the GA.
-    #[arg(long, value_name = "FILE", conflicts_with_all = ["population", "generations", "seed", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "course_length", "fall_credit", "clearance", "gamma", "traverse_bonus", "perturbed_runs", "robust", "friction_spread", "slip_penalty", "credit", "no_phase_reset", "no_pose_control", "pose_reference", "k1", "ki", "gyro", "reset_method", "crossover_probability", "mutation_probability", "crossover", "mutation", "negative_fitness", "epsilon", "window"])]
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["population", "generations", "seed", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "course_length", "fall_credit", "clearance", "gamma", "traverse_bonus", "perturbed_runs", "robust", "friction_spread", "slip_penalty", "credit", "no_phase_reset", "no_pose_control", "pose_reference", "k1", "ki", "gyro", "reset_method", "crossover_probability", "mutation_probability", "elites", "crossover", "mutation", "negative_fitness", "epsilon", "window"])]
     pub spec: Option<PathBuf>,
     /// Continue the run checkpointed in DIR (its settings are the checkpoint's); outputs go to DIR.
     #[arg(long, value_name = "DIR", conflicts_with_all = ["spec", "population", "generations", "seed", "out", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "course_length", "fall_credit", "clearance", "gamma", "traverse_bonus", "perturbed_runs", "robust", "friction_spread", "slip_penalty", "credit", "no_phase_reset", "no_pose_control", "pose_reference", "k1", "ki", "gyro", "reset_method", "init"])]
@@ -546,6 +546,9 @@ pub struct EvolveArgs {
     /// Probability that each gene of a child mutates.
     #[arg(long, default_value_t = 0.1, value_name = "P")]
     pub mutation_probability: f64,
+    /// Best individuals carried into the next generation unchanged (the paper's 1).
+    #[arg(long, default_value_t = 1, value_name = "N")]
+    pub elites: usize,
     /// Crossover operator: BLX-0.5 blend, whole arithmetic, uniform gene swap, single cut point.
     #[arg(long, value_name = "blend|arithmetic|uniform|single_point", default_value = "blend",
           value_parser = named::<Crossover>)]

@@ -12,7 +12,7 @@ use nao_walk::spec::{
 use crate::args::{EvolveArgs, FeedbackArgs};
 
 /// The spec's names of the settings that options set, and those options.
-const OPTIONS: [(&str, &str); 18] = [
+const OPTIONS: [(&str, &str); 19] = [
     ("seconds", "--seconds"),
     ("k1", "--k1"),
     ("ki", "--ki"),
@@ -31,6 +31,7 @@ const OPTIONS: [(&str, &str); 18] = [
     ("friction_spread", "--friction-spread"),
     ("slip_penalty", "--slip-penalty"),
     ("population", "--population"),
+    ("elites", "--elites"),
 ];
 
 /// `err`, a spec's error, with the option that set the bad setting named first: the spec
@@ -147,7 +148,7 @@ impl EvolveArgs {
                 generations: self.generations,
                 crossover_probability: self.crossover_probability,
                 mutation_probability: self.mutation_probability,
-                elites: 1,
+                elites: self.elites,
                 crossover: self.crossover,
                 mutation: self.mutation,
                 negative_fitness: self.negative_fitness,
