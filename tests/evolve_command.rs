@@ -367,6 +367,22 @@ fn a_spec_with_defaults_left_out_resumes_as_the_same_run() {
         !changed.status.success(),
         "--resume with --reset-method must be refused"
     );
+    // So is the GA's: the checkpoint holds its settings.
+    for flag in [
+        ["--elites", "2"],
+        ["--mutation", "gaussian"],
+        ["--window", "5"],
+    ] {
+        let mut args = vec!["evolve", "--resume", "old"];
+        args.extend(flag);
+        let changed = nao_cpg(dir.path(), &args);
+        assert!(
+            !changed.status.success(),
+            "--resume with {flag:?} must be refused"
+        );
+        let stderr = String::from_utf8_lossy(&changed.stderr);
+        assert!(stderr.contains(flag[0]), "{stderr}");
+    }
     // Resuming matches the checkpoint's problem (or it would be refused)
     // and evaluates as before.
     ok(dir.path(), &["evolve", "--quiet", "--resume", "old"]);
