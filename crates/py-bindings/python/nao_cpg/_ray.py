@@ -8,6 +8,7 @@ import contextlib
 import socket
 import sys
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from typing import Any, TypeVar
 
 T = TypeVar("T")
@@ -31,19 +32,34 @@ def parser() -> argparse.ArgumentParser:
     return p
 
 
+@dataclass(frozen=True)
+class Options:
+    """A module's options beyond ``--ray``'s: how they are parsed, their usage line and help."""
+
+    add: Callable[[argparse.ArgumentParser], None]
+    usage: str
+    help: str
+
+
 def command(name: str, argv: Sequence[str] | None, help_text: Callable[[], str],
-            run: Callable[[argparse.Namespace, list[str]], None]) -> int:
+            run: Callable[[argparse.Namespace, list[str]], None],
+            options: Options | None = None) -> int:
     """The command line of ``python -m nao_cpg.<name>``: ``run(own options, the command's
     options)``; returns the exit status (2 for bad options or a failed run, named on stderr)."""
     from ._nao_cpg import NaoCpgError
 
     args = list(sys.argv[1:] if argv is None else argv)
     if "-h" in args or "--help" in args:
+        usage = f" {options.usage}" if options else ""
         print(f"usage: python -m nao_cpg.{name} [--ray ADDRESS] [--ray-chunk N] "
-              f"[--ray-retries N] [nao-cpg {name} options]\n\n{USAGE}\n"
+              f"[--ray-retries N]{usage} [nao-cpg {name} options]\n\n{USAGE}"
+              f"{options.help if options else ''}\n"
               f"The options of nao-cpg {name}:\n{help_text()}")
         return 0
-    own, rest = parser().parse_known_args(args)
+    own_parser = parser()
+    if options is not None:
+        options.add(own_parser)
+    own, rest = own_parser.parse_known_args(args)
     if (problem := check(own)) is not None:
         print(f"error: {problem}", file=sys.stderr)
         return 2

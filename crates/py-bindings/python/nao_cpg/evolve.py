@@ -7,17 +7,31 @@ evolve.json) and so is the result: the same seed gives the same bits wherever th
 since each walk is a pure function of its genes. ``--resume DIR`` continues a run whose driver
 was killed; a Ray worker that dies mid-walk has its task retried by Ray, with no change to the
 result. ``--ray-chunk N`` sends N genomes per task (default 1).
+
+``--transfer N`` adds the transferability check (:mod:`nao_cpg.transfer`): each generation's
+best N walks are walked again in MuJoCo, and each keeps the lower of the two engines' scores.
+The MuJoCo walks run in worker processes here, or as Ray tasks with ``--ray``; the run's
+folder keeps the check's settings (transfer.json, which ``--resume`` reads) and each MuJoCo
+walk's scores (transfer.csv).
 """
 
 from __future__ import annotations
 
 import argparse
+import concurrent.futures
+import itertools
+import multiprocessing
+import os
 import sys
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import ExitStack, contextmanager
+from pathlib import Path
+from typing import Any
 
-from . import _nao_cpg, _ray
+from . import _nao_cpg, _ray, mujoco_nao, transfer
 from ._nao_cpg import EvolveFitness, EvolveJob
+from .transfer import TransferCheck, TransferSettings
 
 Evaluator = Callable[[list[list[float]]], list[float]]
 
@@ -40,33 +54,138 @@ def ray_evaluator(job: EvolveJob, address: str, chunk: int = 1, retries: int = 3
     return _ray.mapper(address, retries, chunk, (job.settings, job.urdf), _evaluate_chunk)
 
 
-def run(job: EvolveJob, evaluate: Evaluator, *, quiet: bool = True) -> None:
-    """Runs `job` to its end, each generation's genomes evaluated by `evaluate`, then writes
-    its outputs (``job.finish()``)."""
+def run(job: EvolveJob, evaluate: Evaluator, *, quiet: bool = True,
+        check: TransferCheck | None = None) -> None:
+    """Runs `job` to its end, each generation's genomes evaluated by `evaluate` (and their
+    best by `check`, if given), then writes its outputs (``job.finish()``)."""
     while (ask := job.ask()) is not None:
         generation, candidates = ask
         started = time.perf_counter()
-        values = evaluate([genes for _, genes, _ in candidates]) if candidates else []
+        genes = [g for _, g, _ in candidates]
+        values = evaluate(genes) if candidates else []
+        checked = 0
+        if check is not None:
+            before = check.checked
+            values = check.adjust(generation, genes, values)
+            checked = check.checked - before
         job.tell(generation, values)
         if not quiet:
             took = time.perf_counter() - started
-            print(f"generation {generation}: {len(candidates)} walks in {took:.2f} s",
+            also = f" and {checked} in MuJoCo" if check is not None else ""
+            print(f"generation {generation}: {len(candidates)} walks{also} in {took:.2f} s",
                   file=sys.stderr, flush=True)
     job.finish()
 
 
+def _add_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--transfer", type=int, metavar="N")
+    p.add_argument("--transfer-contact", choices=mujoco_nao.CONTACTS, metavar="CONTACT")
+
+
+OPTIONS = _ray.Options(
+    add=_add_options,
+    usage="[--transfer N [--transfer-contact CONTACT]]",
+    help="""  --transfer N       walk each generation's best N again in MuJoCo, each keeping the
+                     lower of the two engines' eq. 6 scores (nao_cpg.transfer); default: off
+  --transfer-contact MuJoCo's contact for it: soft, stiff or rigid (default rigid)
+""",
+)
+
+
+def transfer_settings(own: argparse.Namespace, resumed: bool, out: Path
+                      ) -> TransferSettings | None:
+    """The run's check: the options' for a new run, the folder's for a resumed one."""
+    if resumed:
+        if own.transfer is not None or own.transfer_contact is not None:
+            raise ValueError("--resume continues the run's own transfer check (its"
+                             " transfer.json); --transfer and --transfer-contact are refused")
+        return TransferSettings.read(out)
+    if own.transfer is None:
+        if own.transfer_contact is not None:
+            raise ValueError("--transfer-contact needs --transfer N")
+        return None
+    return TransferSettings(best=own.transfer, contact=own.transfer_contact or "rigid")
+
+
+@contextmanager
+def _local_walks(spec: tuple[str, str], workers: int) -> Iterator[transfer.Checker]:
+    """MuJoCo walks on `workers` processes of this machine (MuJoCo's Python loop holds the
+    GIL, so threads would not run them side by side). Spawned, not forked: the Rust side
+    already runs threads."""
+    context = multiprocessing.get_context("spawn")
+    with concurrent.futures.ProcessPoolExecutor(workers, mp_context=context) as pool:
+
+        def walk(genes: list[list[float]]) -> list[dict[str, Any]]:
+            parts = pool.map(transfer.walk_chunk, itertools.repeat(spec), [[g] for g in genes])
+            return [m for part in parts for m in part]
+
+        yield walk
+
+
+@contextmanager
+def transfer_check(job: EvolveJob, settings: TransferSettings | None, resumed: bool,
+                   own: argparse.Namespace) -> Iterator[TransferCheck | None]:
+    """The run's check, its MuJoCo walks spread over Ray (with ``--ray``) or local processes;
+    refused before the first walk if MuJoCo cannot walk the search's walks. A new run's
+    folder gets the check's settings and an empty log; a resumed run's log loses the rows of
+    the generation that was cut short, which is checked again."""
+    out = Path(job.out)
+    if not resumed:
+        (out / transfer.SETTINGS_FILE).unlink(missing_ok=True)
+        (out / transfer.LOG_FILE).unlink(missing_ok=True)
+    if settings is None:
+        yield None
+        return
+    from .spec import Experiment, Shaping
+
+    try:
+        mujoco_nao.require_mujoco()
+    except mujoco_nao.MujocoMissingError as e:
+        raise ValueError(f"--transfer: {e}") from None
+    if job.urdf is not None:
+        raise ValueError("--transfer walks the built-in NAO in MuJoCo; this search walks"
+                         " the robot of --urdf")
+    experiment = Experiment.from_json(job.settings)
+    search = experiment.search
+    if search is not None and search.courses is not None:
+        raise ValueError("--transfer walks flat ground in MuJoCo; this search walks"
+                         " obstacle courses")
+    try:
+        mujoco_nao.mujoco_pushes(experiment.walk)
+    except ValueError as e:
+        raise ValueError(f"--transfer: {e}") from None
+    if resumed:
+        transfer.drop_rows_from(out / transfer.LOG_FILE, job.generation)
+    else:
+        out.mkdir(parents=True, exist_ok=True)
+        (out / transfer.SETTINGS_FILE).write_text(settings.to_json(), encoding="utf-8")
+    spec = (job.settings, settings.contact)
+    shaping = search.fitness if search is not None else Shaping()
+    with ExitStack() as stack:
+        if own.ray is None:
+            walk = stack.enter_context(_local_walks(spec, os.cpu_count() or 1))
+        else:
+            walk = _ray.mapper(own.ray, own.ray_retries, 1, spec, transfer.walk_chunk)
+        yield TransferCheck(settings, shaping, experiment.walk.seconds, walk,
+                            out / transfer.LOG_FILE)
+
+
 def _run(own: argparse.Namespace, rest: list[str]) -> None:
     job = EvolveJob(rest)
+    resumed = "--resume" in rest
+    settings = transfer_settings(own, resumed, Path(job.out))
     if own.ray is None:
-        run(job, job.evaluate, quiet=job.quiet)
+        with transfer_check(job, settings, resumed, own) as check:
+            run(job, job.evaluate, quiet=job.quiet, check=check)
     else:
-        with _ray.stdout_to_stderr():
-            run(job, ray_evaluator(job, own.ray, own.ray_chunk, own.ray_retries), quiet=job.quiet)
+        with _ray.stdout_to_stderr(), transfer_check(job, settings, resumed, own) as check:
+            run(job, ray_evaluator(job, own.ray, own.ray_chunk, own.ray_retries),
+                quiet=job.quiet, check=check)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """The command line; returns the exit status (2 for bad options or a failed run)."""
-    return _ray.command("evolve", argv, _nao_cpg.evolve_help, _run)
+    return _ray.command("evolve", argv, _nao_cpg.evolve_help, _run, OPTIONS)
 
 
 if __name__ == "__main__":

@@ -1,0 +1,158 @@
+"""The transferability check of ``python -m nao_cpg.evolve --transfer N``: each generation's
+best walks are walked again in MuJoCo, and each keeps the lower of the two engines' scores.
+
+A genetic algorithm finds the places where its simulator is wrong (Koos, Mouret and Doncieux's
+"transferability approach" answers it with a second, slower opinion on the few individuals that
+matter). Here the few are the generation's best N: after the Rapier walks, the best N new
+genomes by score are walked once in MuJoCo (nominal, the search's own walk spec) and each
+scored by eq. 6 there (the search's γ and fall credit); a checked genome's fitness is the
+smaller of its Rapier score and its MuJoCo score. Checking repeats until the best N after the
+change are all checked, so each generation's best (and the run's best.json) is a genome both
+engines score: a best carried on was checked in the generation that found it. Each check is a pure function of the genes, so the run stays reproducible from
+its seed and resumes to the same end.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from .mujoco_nao import CONTACTS, Contact
+from .spec import Shaping
+
+#: What a run's folder records of its check, so that ``--resume`` checks as the run began.
+SETTINGS_FILE = "transfer.json"
+#: One row per MuJoCo walk: generation, the Rapier and MuJoCo scores, the walk, the genes.
+LOG_FILE = "transfer.csv"
+LOG_HEADER = ["generation", "rapier_fitness", "mujoco_fitness", "mujoco_distance_m",
+              "mujoco_lateral_deviation_m", "mujoco_fell", "genes"]
+
+Checker = Callable[[list[list[float]]], list[dict[str, Any]]]
+
+
+@dataclass(frozen=True)
+class TransferSettings:
+    """How many of a generation's best are checked, and under which MuJoCo contact."""
+
+    best: int
+    contact: Contact = "rigid"
+
+    def __post_init__(self) -> None:
+        if self.best < 1:
+            raise ValueError(f"--transfer must be at least 1, got {self.best}")
+        if self.contact not in CONTACTS:
+            raise ValueError(f"--transfer-contact must be one of {CONTACTS}, got {self.contact!r}")
+
+    def to_json(self) -> str:
+        return json.dumps({"best": self.best, "contact": self.contact}, indent=2) + "\n"
+
+    @staticmethod
+    def read(out: Path) -> TransferSettings | None:
+        """The settings a run in ``out`` was started with, if it checked transfers."""
+        path = out / SETTINGS_FILE
+        if not path.exists():
+            return None
+        try:
+            d = json.loads(path.read_text(encoding="utf-8"))
+            return TransferSettings(best=int(d["best"]), contact=d["contact"])
+        except (OSError, ValueError, KeyError, TypeError) as e:
+            raise ValueError(f"{path} is not a transfer check's settings: {e}") from None
+
+
+def drop_rows_from(log: Path, generation: int) -> None:
+    """Keeps the log's rows of the generations before `generation` (a resumed run checks
+    that one again)."""
+    if not log.exists():
+        return
+    with log.open(newline="", encoding="utf-8") as f:
+        rows = list(csv.reader(f))
+    kept = [r for r in rows[1:] if r and r[0].isdigit() and int(r[0]) < generation]
+    tmp = log.with_name(f".{log.name}.tmp")
+    with tmp.open("w", newline="", encoding="utf-8") as f:
+        csv.writer(f).writerows([LOG_HEADER, *kept])
+    tmp.replace(log)
+
+
+def mujoco_score(metrics: dict[str, Any], gamma: float, fall_credit: float = 0.0,
+                 seconds: float = 16.0) -> float:
+    """Eq. 6 of a MuJoCo walk as the search scores a Rapier walk: ``80·vel − γ·dev``, and for a
+    fall ``fall_credit·(80·d/T − γ·dev)`` floored at 0, ``T`` the walk's ``seconds`` (0 with
+    the paper's fall credit of 0)."""
+    dev = float(metrics["lateral_deviation_m"])
+    if metrics["fell"]:
+        if fall_credit == 0.0:
+            return 0.0
+        return max(0.0, fall_credit * (80.0 * float(metrics["distance_m"]) / seconds - gamma * dev))
+    return 80.0 * float(metrics["velocity_mps"]) - gamma * dev
+
+
+# The MuJoCo robot of each worker process, built once per (settings, contact).
+_SIM: dict[tuple[str, str], Any] = {}
+
+
+def walk_chunk(spec: tuple[str, str], genes: list[list[float]]) -> list[dict[str, Any]]:
+    """A worker's job: the MuJoCo walks of ``genes`` under the search's walk spec (``spec``
+    is the run's settings JSON and the contact)."""
+    from . import mujoco_nao
+    from .spec import Experiment
+
+    settings, contact = spec
+    key = (settings, contact)
+    if key not in _SIM:
+        _SIM.clear()
+        c: Contact = contact  # type: ignore[assignment]
+        _SIM[key] = (Experiment.from_json(settings).walk,
+                     mujoco_nao.NaoMujoco(contact=c, dt=mujoco_nao.step_for(c)))
+    walk, sim = _SIM[key]
+    return [mujoco_nao.walk_mujoco(g, spec=walk, sim=sim) for g in genes]
+
+
+@dataclass
+class TransferCheck:
+    """The check of one run: its settings, the search's fitness shaping (γ and a fall's credit
+    apply to the MuJoCo walk too) and walk duration, the function that walks genomes in MuJoCo
+    (here or on a cluster) and the log it appends to."""
+
+    settings: TransferSettings
+    shaping: Shaping
+    seconds: float
+    walk: Checker
+    log: Path | None = None
+    checked: int = field(default=0, init=False)
+
+    def adjust(self, generation: int, genes: Sequence[Sequence[float]],
+               values: Sequence[float]) -> list[float]:
+        """The generation's fitnesses after the check (see the module's docstring)."""
+        out = [float(v) for v in values]
+        done: set[int] = set()
+        while True:
+            order = sorted(range(len(out)), key=lambda i: (-out[i], i))
+            todo = [i for i in order[: self.settings.best] if out[i] > 0 and i not in done]
+            if not todo:
+                return out
+            walks = self.walk([list(map(float, genes[i])) for i in todo])
+            rows = []
+            for i, m in zip(todo, walks):
+                score = mujoco_score(m, self.shaping.gamma, self.shaping.fall_credit,
+                                     self.seconds)
+                rows.append([generation, out[i], score, m["distance_m"],
+                             m["lateral_deviation_m"], m["fell"], json.dumps(list(genes[i]))])
+                out[i] = min(out[i], score) if math.isfinite(score) else 0.0
+                done.add(i)
+            self.checked += len(todo)
+            self._append(rows)
+
+    def _append(self, rows: list[list[Any]]) -> None:
+        if self.log is None:
+            return
+        new = not self.log.exists()
+        with self.log.open("a", newline="", encoding="utf-8") as f:
+            w = csv.writer(f)
+            if new:
+                w.writerow(LOG_HEADER)
+            w.writerows(rows)
