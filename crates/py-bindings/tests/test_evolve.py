@@ -55,6 +55,21 @@ def result(out: pathlib.Path) -> tuple[str, list[list[str]], list[object]]:
     return (out / "best.json").read_text(), rows, [cp["generation"], cp["population"], cp["best"]]
 
 
+def kill_after_a_checkpoint(p: subprocess.Popen[str], out: pathlib.Path) -> int:
+    """SIGKILLs the run `p` once it has checkpointed a generation after the first in `out`;
+    returns the checkpoint's generation."""
+    checkpoint = out / "checkpoint.json"
+    deadline = time.monotonic() + 300
+    while time.monotonic() < deadline and p.poll() is None:
+        if checkpoint.is_file() and json.loads(checkpoint.read_text())["generation"] >= 1:
+            p.send_signal(signal.SIGKILL)
+            break
+        time.sleep(0.02)
+    p.wait(timeout=60)
+    assert p.returncode == -signal.SIGKILL, "the run ended before it could be killed"
+    return int(json.loads(checkpoint.read_text())["generation"])
+
+
 def ray_address(ray: ModuleType) -> str:
     return str(ray.get_runtime_context().gcs_address)
 
@@ -118,17 +133,7 @@ def test_a_killed_driver_resumes_to_the_uninterrupted_result(tmp_path: pathlib.P
     whole = tmp_path / "whole"
     evolve(whole, *args)
     killed = tmp_path / "killed"
-    p = evolve(killed, *args, ray=ray_address(ray_cluster), wait=False)
-    checkpoint = killed / "checkpoint.json"
-    deadline = time.monotonic() + 300
-    while time.monotonic() < deadline and p.poll() is None:
-        if checkpoint.is_file() and json.loads(checkpoint.read_text())["generation"] >= 1:
-            p.send_signal(signal.SIGKILL)
-            break
-        time.sleep(0.02)
-    p.wait(timeout=60)
-    assert p.returncode == -signal.SIGKILL, "the driver ended before it could be killed"
-    cut = json.loads(checkpoint.read_text())["generation"]
+    cut = kill_after_a_checkpoint(evolve(killed, *args, ray=ray_address(ray_cluster), wait=False), killed)
     assert 1 <= cut < 5, cut
     evolve(killed, "--resume", str(killed), "--quiet", ray=ray_address(ray_cluster))
     assert result(killed) == result(whole)

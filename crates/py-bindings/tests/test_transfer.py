@@ -6,15 +6,13 @@ from __future__ import annotations
 import csv
 import json
 import pathlib
-import signal
 import subprocess
 import sys
-import time
 from types import ModuleType
 from typing import Any
 
 import pytest
-from test_evolve import evolve, ray_address, result
+from test_evolve import evolve, kill_after_a_checkpoint, ray_address, result
 
 import nao_cpg
 from nao_cpg import transfer
@@ -98,16 +96,7 @@ def test_a_killed_run_resumes_to_the_same_result_and_log(tmp_path: pathlib.Path)
     whole = tmp_path / "whole"
     evolve(whole, *args)
     killed = tmp_path / "killed"
-    p = evolve(killed, *args, wait=False)
-    checkpoint = killed / "checkpoint.json"
-    deadline = time.monotonic() + 300
-    while time.monotonic() < deadline and p.poll() is None:
-        if checkpoint.is_file() and json.loads(checkpoint.read_text())["generation"] >= 1:
-            p.send_signal(signal.SIGKILL)
-            break
-        time.sleep(0.02)
-    p.wait(timeout=60)
-    assert p.returncode == -signal.SIGKILL, "the run ended before it could be killed"
+    kill_after_a_checkpoint(evolve(killed, *args, wait=False), killed)
     evolve(killed, "--resume", str(killed), "--quiet")
     assert result(killed) == result(whole)
     assert log_rows(killed) == log_rows(whole)
