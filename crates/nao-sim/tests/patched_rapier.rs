@@ -2,7 +2,9 @@
 //! matrix on each link's active columns only. Here its mass matrix is checked against the
 //! textbook `M(q) = Σᵢ Jᵢᵀ·diag(mᵢ, mᵢ, mᵢ, Iᵢ)·Jᵢ + diag(armature)`, computed independently in
 //! f64 from the public API (each link's body Jacobian, its rigid body's mass and principal
-//! inertia in its world pose), at random poses and velocities of the NAO.
+//! inertia in its world pose), at random poses and velocities of the NAO. Its step skips the
+//! forward kinematics that upstream runs at the start of every step when nothing it reads has
+//! changed; here a change made between steps is shown to be seen.
 //!
 //! The walk that shows the whole step unchanged is crates/walk/tests/patched_rapier_walk.rs.
 
@@ -154,4 +156,55 @@ fn the_mass_matrix_is_the_sum_of_the_links_quadratic_forms_at_random_states() {
     }
     assert!(uncoupled >= 8 * 2 * 36, "the two legs' 6×6 blocks at least");
     println!("worst relative error of the mass matrix: {worst:e}");
+}
+
+/// Every rigid body's pose and velocities, as bits.
+fn state_bits(sim: &mut nao_sim::Simulation) -> Vec<u32> {
+    let (_, bodies) = sim.rapier_multibody_mut().expect("the NAO's multibody");
+    let mut bits = Vec::new();
+    for (_, rb) in bodies.iter() {
+        let p = rb.position();
+        let values = [
+            p.translation.to_array(),
+            rb.linvel().to_array(),
+            rb.angvel().to_array(),
+        ];
+        bits.extend(values.iter().flatten().map(|v| v.to_bits()));
+        bits.extend(p.rotation.to_array().map(f32::to_bits));
+    }
+    bits
+}
+
+#[test]
+fn a_joint_moved_between_steps_is_stepped_from_its_new_pose() {
+    let gait = OpenLoopGait::default();
+    let displaced = |explicit_forward_kinematics: bool| {
+        let mut sim = common::nao_sim(common::walk_options());
+        common::run(&mut sim, Some(&gait), 0.3);
+        let (mb, bodies) = sim.rapier_multibody_mut().expect("the NAO's multibody");
+        let mut rng = Xorshift(0x2545_f491_4f6c_dd1d);
+        let disp: Vec<f32> = (0..mb.ndofs())
+            .map(|i| if i < 6 { 0.0 } else { 0.05 * rng.next() })
+            .collect();
+        mb.apply_displacements(&disp);
+        if explicit_forward_kinematics {
+            // What upstream does at the start of every step.
+            mb.forward_kinematics(bodies, true);
+        }
+        common::run(&mut sim, Some(&gait), 0.3);
+        state_bits(&mut sim)
+    };
+    let mut untouched = common::nao_sim(common::walk_options());
+    common::run(&mut untouched, Some(&gait), 0.6);
+    let upstream = displaced(true);
+    assert_ne!(
+        upstream,
+        state_bits(&mut untouched),
+        "the displacement changes the walk"
+    );
+    assert_eq!(
+        displaced(false),
+        upstream,
+        "a step after a joint displacement must run the forward kinematics of the new pose"
+    );
 }
