@@ -546,7 +546,7 @@ pub struct EvolveArgs {
     /// Probability that each gene of a child mutates.
     #[arg(long, default_value_t = 0.1, value_name = "P")]
     pub mutation_probability: f64,
-    /// Best distinct genomes carried into the next generation unchanged (the paper's 1).
+    /// Best individuals carried into the next generation unchanged (the paper's 1).
     #[arg(long, default_value_t = 1, value_name = "N")]
     pub elites: usize,
     /// Crossover operator: BLX-0.5 blend, whole arithmetic, uniform gene swap, single cut point.

@@ -112,9 +112,7 @@ pub struct GaConfig {
     pub crossover_probability: f64,
     /// Probability that each gene of a child mutates; the paper's 0.1.
     pub mutation_probability: f64,
-    /// Best individuals carried over unchanged; the paper's 1. They are distinct genomes: a
-    /// population that has converged on copies of its best keeps its next-best genomes as
-    /// elites rather than the copies (the paper's single elite is unaffected).
+    /// Best individuals carried over unchanged; the paper's 1.
     pub elites: usize,
     /// The crossover operator.
     pub crossover: Crossover,

@@ -1,6 +1,5 @@
 //! The generational loop.
 
-use std::collections::HashSet;
 use std::path::Path;
 
 use rand::RngExt;
@@ -312,7 +311,10 @@ impl Ga {
         let mut order: Vec<usize> = (0..population.len()).collect();
         // Stable sort: equal fitness keeps population order.
         order.sort_by(|&a, &b| fitness[b].total_cmp(&fitness[a]));
-        let mut next = distinct_elites(population, &order, c.elites);
+        let mut next: Vec<Vec<f64>> = order[..c.elites]
+            .iter()
+            .map(|&i| population[i].genes.clone())
+            .collect();
         let wheel = Roulette::new(&fitness, c.negative_fitness);
         while next.len() < c.population {
             let mut a = population[wheel.spin(&mut rng)].genes.clone();
@@ -347,20 +349,6 @@ impl Ga {
         let lo = recent.iter().map(|s| s.best).fold(f64::MAX, f64::min);
         hi > 0.0 && hi - lo < conv.epsilon
     }
-}
-
-/// The best `elites` distinct genomes, best first (`order` sorts the population best first);
-/// fewer if the population holds fewer. Copies of a genome (an unchanged child, a carried
-/// elite) would otherwise fill the elite places, and the elites would be one genome.
-fn distinct_elites(population: &[Individual], order: &[usize], elites: usize) -> Vec<Vec<f64>> {
-    let mut seen = HashSet::new();
-    order
-        .iter()
-        .map(|&i| &population[i].genes)
-        .filter(|genes| seen.insert(crate::search::key(genes)))
-        .take(elites)
-        .cloned()
-        .collect()
 }
 
 impl GenerationStats {
@@ -410,51 +398,4 @@ fn drive<F: Fitness + ?Sized>(
     search.outcome().ok_or(GaError::Tell(
         "the search finished before a generation was evaluated".into(),
     ))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn individual(genes: &[f64], fitness: f64) -> Individual {
-        Individual {
-            genes: genes.to_vec(),
-            fitness,
-            generation: 0,
-        }
-    }
-
-    fn ga(elites: usize, population: usize) -> Ga {
-        let config = GaConfig {
-            population,
-            elites,
-            ..GaConfig::default()
-        };
-        Ga::new(config, Bounds::new(vec![(0.0, 1.0); 2]).unwrap(), "t").unwrap()
-    }
-
-    #[test]
-    fn the_elites_are_the_best_distinct_genomes() {
-        let (a, b, c) = ([0.1, 0.1], [0.2, 0.2], [0.3, 0.3]);
-        let population = [
-            individual(&c, 3.0),
-            individual(&a, 5.0),
-            individual(&a, 5.0),
-            individual(&[0.4, 0.4], 0.0),
-            individual(&a, 5.0),
-            individual(&b, 4.0),
-        ];
-        let next = ga(3, 6).breed(&population, 0);
-        assert_eq!(next.len(), 6);
-        assert_eq!(next[..3], [a.to_vec(), b.to_vec(), c.to_vec()]);
-        assert_eq!(ga(1, 6).breed(&population, 0)[0], a.to_vec());
-    }
-
-    #[test]
-    fn a_population_of_copies_keeps_one_elite_and_breeds_the_rest() {
-        let population = vec![individual(&[0.5, 0.5], 1.0); 6];
-        let next = ga(3, 6).breed(&population, 0);
-        assert_eq!(next.len(), 6);
-        assert_eq!(next[0], vec![0.5, 0.5]);
-    }
 }

@@ -63,7 +63,7 @@ enum Known {
 }
 
 /// The bit patterns of genes: equal exactly when the genes are.
-pub(crate) fn key(genes: &[f64]) -> Vec<u64> {
+fn key(genes: &[f64]) -> Vec<u64> {
     genes.iter().map(|g| g.to_bits()).collect()
 }
 

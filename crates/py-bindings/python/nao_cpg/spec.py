@@ -262,7 +262,6 @@ class GaSettings:
     crossover_probability: float = 0.8
     mutation_probability: float = 0.1
     elites: int = 1
-    """The best distinct genomes carried over unchanged (the paper's 1)."""
     crossover: Crossover = field(default_factory=BlendCrossover)
     mutation: Mutation = field(default_factory=UniformMutation)
     negative_fitness: Literal["clamp", "shift"] = "clamp"
