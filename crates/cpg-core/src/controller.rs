@@ -6,7 +6,7 @@ use crate::feedback::{
     ResetStep, ResetTrigger, ResetTriggerConfig, SupportChange, SupportDetector, jump, jump_shift,
 };
 use crate::network::{Gene, Joint, Network, NetworkInputs, NetworkOutput};
-use crate::oscillator::{Coupling, TimeStep};
+use crate::oscillator::{Coupling, LimitCycle, TimeStep};
 use crate::phase::{PhaseSample, PhaseTracker};
 use crate::{CpgError, Real};
 
@@ -143,7 +143,18 @@ pub struct CpgController<const N: usize> {
 impl<const N: usize> CpgController<N> {
     /// Wraps a network with the given feedback.
     pub fn new(network: Network<N>, config: ControllerConfig) -> Result<Self, CpgError> {
-        let resetter = PhaseResetter::new(network.oscillator_params(), config.reset)?;
+        let cycle = LimitCycle::of(network.oscillator_params())?;
+        Self::with_limit_cycle(network, config, cycle)
+    }
+
+    /// [`Self::new`] with the limit cycle of the network's oscillators given (as
+    /// [`LimitCycle::of`] measures it), not measured again.
+    pub fn with_limit_cycle(
+        network: Network<N>,
+        config: ControllerConfig,
+        cycle: LimitCycle,
+    ) -> Result<Self, CpgError> {
+        let resetter = PhaseResetter::with_limit_cycle(cycle, config.reset)?;
         let trigger = ResetTrigger::new(config.trigger)?;
         let pose = PoseControl::new(config.pose)?;
         GyroFeedback::new(config.gyro.k_g)?;

@@ -9,7 +9,8 @@
 use crate::feedback::PitchReference;
 use crate::{
     ControllerConfig, ControllerStep, CpgController, CpgError, CpgParams, JOINT_COUNT, Joint,
-    JointAngles, PAPER_OSCILLATORS, PaperNetwork, Real, Sensors, TimeStep,
+    JointAngles, LimitCycle, OscillatorParams, PAPER_OSCILLATORS, PaperNetwork, Real, Sensors,
+    TimeStep,
 };
 
 /// How the pilot starts a walk and conditions the pitch. Step counts are in control periods.
@@ -58,6 +59,25 @@ impl Pilot {
         joints: &[(Joint, Real)],
         first: &Sensors,
     ) -> Result<Self, CpgError> {
+        let cycle = Self::limit_cycle()?;
+        Self::with_limit_cycle(params, config, joints, first, cycle)
+    }
+
+    /// The limit cycle of the paper's oscillators (Table 1, whatever the genes), which every
+    /// pilot's phase resetting steers to: measured by integration, so worth keeping by a caller
+    /// that starts many walks ([`Self::with_limit_cycle`]).
+    pub fn limit_cycle() -> Result<LimitCycle, CpgError> {
+        LimitCycle::of(&OscillatorParams::TABLE_1)
+    }
+
+    /// [`Self::new`] with [`Self::limit_cycle`] given, not measured again.
+    pub fn with_limit_cycle(
+        params: CpgParams,
+        config: &PilotConfig,
+        joints: &[(Joint, Real)],
+        first: &Sensors,
+        cycle: LimitCycle,
+    ) -> Result<Self, CpgError> {
         if joints.is_empty() || joints.len() > JOINT_COUNT {
             return Err(CpgError::InvalidDrivenJoints {
                 count: joints.len(),
@@ -95,7 +115,7 @@ impl Pilot {
         )?;
         let mut control = config.control;
         control.pose.theta_ref = first.trunk_pitch_rad;
-        let mut cpg = CpgController::new(PaperNetwork::paper(params), control)?;
+        let mut cpg = CpgController::with_limit_cycle(PaperNetwork::paper(params), control, cycle)?;
         // Open loop on a robot standing still: the walk starts on the CPG's limit cycle.
         let idle = Sensors {
             left_foot_n: 0.0,
@@ -103,7 +123,11 @@ impl Pilot {
             trunk_pitch_rad: first.trunk_pitch_rad,
             trunk_pitch_rate_rad_s: 0.0,
         };
-        let mut open = CpgController::new(cpg.network().clone(), ControllerConfig::open_loop())?;
+        let mut open = CpgController::with_limit_cycle(
+            cpg.network().clone(),
+            ControllerConfig::open_loop(),
+            cycle,
+        )?;
         for _ in 0..config.warmup_steps {
             open.step(dt, &idle);
         }

@@ -1,6 +1,11 @@
 //! One walk: sensors → feedback → CPG → joint targets → physics, every control period.
 
-use cpg_core::{ControllerStep, CpgParams, Joint, PAPER_OSCILLATORS, Sensors as CpgSensors};
+use std::sync::OnceLock;
+
+use cpg_core::{
+    ControllerStep, CpgError, CpgParams, Joint, LimitCycle, PAPER_OSCILLATORS,
+    Sensors as CpgSensors,
+};
 use nao_sim::{JointId, RobotModel, Sensors, Simulation, WalkMetrics, WalkRecorder};
 
 use crate::firmware::{FirmwareOptions, FirmwarePilot, FirmwareReport};
@@ -94,6 +99,13 @@ pub fn walk(
     walk_with(model, params, config, &Controller::Host, observer)
 }
 
+/// [`Pilot::limit_cycle`], measured once per process: it is the same for every walk, and
+/// measuring it twice per walk took 4% of a search.
+fn paper_limit_cycle() -> Result<LimitCycle, CpgError> {
+    static CYCLE: OnceLock<Result<LimitCycle, CpgError>> = OnceLock::new();
+    *CYCLE.get_or_init(Pilot::limit_cycle)
+}
+
 /// [`walk`] with the joint targets computed by `controller`.
 pub fn walk_with(
     model: &RobotModel,
@@ -119,9 +131,13 @@ pub fn walk_with(
     let first = cpg_input(&sensors);
     let pilot_config = config.pilot_config()?;
     let mut pilot = match controller {
-        Controller::Host => {
-            Driver::Host(Box::new(Pilot::new(params, &pilot_config, &stand, &first)?))
-        }
+        Controller::Host => Driver::Host(Box::new(Pilot::with_limit_cycle(
+            params,
+            &pilot_config,
+            &stand,
+            &first,
+            paper_limit_cycle()?,
+        )?)),
         Controller::Firmware(options) => Driver::Firmware(Box::new(FirmwarePilot::start(
             options,
             params,

@@ -130,9 +130,16 @@ impl PhaseResetter {
     /// limit cycle once, see [`LimitCycle::of`]).
     pub fn new(params: &OscillatorParams, config: PhaseResetConfig) -> Result<Self, CpgError> {
         config.validate()?;
+        Self::with_limit_cycle(LimitCycle::of(params)?, config)
+    }
+
+    /// A resetter for oscillators whose limit cycle is `cycle` (as [`LimitCycle::of`] measured
+    /// it): for a caller that builds many, since measuring takes 20 000 integration steps.
+    pub fn with_limit_cycle(cycle: LimitCycle, config: PhaseResetConfig) -> Result<Self, CpgError> {
+        config.validate()?;
         Ok(Self {
             config,
-            cycle: LimitCycle::of(params)?,
+            cycle,
             remaining: None,
         })
     }
