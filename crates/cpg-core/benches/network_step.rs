@@ -1,12 +1,13 @@
 //! One step of the paper's network (13 oscillators, RK4, and the mapping to
-//! 24 joint targets), open loop and with the closed-loop controller; and
-//! the size of the state a firmware keeps.
+//! 24 joint targets), open loop and with the closed-loop controller; the
+//! size of the state a firmware keeps; and a walk's start (the pilot), with
+//! and without the limit cycle measured beforehand.
 
 use std::hint::black_box;
 
 use cpg_core::{
-    ControllerConfig, CpgController, CpgParams, Integrator, NetworkInputs, PAPER_OSCILLATORS,
-    PaperNetwork, Sensors, TimeStep,
+    ControllerConfig, CpgController, CpgParams, Integrator, Joint, NetworkInputs,
+    PAPER_OSCILLATORS, PaperNetwork, Pilot, PilotConfig, Sensors, TimeStep,
 };
 use criterion::{Criterion, criterion_group, criterion_main};
 
@@ -51,5 +52,42 @@ fn network_step(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, network_step);
+/// A walk's start: the warm-up of 3 s at the 10 ms control period, and the limit cycle that
+/// phase resetting steers to, which `Pilot::new` measures and a host measures once.
+fn pilot_start(c: &mut Criterion) {
+    let joints: Vec<(Joint, f32)> = Joint::ALL.iter().map(|&j| (j, 0.0)).collect();
+    let config = PilotConfig {
+        control: ControllerConfig::default(),
+        dt: TimeStep::new(0.01).unwrap(),
+        warmup_steps: 300,
+        ramp_steps: 100,
+        pose_reference_steps: 0,
+        pitch_filter_s: 0.5,
+    };
+    let first = Sensors {
+        left_foot_n: 25.0,
+        right_foot_n: 25.0,
+        trunk_pitch_rad: 0.01,
+        trunk_pitch_rate_rad_s: 0.0,
+    };
+    let cycle = Pilot::limit_cycle().unwrap();
+    let mut group = c.benchmark_group("pilot_start");
+    group.bench_function("measuring_the_cycle", |b| {
+        b.iter(|| black_box(Pilot::new(CpgParams::TABLE_4, &config, &joints, &first)))
+    });
+    group.bench_function("cycle_given", |b| {
+        b.iter(|| {
+            black_box(Pilot::with_limit_cycle(
+                CpgParams::TABLE_4,
+                &config,
+                &joints,
+                &first,
+                cycle,
+            ))
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, network_step, pilot_start);
 criterion_main!(benches);
