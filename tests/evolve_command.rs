@@ -372,6 +372,7 @@ fn a_spec_with_defaults_left_out_resumes_as_the_same_run() {
         ["--elites", "2"],
         ["--mutation", "gaussian"],
         ["--window", "5"],
+        ["--keep-pushes", "6"],
     ] {
         let mut args = vec!["evolve", "--resume", "old"];
         args.extend(flag);
@@ -477,6 +478,10 @@ fn bad_evolve_input_is_named_and_keeps_finished_work() {
         (
             vec!["evolve", "--robust", "median", "--out", "k1"],
             "--robust",
+        ),
+        (
+            vec!["evolve", "--keep-pushes", "51", "--out", "k2"],
+            "--keep-pushes",
         ),
         (
             vec![
@@ -835,6 +840,8 @@ fn a_spec_file_runs_the_search_its_flags_describe() {
         "gaussian",
         "--elites",
         "2",
+        "--keep-pushes",
+        "2",
     ];
     let mut print = vec!["evolve"];
     print.extend(flags);
@@ -856,6 +863,7 @@ fn a_spec_file_runs_the_search_its_flags_describe() {
     assert_eq!(a["spec"], b["spec"]);
     assert_eq!(a["spec"]["search"]["ga"]["mutation"]["kind"], "gaussian");
     assert_eq!(a["spec"]["search"]["ga"]["elites"], 2);
+    assert_eq!(a["spec"]["search"]["fitness"]["keep_pushes"], 2);
     // A gait file is a spec too: its search again, to the same bits.
     ok(
         dir.path(),

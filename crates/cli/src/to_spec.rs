@@ -12,7 +12,7 @@ use nao_walk::spec::{
 use crate::args::{EvolveArgs, FeedbackArgs};
 
 /// The spec's names of the settings that options set, and those options.
-const OPTIONS: [(&str, &str); 19] = [
+const OPTIONS: [(&str, &str); 20] = [
     ("seconds", "--seconds"),
     ("k1", "--k1"),
     ("ki", "--ki"),
@@ -30,6 +30,7 @@ const OPTIONS: [(&str, &str); 19] = [
     ("perturbed_runs", "--perturbed-runs"),
     ("friction_spread", "--friction-spread"),
     ("slip_penalty", "--slip-penalty"),
+    ("keep_pushes", "--keep-pushes"),
     ("population", "--population"),
     ("elites", "--elites"),
 ];
@@ -142,6 +143,7 @@ impl EvolveArgs {
                 friction_spread: self.friction_spread,
                 slip_penalty: self.slip_penalty,
                 credit: self.credit,
+                keep_pushes: self.keep_pushes,
             },
             ga: GaConfig {
                 population: self.population,

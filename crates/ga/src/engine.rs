@@ -30,6 +30,23 @@ pub trait Fitness: Sync {
     fn depends_on_seed(&self) -> bool {
         true
     }
+
+    /// Whether the search keeps (as elites, and as the reported best) only individuals whose
+    /// fitness holds under [`Self::keep_score`]. False: the paper's GA, which keeps the best
+    /// fitness as it is.
+    fn checks_kept(&self) -> bool {
+        false
+    }
+
+    /// A stricter score of the genes, for the few individuals the search would keep: an
+    /// individual's keep score is the lower of its fitness and this (a robust gait's, say:
+    /// the same walk under pushes). Selection still goes by the fitness, so the search keeps
+    /// its slope; only what it carries over unchanged and reports must hold. Asked only with
+    /// [`Self::checks_kept`], of the individuals that could be kept.
+    fn keep_score(&self, genes: &[f64], seed: u64) -> Result<f64, String> {
+        let _ = (genes, seed);
+        Ok(f64::INFINITY)
+    }
 }
 
 impl<F> Fitness for F
@@ -50,6 +67,24 @@ pub struct Individual {
     pub fitness: f64,
     /// The generation it was evaluated in.
     pub generation: usize,
+    /// Its keep score (the lower of its fitness and [`Fitness::keep_score`]), if it was
+    /// checked: only in a search that [checks what it keeps](Fitness::checks_kept).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub kept: Option<f64>,
+}
+
+impl Individual {
+    /// What ranks it for keeping: its keep score if it was checked, else its fitness (in a
+    /// search that checks, an unchecked individual never ranks above the last one kept).
+    pub fn keep_rank(&self) -> f64 {
+        self.kept.unwrap_or(self.fitness)
+    }
+
+    /// Whether it ranks above `other` for keeping: by [`Self::keep_rank`], then (among
+    /// individuals that hold equally, none at all say) by fitness.
+    pub fn keeps_over(&self, other: &Individual) -> bool {
+        (self.keep_rank(), self.fitness) > (other.keep_rank(), other.fitness)
+    }
 }
 
 /// Statistics of one evaluated generation.
@@ -117,15 +152,16 @@ pub fn evaluate_population<F: Fitness + ?Sized>(
     run_seed: u64,
     generation: usize,
 ) -> Result<Vec<f64>, GaError> {
-    evaluate_all(fitness, genes.len(), |i| {
+    evaluate_all(fitness, genes.len(), false, |i| {
         (&genes[i][..], evaluation_seed(run_seed, generation, i))
     })
 }
 
 /// Evaluates the candidates of `ask` with their seeds; in parallel with the `parallel`
 /// feature, results in the candidates' order whatever the thread count.
+/// With [`Ask::keep`], their [`Fitness::keep_score`]s instead of their fitness.
 pub fn evaluate_ask<F: Fitness + ?Sized>(fitness: &F, ask: &Ask) -> Result<Vec<f64>, GaError> {
-    evaluate_all(fitness, ask.candidates.len(), |i| {
+    evaluate_all(fitness, ask.candidates.len(), ask.keep, |i| {
         let c = &ask.candidates[i];
         (&c.genes[..], c.seed)
     })
@@ -134,12 +170,22 @@ pub fn evaluate_ask<F: Fitness + ?Sized>(fitness: &F, ask: &Ask) -> Result<Vec<f
 fn evaluate_all<'a, F: Fitness + ?Sized>(
     fitness: &F,
     n: usize,
+    keep: bool,
     item: impl Fn(usize) -> (&'a [f64], u64) + Sync,
 ) -> Result<Vec<f64>, GaError> {
     let one = |i: usize| {
         let (genes, seed) = item(i);
-        let f = fitness.evaluate(genes, seed).map_err(GaError::Fitness)?;
-        Ok(if f.is_finite() { f } else { 0.0 })
+        let f = if keep {
+            fitness.keep_score(genes, seed)
+        } else {
+            fitness.evaluate(genes, seed)
+        }
+        .map_err(GaError::Fitness)?;
+        Ok(if f.is_finite() || (keep && f == f64::INFINITY) {
+            f
+        } else {
+            0.0
+        })
     };
     #[cfg(feature = "parallel")]
     {
@@ -229,7 +275,8 @@ impl Ga {
     ) -> Result<Outcome, GaError> {
         let search = self
             .start(initial)?
-            .reuse_evaluations(!fitness.depends_on_seed());
+            .reuse_evaluations(!fitness.depends_on_seed())
+            .check_kept(fitness.checks_kept());
         drive(search, fitness, checkpoints, observer)
     }
 
@@ -298,7 +345,9 @@ impl Ga {
         dir: &Path,
         observer: &mut dyn FnMut(&Progress<'_>),
     ) -> Result<Outcome, GaError> {
-        let search = Search::resume(problem, dir)?.reuse_evaluations(!fitness.depends_on_seed());
+        let search = Search::resume(problem, dir)?
+            .reuse_evaluations(!fitness.depends_on_seed())
+            .check_kept(fitness.checks_kept());
         drive(search, fitness, Some(dir), observer)
     }
 
@@ -309,9 +358,16 @@ impl Ga {
         let mut rng = breeding_rng(c.seed, generation);
         let fitness: Vec<f64> = population.iter().map(|i| i.fitness).collect();
         let mut order: Vec<usize> = (0..population.len()).collect();
-        // Stable sort: equal fitness keeps population order.
-        order.sort_by(|&a, &b| fitness[b].total_cmp(&fitness[a]));
-        let mut next: Vec<Vec<f64>> = order[..c.elites]
+        // In a search that checks what it keeps, only what held is carried over, best first;
+        // the other elites' places are bred.
+        let checked = population.iter().any(|i| i.kept.is_some());
+        if checked {
+            order.retain(|&i| population[i].kept.is_some_and(|k| k > 0.0));
+        }
+        let rank: Vec<f64> = population.iter().map(Individual::keep_rank).collect();
+        // Stable sort: equal ranks keep population order.
+        order.sort_by(|&a, &b| rank[b].total_cmp(&rank[a]));
+        let mut next: Vec<Vec<f64>> = order[..c.elites.min(order.len())]
             .iter()
             .map(|&i| population[i].genes.clone())
             .collect();
@@ -387,7 +443,10 @@ fn drive<F: Fitness + ?Sized>(
 ) -> Result<Outcome, GaError> {
     while let Some(ask) = search.ask() {
         let values = evaluate_ask(fitness, &ask)?;
-        search.tell(ask.generation, &values)?;
+        if !search.tell(ask.generation, &values)? {
+            // Keep checks of this generation are asked next.
+            continue;
+        }
         if let (Some(dir), Some(cp)) = (checkpoints, search.checkpoint()) {
             cp.write(dir)?;
         }

@@ -16,6 +16,11 @@
 //! fitness of the genes alone ([`Fitness::depends_on_seed`] false) is never evaluated twice
 //! for the same genes in consecutive generations.
 //!
+//! A fitness may also offer a stricter score for what the search keeps
+//! ([`Fitness::keep_score`]: a gait's walks under pushes, say): the search then still selects
+//! by the fitness, but carries over as elites, and reports as its best, only individuals
+//! ranked by the lower of the two, asked of the few that could be kept.
+//!
 //! A seed fixes the whole run: the same seed gives the same bits at any
 //! thread count, and a run resumed from its checkpoint ends as an
 //! uninterrupted one ([`checkpoint`] says why).

@@ -32,7 +32,16 @@ pub struct Ask {
     /// elite, a child that neither crossover nor mutation changed) or earlier in this one is
     /// not asked again.
     pub candidates: Vec<Candidate>,
+    /// Whether their [`Fitness::keep_score`](crate::Fitness::keep_score) is asked, not their
+    /// fitness: in a search that [checks what it keeps](Search::check_kept), after the
+    /// generation's fitness, for the best few that could be kept.
+    pub keep: bool,
 }
+
+/// How many keep checks are asked at a time: after each batch the bar an individual must beat
+/// to be kept rises, so fewer are asked than if all candidates were. Fixed, so that which
+/// genomes are checked does not depend on the thread count.
+const KEEP_BATCH: usize = 4;
 
 /// A search in progress: the generation to evaluate, the best so far, the history.
 #[derive(Debug, Clone)]
@@ -50,8 +59,20 @@ pub struct Search {
     finished: bool,
     converged: bool,
     reuse: bool,
+    /// Whether elites and the best are ranked by their keep score ([`Self::check_kept`]).
+    check_kept: bool,
+    /// The generation evaluated, while its keep checks are asked: its individuals, how many
+    /// of them were evaluated, and the checks outstanding.
+    checking: Option<Checking>,
     /// When the current generation was first asked for: its evaluation time starts then.
     asked_at: Option<Instant>,
+}
+
+#[derive(Debug, Clone)]
+struct Checking {
+    population: Vec<Individual>,
+    evaluated: usize,
+    asked: Vec<usize>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -88,6 +109,8 @@ impl Search {
             finished: false,
             converged: false,
             reuse: false,
+            check_kept: false,
+            checking: None,
             asked_at: None,
         };
         search.plan();
@@ -124,6 +147,8 @@ impl Search {
                 finished: true,
                 converged,
                 reuse: false,
+                check_kept: false,
+                checking: None,
                 asked_at: None,
             });
         }
@@ -145,6 +170,16 @@ impl Search {
     pub fn reuse_evaluations(mut self, on: bool) -> Self {
         self.reuse = on;
         self.plan();
+        self
+    }
+
+    /// Whether the search keeps (as elites, and as its best) by the keep score, the lower of
+    /// an individual's fitness and its [`Fitness::keep_score`](crate::Fitness::keep_score):
+    /// after each generation's fitness it asks the keep scores of the individuals that could
+    /// be kept, best fitness first, until no unchecked one could beat the last of the elites.
+    /// Off by default (the paper's GA).
+    pub fn check_kept(mut self, on: bool) -> Self {
+        self.check_kept = on;
         self
     }
 
@@ -182,6 +217,11 @@ impl Search {
         self.generation
     }
 
+    /// Whether [`Self::ask`] hands out keep checks now, not the generation's genomes.
+    pub fn asks_keep(&self) -> bool {
+        self.checking.is_some()
+    }
+
     /// Whether the run has ended (its last generation, or converged).
     pub fn is_finished(&self) -> bool {
         self.finished
@@ -195,6 +235,22 @@ impl Search {
         }
         self.asked_at.get_or_insert_with(Instant::now);
         let seed = self.ga.config().seed;
+        if let Some(checking) = &self.checking {
+            let candidates = checking
+                .asked
+                .iter()
+                .map(|&index| Candidate {
+                    index,
+                    genes: checking.population[index].genes.clone(),
+                    seed: evaluation_seed(seed, self.generation, index),
+                })
+                .collect();
+            return Some(Ask {
+                generation: self.generation,
+                candidates,
+                keep: true,
+            });
+        }
         let candidates = self
             .genes
             .iter()
@@ -210,13 +266,16 @@ impl Search {
         Some(Ask {
             generation: self.generation,
             candidates,
+            keep: false,
         })
     }
 
     /// The fitness of the candidates of [`Self::ask`] for `generation`, in their order (a
-    /// non-finite value counts as 0). Completes the generation: its statistics, the best so
-    /// far, whether the run has finished, and the next generation to ask for.
-    pub fn tell(&mut self, generation: usize, fitness: &[f64]) -> Result<(), GaError> {
+    /// non-finite value counts as 0), or their keep scores if the ask was for those. Returns
+    /// whether that completed the generation (its statistics, the best so far, whether the
+    /// run has finished, the next generation to ask for); if not, its keep checks are asked
+    /// next.
+    pub fn tell(&mut self, generation: usize, fitness: &[f64]) -> Result<bool, GaError> {
         if self.finished || generation != self.generation {
             return Err(GaError::Tell(format!(
                 "fitness for generation {generation}, but the search {}",
@@ -226,6 +285,33 @@ impl Search {
                     format!("is at generation {}", self.generation)
                 }
             )));
+        }
+        if let Some(mut checking) = self.checking.take() {
+            if fitness.len() != checking.asked.len() {
+                let n = checking.asked.len();
+                self.checking = Some(checking);
+                return Err(GaError::Tell(format!(
+                    "{} keep scores for the {n} keep checks of generation {generation}",
+                    fitness.len()
+                )));
+            }
+            for (&i, &k) in checking.asked.iter().zip(fitness) {
+                let k = if k.is_nan() { 0.0 } else { k };
+                let kept = checking.population[i].fitness.min(k);
+                let key_i = key(&checking.population[i].genes);
+                for ind in &mut checking.population {
+                    if ind.kept.is_none() && key(&ind.genes) == key_i {
+                        ind.kept = Some(kept);
+                    }
+                }
+            }
+            checking.asked = self.keep_checks(&checking.population);
+            if !checking.asked.is_empty() {
+                self.checking = Some(checking);
+                return Ok(false);
+            }
+            self.complete(checking.population, checking.evaluated);
+            return Ok(true);
         }
         let asked = self.known.iter().filter(|k| **k == Known::Ask).count();
         if fitness.len() != asked {
@@ -245,36 +331,93 @@ impl Search {
             values.push(f);
         }
         let genes = std::mem::take(&mut self.genes);
-        let population: Vec<Individual> = genes
+        let mut population: Vec<Individual> = genes
             .into_iter()
             .zip(&values)
             .map(|(genes, &fitness)| Individual {
                 genes,
                 fitness,
                 generation,
+                kept: None,
             })
             .collect();
+        if self.check_kept {
+            // Genomes checked in the generation before keep their keep score, as they keep
+            // their fitness.
+            let previous: HashMap<Vec<u64>, f64> = self
+                .population
+                .iter()
+                .filter_map(|i| Some((key(&i.genes), i.kept?)))
+                .collect();
+            for ind in &mut population {
+                ind.kept = previous.get(&key(&ind.genes)).copied();
+            }
+            let checks = self.keep_checks(&population);
+            if !checks.is_empty() {
+                self.checking = Some(Checking {
+                    population,
+                    evaluated: asked,
+                    asked: checks,
+                });
+                return Ok(false);
+            }
+        }
+        self.complete(population, asked);
+        Ok(true)
+    }
+
+    /// The next keep checks a search that checks what it keeps asks of `population`: the
+    /// unchecked individuals (one per genome), best fitness first, whose fitness exceeds both
+    /// 0 and the keep score of the last elite so far, at most [`KEEP_BATCH`].
+    fn keep_checks(&self, population: &[Individual]) -> Vec<usize> {
+        let elites = self.ga.config().elites;
+        let mut kept: Vec<f64> = population
+            .iter()
+            .filter_map(|i| i.kept)
+            .filter(|&k| k > 0.0)
+            .collect();
+        kept.sort_by(|a, b| b.total_cmp(a));
+        let bar = if elites > 0 && kept.len() >= elites {
+            kept[elites - 1].max(0.0)
+        } else {
+            0.0
+        };
+        let mut order: Vec<usize> = (0..population.len()).collect();
+        order.sort_by(|&a, &b| population[b].fitness.total_cmp(&population[a].fitness));
+        let mut asked: Vec<usize> = Vec::new();
+        for i in order {
+            let ind = &population[i];
+            if ind.fitness <= bar || asked.len() == KEEP_BATCH {
+                break;
+            }
+            let k = key(&ind.genes);
+            if ind.kept.is_none() && !asked.iter().any(|&j| key(&population[j].genes) == k) {
+                asked.push(i);
+            }
+        }
+        asked
+    }
+
+    /// Completes the generation `population`, `evaluated` of whose genomes were evaluated.
+    fn complete(&mut self, population: Vec<Individual>, evaluated: usize) {
+        let generation = self.generation;
+        let values: Vec<f64> = population.iter().map(|i| i.fitness).collect();
         // The first of equals wins, so ties resolve the same way always.
-        let gen_best =
-            population.iter().fold(
-                &population[0],
-                |b, i| {
-                    if i.fitness > b.fitness { i } else { b }
-                },
-            );
-        if self
-            .best
-            .as_ref()
-            .is_none_or(|b| gen_best.fitness > b.fitness)
-        {
+        let gen_best = population
+            .iter()
+            .fold(&population[0], |b, i| if i.keeps_over(b) { i } else { b });
+        if self.best.as_ref().is_none_or(|b| gen_best.keeps_over(b)) {
             self.best = Some(gen_best.clone());
         }
-        let best_so_far = self.best.as_ref().map_or(gen_best.fitness, |b| b.fitness);
+        let best_so_far = self
+            .best
+            .as_ref()
+            .map_or(gen_best.keep_rank(), Individual::keep_rank);
         self.history.push(GenerationStats::of(
             generation,
             &values,
             best_so_far,
-            asked,
+            evaluated,
             self.asked_at.map_or(0.0, |t| t.elapsed().as_secs_f64()),
         ));
         self.population = population;
@@ -286,7 +429,6 @@ impl Search {
             self.plan();
         }
         self.asked_at = None;
-        Ok(())
     }
 
     /// The state after the last [`Self::tell`], to write with [`Checkpoint::write`]; `None`

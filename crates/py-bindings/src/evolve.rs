@@ -137,23 +137,34 @@ impl PyEvolveJob {
         ))
     }
 
-    /// The fitness of the genomes asked for `generation`, in their order: completes the
-    /// generation and writes the checkpoint, history.csv and best.json.
+    /// Whether the genomes `ask()` hands out now are asked for their keep scores (a search
+    /// with `--keep-pushes`: the few that could be kept, after the generation's fitness), to
+    /// evaluate with `evaluate(genes, keep=True)`.
+    #[getter]
+    fn keep_asked(&self) -> bool {
+        self.job.search().asks_keep()
+    }
+
+    /// The fitness (or keep scores, as asked) of the genomes asked for `generation`, in their
+    /// order. Once that completes the generation, writes the checkpoint, history.csv and
+    /// best.json.
     fn tell(&mut self, py: Python<'_>, generation: usize, fitness: Vec<f64>) -> PyResult<()> {
         self.job
             .tell(generation, &fitness)
+            .map(|_| ())
             .map_err(|e| job_error(py, &e))
     }
 
     /// Evaluates `genes` (an (n, 11) array-like of genomes) on this process's threads
     /// (`threads`, default the job's `--threads`, else one per CPU), the GIL released; the
-    /// values the command computes.
-    #[pyo3(signature = (genes, *, threads=None))]
+    /// values the command computes (with `keep`, their keep scores).
+    #[pyo3(signature = (genes, *, threads=None, keep=false))]
     fn evaluate(
         &self,
         py: Python<'_>,
         genes: &Bound<'_, PyAny>,
         threads: Option<usize>,
+        keep: bool,
     ) -> PyResult<Vec<f64>> {
         let rows = genome_rows(py, genes)?;
         parallel::evaluate_walks(
@@ -161,6 +172,7 @@ impl PyEvolveJob {
             self.job.fitness(),
             &rows,
             threads.or(self.job.threads()),
+            keep,
         )
     }
 
@@ -195,16 +207,18 @@ impl PyEvolveFitness {
         Ok(Self { fitness })
     }
 
-    /// The fitness of each genome in `genes` (a list of genomes), on `threads` threads
-    /// (default one: a Ray task holds one CPU), the GIL released.
-    #[pyo3(signature = (genes, *, threads=1))]
+    /// The fitness (with `keep`, the keep score) of each genome in `genes` (a list of
+    /// genomes), on `threads` threads (default one: a Ray task holds one CPU), the GIL
+    /// released.
+    #[pyo3(signature = (genes, *, threads=1, keep=false))]
     fn evaluate(
         &self,
         py: Python<'_>,
         genes: &Bound<'_, PyAny>,
         threads: usize,
+        keep: bool,
     ) -> PyResult<Vec<f64>> {
         let rows = genome_rows(py, genes)?;
-        parallel::evaluate_walks(py, &self.fitness, &rows, Some(threads))
+        parallel::evaluate_walks(py, &self.fitness, &rows, Some(threads), keep)
     }
 }

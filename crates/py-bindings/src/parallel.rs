@@ -62,15 +62,28 @@ impl<F: Fitness> Fitness for Stoppable<'_, F> {
         }
         self.inner.evaluate(genes, seed)
     }
+
+    fn checks_kept(&self) -> bool {
+        self.inner.checks_kept()
+    }
+
+    fn keep_score(&self, genes: &[f64], seed: u64) -> Result<f64, String> {
+        if self.stop.stopped() {
+            return Err("stopped by a Python exception".into());
+        }
+        self.inner.keep_score(genes, seed)
+    }
 }
 
-/// The walk fitness of each of `genes` on a pool of `threads` threads (one per CPU when
-/// `None`), the GIL released and Ctrl-C honoured; in `genes`' order.
+/// The walk fitness of each of `genes` (with `keep`, their keep scores: see
+/// [`ga::Fitness::keep_score`]) on a pool of `threads` threads (one per CPU when `None`), the
+/// GIL released and Ctrl-C honoured; in `genes`' order.
 pub fn evaluate_walks(
     py: Python<'_>,
     fitness: &nao_walk::WalkFitness,
     genes: &[Vec<f64>],
     threads: Option<usize>,
+    keep: bool,
 ) -> PyResult<Vec<f64>> {
     let pool = pool(threads)?;
     let stop = Stop::default();
@@ -79,9 +92,20 @@ pub fn evaluate_walks(
         stop: &stop,
     };
     // The walk fitness ignores the evaluation seed.
-    let values = supervise(py, &pool, &stop, None, |_| {
-        ga::evaluate_population(&stoppable, genes, 0, 0)
-    })?;
+    let ask = ga::Ask {
+        generation: 0,
+        candidates: genes
+            .iter()
+            .enumerate()
+            .map(|(index, g)| ga::Candidate {
+                index,
+                genes: g.clone(),
+                seed: 0,
+            })
+            .collect(),
+        keep,
+    };
+    let values = supervise(py, &pool, &stop, None, |_| ga::evaluate_ask(&stoppable, &ask))?;
     if let Some(e) = stop.take() {
         return Err(e);
     }

@@ -564,7 +564,7 @@ pub fn walk_fitness<'py>(
     let experiment = experiment_arg(experiment)?;
     let body = Body::load(py, urdf)?;
     let fitness = search_fitness(py, &experiment, &body)?;
-    let values = parallel::evaluate_walks(py, &fitness, &rows, threads)?;
+    let values = parallel::evaluate_walks(py, &fitness, &rows, threads, false)?;
     Ok(PyArray1::from_vec(py, values))
 }
 

@@ -31,6 +31,8 @@ from nao_cpg.spec import (
 
 # A small search: 8 genomes, a few generations of short walks.
 SMALL = ["--population", "8", "--seed", "3", "--quiet"]
+# One whose 2 s walks score from generation 0 (seed 10), so that there is something to keep.
+KEEPING = ["--population", "8", "--seed", "10", "--quiet"]
 
 
 def evolve(out: pathlib.Path, *args: str, ray: str | None = None, wait: bool = True) -> subprocess.Popen[str]:
@@ -126,6 +128,29 @@ def test_ray_gives_the_in_process_result_bit_for_bit(tmp_path: pathlib.Path, ray
     chunked = tmp_path / "chunked"
     evolve(chunked, *SMALL, "--generations", "3", "--seconds", "2", "--ray-chunk", "3", ray=ray_address(ray_cluster))
     assert result(chunked) == result(local)
+    # Nor do the keep checks of --keep-pushes, which Ray walks as tasks too.
+    kept_local, kept_remote = tmp_path / "kept-local", tmp_path / "kept-ray"
+    keeping = [*KEEPING, "--generations", "3", "--seconds", "2", "--elites", "2", "--keep-pushes", "2"]
+    evolve(kept_local, *keeping)
+    evolve(kept_remote, *keeping, ray=ray_address(ray_cluster))
+    assert result(kept_remote) == result(kept_local)
+
+
+def test_keep_checks_run_as_the_in_process_ga_runs_them(tmp_path: pathlib.Path) -> None:
+    # The elites and the best are ranked by their worst score over 2 pushed walks, asked of the
+    # few that could be kept: the module's ask/tell loop gives ga.run_walk's search bit for bit.
+    evolve(tmp_path, *KEEPING, "--generations", "3", "--seconds", "2", "--elites", "2", "--keep-pushes", "2")
+    small = SearchSpec(fitness=Shaping(keep_pushes=2), ga=GaSettings(population=8, generations=3, seed=10, elites=2))
+    experiment = Experiment(walk=WalkSpec(seconds=2.0), search=small)
+    reference = ga.run_walk(experiment, checkpoint_dir=tmp_path / "py", threads=2)
+    mine = json.loads((tmp_path / "checkpoint.json").read_text())
+    theirs = json.loads((tmp_path / "py" / "checkpoint.json").read_text())
+    assert mine["population"] == theirs["population"] and mine["best"] == theirs["best"]
+    assert mine["best"]["fitness"] == reference.best_fitness
+    checked = [i for i in mine["population"] if "kept" in i]
+    assert checked and all(i["kept"] <= i["fitness"] for i in checked), mine["population"]
+    assert json.loads((tmp_path / "best.json").read_text())["kept"] == mine["best"]["kept"]
+    assert Experiment.from_json((tmp_path / "evolve.json").read_text()) == experiment
 
 
 def test_a_killed_driver_resumes_to_the_uninterrupted_result(tmp_path: pathlib.Path, ray_cluster: ModuleType) -> None:

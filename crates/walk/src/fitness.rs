@@ -248,6 +248,33 @@ impl ga::Fitness for WalkFitness {
     fn depends_on_seed(&self) -> bool {
         false
     }
+
+    fn checks_kept(&self) -> bool {
+        self.shaping.keep_pushes > 0
+    }
+
+    /// Per course, the worst score of pushed runs 1 to [`Shaping::keep_pushes`] (stopping at
+    /// the first that scores nothing), then their mean over the courses.
+    fn keep_score(&self, genes: &[f64], _seed: u64) -> Result<f64, String> {
+        let params = params_from_genes(genes)?;
+        let mut config = self.config.clone();
+        let mut total = 0.0;
+        for course in self.terrains() {
+            config.sim.terrain = course.clone();
+            let mut worst = f64::INFINITY;
+            for k in 1..=self.shaping.keep_pushes {
+                let mut c = config.clone();
+                c.pushes.extend(crate::ensemble::perturbation(k));
+                let out = walk(&self.model, params, &c, &mut |_| {}).map_err(|e| e.to_string())?;
+                worst = worst.min(self.score(&out.metrics) + self.bonus(&out.metrics, course));
+                if worst <= 0.0 {
+                    break;
+                }
+            }
+            total += worst.max(0.0);
+        }
+        Ok(total / self.terrains().len() as f64)
+    }
 }
 
 #[cfg(test)]

@@ -72,7 +72,9 @@ impl EvolveJob {
                 search
             }
         };
-        let search = search.reuse_evaluations(!ga::Fitness::depends_on_seed(&fitness));
+        let search = search
+            .reuse_evaluations(!ga::Fitness::depends_on_seed(&fitness))
+            .check_kept(ga::Fitness::checks_kept(&fitness));
         let provenance = json!({
             "tool": concat!("nao-cpg ", env!("CARGO_PKG_VERSION")),
             // A gait file is a spec: its own search again (with the same first members).
@@ -139,10 +141,13 @@ impl EvolveJob {
         self.search.ask()
     }
 
-    /// Their fitness, in the order asked: completes the generation, writes the checkpoint,
-    /// then history.csv and best.json, so that a killed run leaves them behind.
-    pub fn tell(&mut self, generation: usize, fitness: &[f64]) -> Result<()> {
-        self.search.tell(generation, fitness)?;
+    /// Their fitness (or keep scores, as asked), in the order asked. Once that completes the
+    /// generation, writes the checkpoint, then history.csv and best.json, so that a killed run
+    /// leaves them behind; returns whether it did.
+    pub fn tell(&mut self, generation: usize, fitness: &[f64]) -> Result<bool> {
+        if !self.search.tell(generation, fitness)? {
+            return Ok(false);
+        }
         if let Some(cp) = self.search.checkpoint() {
             cp.write(&self.out)?;
         }
@@ -150,7 +155,7 @@ impl EvolveJob {
             self.evaluations += p.stats.evaluations;
             write_progress(&self.out, &p, &self.gait_record())?;
         }
-        Ok(())
+        Ok(true)
     }
 
     /// After the last generation: the best gait walked again on every evaluation course,
@@ -217,7 +222,9 @@ pub fn run(args: &EvolveArgs) -> Result<()> {
         let values = pool
             .install(|| ga::evaluate_ask(&job.fitness, &ask))
             .context("the genetic algorithm stopped")?;
-        job.tell(ask.generation, &values)?;
+        if !job.tell(ask.generation, &values)? {
+            continue;
+        }
         if let Some(live) = &live {
             live.generation(&job.search)?;
         }
@@ -291,6 +298,9 @@ fn best_json(
         "generation": best.generation,
         "seed": seed,
     });
+    if let (Some(kept), Some(obj)) = (best.kept, value.as_object_mut()) {
+        obj.insert("kept".into(), json!(kept));
+    }
     for more in [record.clone(), extra] {
         if let (Some(obj), serde_json::Value::Object(more)) = (value.as_object_mut(), more) {
             obj.extend(more);
@@ -372,6 +382,12 @@ fn finish(
         m.swing_clearance_m * 1e3,
         m.fell
     );
+    if let Some(kept) = outcome.best.kept {
+        println!(
+            "kept for its score under {} pushes: {kept:.3}",
+            fitness.shaping.keep_pushes
+        );
+    }
     if replays.len() > 1 {
         let falls = replays.iter().filter(|m| m.fell).count();
         let mean_v = replays.iter().map(|m| m.velocity_mps).sum::<f64>() / replays.len() as f64;

@@ -33,25 +33,43 @@ from . import _nao_cpg, _ray, mujoco_nao, transfer
 from ._nao_cpg import EvolveFitness, EvolveJob
 from .transfer import TransferCheck, TransferSettings
 
-Evaluator = Callable[[list[list[float]]], list[float]]
+# Evaluates genomes: their fitness, or with keep=True their keep scores (--keep-pushes).
+Evaluator = Callable[[list[list[float]], bool], list[float]]
 
 # The fitness each worker process evaluates, built once per (settings, URDF).
 _FITNESS: dict[tuple[str, str | None], EvolveFitness] = {}
 
 
-def _evaluate_chunk(spec: tuple[str, str | None], genes: list[list[float]]) -> list[float]:
-    """A Ray task: the fitness of `genes` under the run's settings, in this worker process."""
+def _fitness(spec: tuple[str, str | None]) -> EvolveFitness:
     fitness = _FITNESS.get(spec)
     if fitness is None:
         _FITNESS.clear()
         fitness = _FITNESS[spec] = EvolveFitness(spec[0], spec[1])
-    return fitness.evaluate(genes, threads=1)
+    return fitness
+
+
+def _evaluate_chunk(spec: tuple[str, str | None], genes: list[list[float]]) -> list[float]:
+    """A Ray task: the fitness of `genes` under the run's settings, in this worker process."""
+    return _fitness(spec).evaluate(genes, threads=1)
+
+
+def _keep_chunk(spec: tuple[str, str | None], genes: list[list[float]]) -> list[float]:
+    """A Ray task: the keep scores of `genes` (their pushed walks, for --keep-pushes)."""
+    return _fitness(spec).evaluate(genes, threads=1, keep=True)
 
 
 def ray_evaluator(job: EvolveJob, address: str, chunk: int = 1, retries: int = 3) -> Evaluator:
     """An evaluator that spreads each generation over the Ray cluster at `address`, `chunk`
     genomes per task, each task retried `retries` times if its worker dies."""
-    return _ray.mapper(address, retries, chunk, (job.settings, job.urdf), _evaluate_chunk)
+    spec = (job.settings, job.urdf)
+    fitness = _ray.mapper(address, retries, chunk, spec, _evaluate_chunk)
+    keep = _ray.mapper(address, retries, chunk, spec, _keep_chunk)
+    return lambda genes, kept: (keep if kept else fitness)(genes)
+
+
+def local_evaluator(job: EvolveJob) -> Evaluator:
+    """An evaluator on this process's threads (the job's ``--threads``)."""
+    return lambda genes, keep: job.evaluate(genes, keep=keep)
 
 
 def run(job: EvolveJob, evaluate: Evaluator, *, quiet: bool = True,
@@ -60,10 +78,14 @@ def run(job: EvolveJob, evaluate: Evaluator, *, quiet: bool = True,
     best by `check`, if given), then writes its outputs (``job.finish()``)."""
     while (ask := job.ask()) is not None:
         generation, candidates = ask
+        keep = job.keep_asked
         started = time.perf_counter()
         genes = [g for _, g, _ in candidates]
-        values = evaluate(genes) if candidates else []
+        values = evaluate(genes, keep) if candidates else []
         checked = 0
+        if keep:
+            job.tell(generation, values)
+            continue
         if check is not None:
             before = check.checked
             values = check.adjust(generation, genes, values)
@@ -176,7 +198,7 @@ def _run(own: argparse.Namespace, rest: list[str]) -> None:
     settings = transfer_settings(own, resumed, Path(job.out))
     if own.ray is None:
         with transfer_check(job, settings, resumed, own) as check:
-            run(job, job.evaluate, quiet=job.quiet, check=check)
+            run(job, local_evaluator(job), quiet=job.quiet, check=check)
     else:
         with _ray.stdout_to_stderr(), transfer_check(job, settings, resumed, own) as check:
             run(job, ray_evaluator(job, own.ray, own.ray_chunk, own.ray_retries),

@@ -191,6 +191,9 @@ class Shaping:
     slip_penalty: float = 0.0
     #: The distance eq. 6 credits: the torso's, or no more than the feet's swing advance.
     credit: Credit = "torso"
+    #: Pushed walks (0 to 50) that the elites and the reported best must also stand: they are
+    #: ranked by the worst of eq. 6 over their nominal walk and pushed runs 1 to N.
+    keep_pushes: int = 0
 
 
 @dataclass

@@ -117,6 +117,20 @@ pub struct Shaping {
     /// falls with stiff contacts); a stepping gait makes its distance in its swings and keeps
     /// its score. (Measured at paper scale, seeds 0–4: every best steps, at 0.04–0.09 m/s.)
     pub credit: Credit,
+    /// Pushed walks, 0 to 50, that what the search keeps must also stand (0, the paper's: the
+    /// nominal walk decides). With `N` > 0 the elites and the reported best are ranked by the
+    /// worst of eq. 6 over their nominal walk and pushed runs 1 to `N` of
+    /// [`crate::ensemble::perturbation`] (a fall scoring 0), checked only for the few that
+    /// could be kept; roulette selection still goes by the nominal score. Why: a strict score
+    /// for every individual leaves the search no slope to climb from random genes (measured:
+    /// the worst of 3 pushed walks scored nothing for 35 generations), while the nominal score
+    /// alone keeps and reports gaits that fall under a push of 2 mm/s.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub keep_pushes: usize,
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }
 
 impl Default for Shaping {
@@ -131,6 +145,7 @@ impl Default for Shaping {
             friction_spread: 0.0,
             slip_penalty: 0.0,
             credit: Credit::Torso,
+            keep_pushes: 0,
         }
     }
 }
@@ -185,6 +200,13 @@ impl Shaping {
                 "perturbed_runs",
                 self.perturbed_runs as f64,
                 "must be from 1 to 50",
+            );
+        }
+        if self.keep_pushes > 50 {
+            return invalid(
+                "keep_pushes",
+                self.keep_pushes as f64,
+                "must be from 0 to 50",
             );
         }
         Ok(())
