@@ -45,3 +45,48 @@ fn perturbed_runs_score_the_mean_or_the_worst_of_the_pushed_walks() {
         "the pushes should change the walk"
     );
 }
+
+#[test]
+fn the_keep_score_is_the_worst_of_the_pushed_walks_and_only_asked_with_keep_pushes() {
+    use ga::Fitness;
+    let model = nao_sim::nao::model().unwrap();
+    let config = WalkConfig {
+        seconds: 4.0,
+        control: ControllerConfig::open_loop(),
+        ..WalkConfig::default()
+    };
+    let params = common::walking_gait();
+    let genes: Vec<f64> = params.genes().map(f64::from).to_vec();
+    let fitness = |keep_pushes| WalkFitness {
+        shaping: Shaping {
+            keep_pushes,
+            ..Shaping::default()
+        },
+        ..WalkFitness::paper(model.clone(), config.clone())
+    };
+    assert!(
+        !fitness(0).checks_kept(),
+        "the paper's search checks nothing"
+    );
+    assert!(fitness(3).checks_kept());
+    let pushed: Vec<f64> = (1..=3)
+        .map(|k| {
+            let mut c = config.clone();
+            c.pushes = ensemble::perturbation(k);
+            let out = walk(&model, params, &c, &mut |_| {}).unwrap();
+            fitness(0).score(&out.metrics)
+        })
+        .collect();
+    println!("pushed runs 1-3 score {pushed:?}");
+    let worst = pushed
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min)
+        .max(0.0);
+    assert_eq!(fitness(3).keep_score(&genes, 0).unwrap(), worst);
+    // The nominal walk is not among them: its score is the fitness itself.
+    assert_eq!(
+        fitness(3).evaluate(&genes, 0).unwrap(),
+        fitness(0).evaluate(&genes, 0).unwrap()
+    );
+}
