@@ -6,14 +6,35 @@ use nao_walk::{Robust, WalkConfig, WalkFitness, ensemble, walk};
 
 mod common;
 
-#[test]
-fn perturbed_runs_score_the_mean_or_the_worst_of_the_pushed_walks() {
-    let model = nao_sim::nao::model().unwrap();
+/// The walks these tests score: 4 s, open loop, on the built-in NAO.
+fn short_walks() -> (nao_sim::RobotModel, WalkConfig) {
     let config = WalkConfig {
         seconds: 4.0,
         control: ControllerConfig::open_loop(),
         ..WalkConfig::default()
     };
+    (nao_sim::nao::model().unwrap(), config)
+}
+
+/// Eq. 6 (as `fitness` scores one walk) of `params` walked with each of the perturbations
+/// `runs`, walked here one by one.
+fn by_hand(
+    fitness: &WalkFitness,
+    params: cpg_core::CpgParams,
+    runs: std::ops::RangeInclusive<usize>,
+) -> Vec<f64> {
+    runs.map(|k| {
+        let mut c = fitness.config.clone();
+        c.pushes = ensemble::perturbation(k);
+        let out = walk(&fitness.model, params, &c, &mut |_| {}).unwrap();
+        fitness.score(&out.metrics)
+    })
+    .collect()
+}
+
+#[test]
+fn perturbed_runs_score_the_mean_or_the_worst_of_the_pushed_walks() {
+    let (model, config) = short_walks();
     let params = common::walking_gait();
     let fitness = |perturbed_runs, robust| WalkFitness {
         shaping: Shaping {
@@ -24,14 +45,7 @@ fn perturbed_runs_score_the_mean_or_the_worst_of_the_pushed_walks() {
         },
         ..WalkFitness::paper(model.clone(), config.clone())
     };
-    let by_hand: Vec<f64> = (0..3)
-        .map(|k| {
-            let mut c = config.clone();
-            c.pushes = ensemble::perturbation(k);
-            let out = walk(&model, params, &c, &mut |_| {}).unwrap();
-            fitness(1, Robust::Mean).score(&out.metrics)
-        })
-        .collect();
+    let by_hand = by_hand(&fitness(1, Robust::Mean), params, 0..=2);
     println!("the three walks score {by_hand:?}");
     let mean = fitness(3, Robust::Mean).per_course(params).unwrap()[0];
     let worst = fitness(3, Robust::Worst).per_course(params).unwrap()[0];
@@ -49,12 +63,7 @@ fn perturbed_runs_score_the_mean_or_the_worst_of_the_pushed_walks() {
 #[test]
 fn the_keep_score_is_the_worst_of_the_pushed_walks_and_only_asked_with_keep_pushes() {
     use ga::Fitness;
-    let model = nao_sim::nao::model().unwrap();
-    let config = WalkConfig {
-        seconds: 4.0,
-        control: ControllerConfig::open_loop(),
-        ..WalkConfig::default()
-    };
+    let (model, config) = short_walks();
     let params = common::walking_gait();
     let genes: Vec<f64> = params.genes().map(f64::from).to_vec();
     let fitness = |keep_pushes| WalkFitness {
@@ -69,14 +78,7 @@ fn the_keep_score_is_the_worst_of_the_pushed_walks_and_only_asked_with_keep_push
         "the paper's search checks nothing"
     );
     assert!(fitness(3).checks_kept());
-    let pushed: Vec<f64> = (1..=3)
-        .map(|k| {
-            let mut c = config.clone();
-            c.pushes = ensemble::perturbation(k);
-            let out = walk(&model, params, &c, &mut |_| {}).unwrap();
-            fitness(0).score(&out.metrics)
-        })
-        .collect();
+    let pushed = by_hand(&fitness(0), params, 1..=3);
     println!("pushed runs 1-3 score {pushed:?}");
     let worst = pushed
         .iter()

@@ -129,6 +129,7 @@ impl PhaseResetter {
     /// A resetter for oscillators with these parameters (it measures their
     /// limit cycle once, see [`LimitCycle::of`]).
     pub fn new(params: &OscillatorParams, config: PhaseResetConfig) -> Result<Self, CpgError> {
+        // A bad config is refused before the cycle's 20 000 integration steps, not after.
         config.validate()?;
         Self::with_limit_cycle(LimitCycle::of(params)?, config)
     }
