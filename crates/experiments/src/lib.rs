@@ -7,7 +7,7 @@
 
 use anyhow::Context;
 use cpg_core::CpgParams;
-use nao_walk::spec::GaitFile;
+use nao_walk::spec::{Feedback, GaitFile};
 
 /// The genes of a gait named on the command line: a gait file, or `table4` for the paper's
 /// Table 4.
@@ -15,7 +15,24 @@ pub fn gait_params(name: &str) -> anyhow::Result<CpgParams> {
     if name == "table4" {
         return Ok(CpgParams::TABLE_4);
     }
+    Ok(read_gait(name)?.params)
+}
+
+/// The feedback a gait named on the command line walks with: its replay's, or that of the
+/// search that evolved it; open loop for `table4` and for a file of bare genes.
+pub fn gait_feedback(name: &str) -> anyhow::Result<Feedback> {
+    if name == "table4" {
+        return Ok(Feedback::OPEN_LOOP);
+    }
+    let gait = read_gait(name)?;
+    Ok(if gait.knows_its_walk() {
+        gait.replay_walk().feedback
+    } else {
+        Feedback::OPEN_LOOP
+    })
+}
+
+fn read_gait(name: &str) -> anyhow::Result<GaitFile> {
     let text = std::fs::read_to_string(name).with_context(|| format!("cannot read {name}"))?;
-    let gait = GaitFile::from_json(&text).with_context(|| format!("{name} is not a gait file"))?;
-    Ok(gait.params)
+    GaitFile::from_json(&text).with_context(|| format!("{name} is not a gait file"))
 }

@@ -3,15 +3,18 @@
 //! per gait and setting.
 //!
 //! `cargo run --release -p nao-cpg-experiments --bin convergence -- 1:1:4 5:1:4 -- gaits/*.json table4`
-//! (`RUNS=N` for another ensemble size). docs/experiments/fidelity.md holds its tables.
+//! (`RUNS=N` for another ensemble size; `FEEDBACK=own` walks each gait with the feedback its
+//! file records, e.g. a gait evolved with the gyro, instead of open loop).
+//! docs/experiments/fidelity.md holds its tables.
 
 use std::time::Instant;
 
 use anyhow::{Context, bail};
 use cpg_core::ControllerConfig;
-use nao_cpg_experiments::gait_params;
+use nao_cpg_experiments::{gait_feedback, gait_params};
 use nao_walk::WalkConfig;
 use nao_walk::ensemble::{EnsembleSummary, walk_perturbed};
+use nao_walk::spec::WalkSpec;
 
 /// One physics setting of the study.
 #[derive(Debug, Clone, Copy)]
@@ -68,13 +71,27 @@ fn main() -> anyhow::Result<()> {
             .with_context(|| format!("RUNS={r} is not a count"))?,
         Err(_) => 7,
     };
+    let own_feedback = match std::env::var("FEEDBACK").as_deref() {
+        Ok("own") => true,
+        Ok("open") | Err(_) => false,
+        Ok(other) => bail!("FEEDBACK={other} is neither `open` nor `own`"),
+    };
     let model = nao_sim::nao::model()?;
     for gait in &args[split + 1..] {
         let params = gait_params(gait)?;
+        let feedback = gait_feedback(gait)?;
         for s in &settings {
-            let mut config = WalkConfig {
-                control: ControllerConfig::open_loop(),
-                ..WalkConfig::default()
+            let mut config = if own_feedback {
+                WalkSpec {
+                    feedback,
+                    ..WalkSpec::default()
+                }
+                .config()?
+            } else {
+                WalkConfig {
+                    control: ControllerConfig::open_loop(),
+                    ..WalkConfig::default()
+                }
             };
             config.sim.physics.dt = s.dt_s;
             config.sim.physics.substeps = s.substeps;
@@ -86,7 +103,12 @@ fn main() -> anyhow::Result<()> {
             let summary = EnsembleSummary::of(&out);
             let sim_s: f64 = out.iter().map(|o| o.metrics.duration_s).sum();
             println!(
-                "{gait:32} dt {:4.1} ms x{} pgs {:2} {:3} Hz/{}: falls {}/{} median {:.3} m swings {:4.0} clearance {:5.1} mm lat {:.3} | {:5.0}x rt ({} threads)",
+                "{gait:32} {} dt {:4.1} ms x{} pgs {:2} {:3} Hz/{}: falls {}/{} median {:.3} m swings {:4.0} clearance {:5.1} mm lat {:.3} | {:5.0}x rt ({} threads)",
+                if own_feedback {
+                    feedback.describe()
+                } else {
+                    "open loop".to_owned()
+                },
                 s.dt_s * 1000.0,
                 s.substeps,
                 s.pgs_iterations,
