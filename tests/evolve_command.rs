@@ -373,6 +373,7 @@ fn a_spec_with_defaults_left_out_resumes_as_the_same_run() {
         ["--mutation", "gaussian"],
         ["--window", "5"],
         ["--keep-pushes", "6"],
+        ["--keep-by", "falls"],
     ] {
         let mut args = vec!["evolve", "--resume", "old"];
         args.extend(flag);
@@ -482,6 +483,10 @@ fn bad_evolve_input_is_named_and_keeps_finished_work() {
         (
             vec!["evolve", "--keep-pushes", "51", "--out", "k2"],
             "--keep-pushes",
+        ),
+        (
+            vec!["evolve", "--keep-by", "falls", "--out", "k3"],
+            "--keep-by",
         ),
         (
             vec![
@@ -842,6 +847,8 @@ fn a_spec_file_runs_the_search_its_flags_describe() {
         "2",
         "--keep-pushes",
         "2",
+        "--keep-by",
+        "falls",
     ];
     let mut print = vec!["evolve"];
     print.extend(flags);
@@ -864,6 +871,7 @@ fn a_spec_file_runs_the_search_its_flags_describe() {
     assert_eq!(a["spec"]["search"]["ga"]["mutation"]["kind"], "gaussian");
     assert_eq!(a["spec"]["search"]["ga"]["elites"], 2);
     assert_eq!(a["spec"]["search"]["fitness"]["keep_pushes"], 2);
+    assert_eq!(a["spec"]["search"]["fitness"]["keep_by"], "falls");
     // A gait file is a spec too: its search again, to the same bits.
     ok(
         dir.path(),

@@ -8,7 +8,7 @@ use cpg_core::ResetMethod;
 use ga::{Crossover, Mutation, NegativeFitness};
 use nao_cpg_plots::Size;
 use nao_walk::spec::Preset;
-use nao_walk::{Credit, Robust};
+use nao_walk::{Credit, KeepBy, Robust};
 
 use crate::to_spec::named;
 
@@ -447,10 +447,10 @@ pub struct EvolveArgs {
     pub out: PathBuf,
     /// Run the search an experiment spec FILE describes (JSON, see nao_walk::spec; a run's
     /// evolve.json is one) instead of the options that set the evaluation and the GA.
-    #[arg(long, value_name = "FILE", conflicts_with_all = ["population", "generations", "seed", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "course_length", "fall_credit", "clearance", "gamma", "traverse_bonus", "perturbed_runs", "robust", "friction_spread", "slip_penalty", "credit", "keep_pushes", "no_phase_reset", "no_pose_control", "pose_reference", "k1", "ki", "gyro", "reset_method", "crossover_probability", "mutation_probability", "elites", "crossover", "mutation", "negative_fitness", "epsilon", "window"])]
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["population", "generations", "seed", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "course_length", "fall_credit", "clearance", "gamma", "traverse_bonus", "perturbed_runs", "robust", "friction_spread", "slip_penalty", "credit", "keep_pushes", "keep_by", "no_phase_reset", "no_pose_control", "pose_reference", "k1", "ki", "gyro", "reset_method", "crossover_probability", "mutation_probability", "elites", "crossover", "mutation", "negative_fitness", "epsilon", "window"])]
     pub spec: Option<PathBuf>,
     /// Continue the run checkpointed in DIR (its settings are the checkpoint's); outputs go to DIR.
-    #[arg(long, value_name = "DIR", conflicts_with_all = ["spec", "population", "generations", "seed", "out", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "course_length", "fall_credit", "clearance", "gamma", "traverse_bonus", "perturbed_runs", "robust", "friction_spread", "slip_penalty", "credit", "keep_pushes", "no_phase_reset", "no_pose_control", "pose_reference", "k1", "ki", "gyro", "reset_method", "init", "crossover_probability", "mutation_probability", "elites", "crossover", "mutation", "negative_fitness", "epsilon", "window"])]
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["spec", "population", "generations", "seed", "out", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "course_length", "fall_credit", "clearance", "gamma", "traverse_bonus", "perturbed_runs", "robust", "friction_spread", "slip_penalty", "credit", "keep_pushes", "keep_by", "no_phase_reset", "no_pose_control", "pose_reference", "k1", "ki", "gyro", "reset_method", "init", "crossover_probability", "mutation_probability", "elites", "crossover", "mutation", "negative_fitness", "epsilon", "window"])]
     pub resume: Option<PathBuf>,
     /// Seconds each individual walks (a resumed run keeps its own, from DIR/evolve.json).
     #[arg(long, default_value_t = 16.0, value_name = "T")]
@@ -546,6 +546,12 @@ pub struct EvolveArgs {
     /// genomes that could be kept are walked again.
     #[arg(long, value_name = "N", default_value_t = 0)]
     pub keep_pushes: usize,
+    /// What each pushed walk of --keep-pushes must do: score (the worst eq. 6 of them ranks
+    /// the kept) or only not fall (falls: the nominal score ranks the kept, and a genome that
+    /// falls in one of them is not kept). A push turns a stepping gait, which eq. 6 charges as
+    /// lateral deviation.
+    #[arg(long, value_name = "score|falls", default_value = "score", value_parser = named::<KeepBy>)]
+    pub keep_by: KeepBy,
     /// Probability that two parents are crossed.
     #[arg(long, default_value_t = 0.8, value_name = "P")]
     pub crossover_probability: f64,

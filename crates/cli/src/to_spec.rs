@@ -12,7 +12,7 @@ use nao_walk::spec::{
 use crate::args::{EvolveArgs, FeedbackArgs};
 
 /// The spec's names of the settings that options set, and those options.
-const OPTIONS: [(&str, &str); 20] = [
+const OPTIONS: [(&str, &str); 21] = [
     ("seconds", "--seconds"),
     ("k1", "--k1"),
     ("ki", "--ki"),
@@ -31,6 +31,7 @@ const OPTIONS: [(&str, &str); 20] = [
     ("friction_spread", "--friction-spread"),
     ("slip_penalty", "--slip-penalty"),
     ("keep_pushes", "--keep-pushes"),
+    ("keep_by", "--keep-by"),
     ("population", "--population"),
     ("elites", "--elites"),
 ];
@@ -144,6 +145,7 @@ impl EvolveArgs {
                 slip_penalty: self.slip_penalty,
                 credit: self.credit,
                 keep_pushes: self.keep_pushes,
+                keep_by: self.keep_by,
             },
             ga: GaConfig {
                 population: self.population,

@@ -40,6 +40,8 @@ def test_a_spec_reads_back_what_it_writes() -> None:
                 friction_spread=0.25,
                 slip_penalty=1.0,
                 credit="steps",
+                keep_pushes=6,
+                keep_by="falls",
             ),
             ga=GaSettings(population=40, mutation=GaussianMutation(sigma=0.2)),
         ),
@@ -71,6 +73,8 @@ def test_a_bad_setting_is_named() -> None:
         Experiment(search=SearchSpec(fitness=Shaping(slip_penalty=float("nan")))).to_json()
     with pytest.raises(TypeError, match="fitness.credit must be 'torso' or 'steps'"):
         Experiment(search=SearchSpec(fitness=Shaping(credit="feet"))).to_json()  # type: ignore[arg-type]
+    with pytest.raises(nao_cpg.InvalidParameterError, match="keep_by `falls` needs pushed walks"):
+        Experiment(search=SearchSpec(fitness=Shaping(keep_by="falls"))).to_json()
     with pytest.raises(nao_cpg.InvalidParameterError, match="contact_frequency_hz"):
         WalkSpec(physics=Physics(contact_frequency_hz=float("nan"))).to_json()
     with pytest.raises(nao_cpg.InvalidParameterError, match="version"):

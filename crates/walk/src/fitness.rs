@@ -110,6 +110,19 @@ pub enum Credit {
     Steps,
 }
 
+/// What a pushed walk of [`Shaping::keep_pushes`] must do for its genome to be kept
+/// ([`Shaping::keep_by`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum KeepBy {
+    /// Score: the kept score is the worst eq. 6 of the nominal and the pushed walks.
+    #[default]
+    Score,
+    /// Not fall: the kept score is the nominal walk's if no pushed walk falls, else 0. A push
+    /// turns a stepping gait, and eq. 6's γ·dev charges the new heading as if it were drift.
+    Falls,
+}
+
 /// The factor by which [`Shaping::clearance_m`] scales a walk's score.
 pub fn clearance_factor(m: &WalkMetrics, target_m: f64, seconds: f64) -> f64 {
     if target_m <= 0.0 {
@@ -254,9 +267,12 @@ impl ga::Fitness for WalkFitness {
     }
 
     /// Per course, the worst score of pushed runs 1 to [`Shaping::keep_pushes`] (stopping at
-    /// the first that scores nothing), then their mean over the courses.
+    /// the first that scores nothing), then their mean over the courses. With
+    /// [`KeepBy::Falls`]: 0 if one of them falls on any course (the first fall ends the
+    /// check), else `f64::MAX`, which leaves the nominal score as the kept one.
     fn keep_score(&self, genes: &[f64], _seed: u64) -> Result<f64, String> {
         let params = params_from_genes(genes)?;
+        let by_falls = self.shaping.keep_by == KeepBy::Falls;
         let mut config = self.config.clone();
         let mut total = 0.0;
         for course in self.terrains() {
@@ -266,12 +282,21 @@ impl ga::Fitness for WalkFitness {
                 let mut c = config.clone();
                 c.pushes.extend(crate::ensemble::perturbation(k));
                 let out = walk(&self.model, params, &c, &mut |_| {}).map_err(|e| e.to_string())?;
+                if by_falls {
+                    if out.metrics.fell {
+                        return Ok(0.0);
+                    }
+                    continue;
+                }
                 worst = worst.min(self.score(&out.metrics) + self.bonus(&out.metrics, course));
                 if worst <= 0.0 {
                     break;
                 }
             }
             total += worst.max(0.0);
+        }
+        if by_falls {
+            return Ok(f64::MAX);
         }
         Ok(total / self.terrains().len() as f64)
     }

@@ -30,7 +30,7 @@ pub mod spec;
 pub use config::{Push, WalkConfig, cpg_sim_options};
 pub use error::WalkError;
 pub use fitness::{
-    ALPHA, Credit, GAMMA, Robust, WalkFitness, clearance_factor, fitness, gene_bounds,
+    ALPHA, Credit, GAMMA, KeepBy, Robust, WalkFitness, clearance_factor, fitness, gene_bounds,
     params_from_genes,
 };
 pub use pilot::Pilot;

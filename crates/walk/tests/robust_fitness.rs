@@ -2,7 +2,7 @@
 
 use cpg_core::ControllerConfig;
 use nao_walk::spec::Shaping;
-use nao_walk::{Robust, WalkConfig, WalkFitness, ensemble, walk};
+use nao_walk::{KeepBy, Robust, WalkConfig, WalkFitness, ensemble, walk};
 
 mod common;
 
@@ -16,6 +16,22 @@ fn short_walks() -> (nao_sim::RobotModel, WalkConfig) {
     (nao_sim::nao::model().unwrap(), config)
 }
 
+/// The metrics of `params` walked with each of the perturbations `runs`, one by one.
+fn walked(
+    fitness: &WalkFitness,
+    params: cpg_core::CpgParams,
+    runs: std::ops::RangeInclusive<usize>,
+) -> Vec<nao_sim::WalkMetrics> {
+    runs.map(|k| {
+        let mut c = fitness.config.clone();
+        c.pushes = ensemble::perturbation(k);
+        walk(&fitness.model, params, &c, &mut |_| {})
+            .unwrap()
+            .metrics
+    })
+    .collect()
+}
+
 /// Eq. 6 (as `fitness` scores one walk) of `params` walked with each of the perturbations
 /// `runs`, walked here one by one.
 fn by_hand(
@@ -23,13 +39,10 @@ fn by_hand(
     params: cpg_core::CpgParams,
     runs: std::ops::RangeInclusive<usize>,
 ) -> Vec<f64> {
-    runs.map(|k| {
-        let mut c = fitness.config.clone();
-        c.pushes = ensemble::perturbation(k);
-        let out = walk(&fitness.model, params, &c, &mut |_| {}).unwrap();
-        fitness.score(&out.metrics)
-    })
-    .collect()
+    walked(fitness, params, runs)
+        .iter()
+        .map(|m| fitness.score(m))
+        .collect()
 }
 
 #[test]
@@ -91,4 +104,37 @@ fn the_keep_score_is_the_worst_of_the_pushed_walks_and_only_asked_with_keep_push
         fitness(3).evaluate(&genes, 0).unwrap(),
         fitness(0).evaluate(&genes, 0).unwrap()
     );
+}
+
+#[test]
+fn kept_by_falls_a_genome_is_kept_at_its_nominal_score_unless_a_pushed_walk_falls() {
+    use ga::Fitness;
+    let (model, config) = short_walks();
+    let fitness = |keep_by| WalkFitness {
+        shaping: Shaping {
+            keep_pushes: 3,
+            keep_by,
+            ..Shaping::default()
+        },
+        ..WalkFitness::paper(model.clone(), config.clone())
+    };
+    // A gait that stands the pushes, and one that falls (closed-loop-gait falls at 1.5 s open
+    // loop).
+    let stands = common::walking_gait();
+    let falls = common::gait("closed-loop-gait");
+    for (params, fell) in [(stands, false), (falls, true)] {
+        let pushed = walked(&fitness(KeepBy::Falls), params, 1..=3);
+        assert_eq!(pushed.iter().any(|m| m.fell), fell, "{pushed:?}");
+        let genes: Vec<f64> = params.genes().map(f64::from).to_vec();
+        let by_falls = fitness(KeepBy::Falls).keep_score(&genes, 0).unwrap();
+        let by_score = fitness(KeepBy::Score).keep_score(&genes, 0).unwrap();
+        if fell {
+            assert_eq!((by_falls, by_score), (0.0, 0.0));
+        } else {
+            // No bound from the pushes: the kept score is the nominal one, where by score
+            // it is the worst pushed walk's.
+            assert_eq!(by_falls, f64::MAX);
+            assert!(by_score < f64::MAX && by_score > 0.0, "{by_score}");
+        }
+    }
 }

@@ -383,8 +383,12 @@ fn finish(
         m.fell
     );
     if let Some(kept) = outcome.best.kept {
+        let what = match fitness.shaping.keep_by {
+            nao_walk::KeepBy::Score => "its score under",
+            nao_walk::KeepBy::Falls => "standing",
+        };
         println!(
-            "kept for its score under {} pushes: {kept:.3}",
+            "kept for {what} {} pushes: {kept:.3}",
             fitness.shaping.keep_pushes
         );
     }

@@ -40,6 +40,7 @@ VERSION = 1
 ResetMethod = Literal["hold", "jump"]
 Robust = Literal["mean", "worst"]
 Credit = Literal["torso", "steps"]
+KeepBy = Literal["score", "falls"]
 
 
 @dataclass
@@ -194,6 +195,9 @@ class Shaping:
     #: Pushed walks (0 to 50) that the elites and the reported best must also stand: they are
     #: ranked by the worst of eq. 6 over their nominal walk and pushed runs 1 to N.
     keep_pushes: int = 0
+    #: What each of those pushed walks must do: score (the worst eq. 6 ranks the kept), or
+    #: only not fall ("falls": the nominal score ranks them; needs ``keep_pushes`` > 0).
+    keep_by: KeepBy = "score"
 
 
 @dataclass

@@ -76,6 +76,11 @@ named!(
     [crate::Credit::Torso, crate::Credit::Steps,]
 );
 named!(
+    crate::KeepBy,
+    "keep check",
+    [crate::KeepBy::Score, crate::KeepBy::Falls,]
+);
+named!(
     ga::Crossover,
     "crossover",
     [

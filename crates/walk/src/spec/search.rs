@@ -7,7 +7,7 @@ use nao_sim::RobotModel;
 use serde::{Deserialize, Serialize};
 
 use super::{Experiment, RandomCourse, WalkSpec, invalid};
-use crate::{Credit, GAMMA, Robust, WalkError, WalkFitness, gene_bounds};
+use crate::{Credit, GAMMA, KeepBy, Robust, WalkError, WalkFitness, gene_bounds};
 
 /// A search over the CPG's genes. `{}` is the paper's: each individual scored by eq. 6 on the
 /// walk's own ground, the GA's defaults.
@@ -127,10 +127,21 @@ pub struct Shaping {
     /// alone keeps and reports gaits that fall under a push of 2 mm/s.
     #[serde(skip_serializing_if = "is_zero")]
     pub keep_pushes: usize,
+    /// What each of those pushed walks must do: score (the worst eq. 6 ranks what is kept,
+    /// the default) or not fall ([`KeepBy::Falls`]: the nominal score ranks it). Why: eq. 6
+    /// charges a pushed stepping gait's new heading as lateral deviation, so by score the
+    /// kept are the gaits a push cannot turn, those that never lift a foot (measured at
+    /// paper scale, seeds 0 and 4: 0.05 m/s, no swing), while a walk must only stand a push.
+    #[serde(skip_serializing_if = "is_default")]
+    pub keep_by: KeepBy,
 }
 
 fn is_zero(n: &usize) -> bool {
     *n == 0
+}
+
+fn is_default<T: Default + PartialEq>(value: &T) -> bool {
+    *value == T::default()
 }
 
 impl Default for Shaping {
@@ -146,6 +157,7 @@ impl Default for Shaping {
             slip_penalty: 0.0,
             credit: Credit::Torso,
             keep_pushes: 0,
+            keep_by: KeepBy::Score,
         }
     }
 }
@@ -208,6 +220,11 @@ impl Shaping {
                 self.keep_pushes as f64,
                 "must be from 0 to 50",
             );
+        }
+        if self.keep_by != KeepBy::Score && self.keep_pushes == 0 {
+            return Err(WalkError::Spec {
+                reason: "keep_by `falls` needs pushed walks to check: keep_pushes is 0".into(),
+            });
         }
         Ok(())
     }
