@@ -541,9 +541,10 @@ pub struct EvolveArgs {
     #[arg(long, value_name = "torso|steps", default_value = "torso", value_parser = named::<Credit>)]
     pub credit: Credit,
     /// Pushed walks, 0 to 50, that the elites and the reported best must also stand: they are
-    /// ranked by the worst score of their nominal walk and pushed runs 1 to N (0, the paper's:
-    /// the nominal walk decides). Selection still goes by the nominal score; only the few
-    /// genomes that could be kept are walked again.
+    /// ranked by the worst score of their nominal walk and pushed runs 1 to N, or with
+    /// --keep-by falls by the nominal score if none of those falls (0, the paper's: the
+    /// nominal walk decides). Selection still goes by the nominal score; only the few genomes
+    /// that could be kept are walked again.
     #[arg(long, value_name = "N", default_value_t = 0)]
     pub keep_pushes: usize,
     /// What each pushed walk of --keep-pushes must do: score (the worst eq. 6 of them ranks

@@ -120,7 +120,8 @@ pub struct Shaping {
     /// Pushed walks, 0 to 50, that what the search keeps must also stand (0, the paper's: the
     /// nominal walk decides). With `N` > 0 the elites and the reported best are ranked by the
     /// worst of eq. 6 over their nominal walk and pushed runs 1 to `N` of
-    /// [`crate::ensemble::perturbation`] (a fall scoring 0), checked only for the few that
+    /// [`crate::ensemble::perturbation`] (a fall scoring 0; see [`Self::keep_by`] for the
+    /// other rule), checked only for the few that
     /// could be kept; roulette selection still goes by the nominal score. Why: a strict score
     /// for every individual leaves the search no slope to climb from random genes (measured:
     /// the worst of 3 pushed walks scored nothing for 35 generations), while the nominal score
