@@ -272,33 +272,50 @@ impl ga::Fitness for WalkFitness {
     /// check), else `f64::MAX`, which leaves the nominal score as the kept one.
     fn keep_score(&self, genes: &[f64], _seed: u64) -> Result<f64, String> {
         let params = params_from_genes(genes)?;
-        let by_falls = self.shaping.keep_by == KeepBy::Falls;
-        let mut config = self.config.clone();
-        let mut total = 0.0;
-        for course in self.terrains() {
-            config.sim.terrain = course.clone();
-            let mut worst = f64::INFINITY;
-            for k in 1..=self.shaping.keep_pushes {
-                let mut c = config.clone();
-                c.pushes.extend(crate::ensemble::perturbation(k));
-                let out = walk(&self.model, params, &c, &mut |_| {}).map_err(|e| e.to_string())?;
-                if by_falls {
-                    if out.metrics.fell {
+        let terrains = self.terrains();
+        if self.shaping.keep_by == KeepBy::Falls {
+            for course in terrains {
+                for metrics in self.keep_walks(params, course) {
+                    if metrics?.fell {
                         return Ok(0.0);
                     }
-                    continue;
                 }
-                worst = worst.min(self.score(&out.metrics) + self.bonus(&out.metrics, course));
+            }
+            return Ok(f64::MAX);
+        }
+        let mut total = 0.0;
+        for course in terrains {
+            let mut worst = f64::INFINITY;
+            for metrics in self.keep_walks(params, course) {
+                let m = metrics?;
+                worst = worst.min(self.score(&m) + self.bonus(&m, course));
                 if worst <= 0.0 {
                     break;
                 }
             }
             total += worst.max(0.0);
         }
-        if by_falls {
-            return Ok(f64::MAX);
-        }
-        Ok(total / self.terrains().len() as f64)
+        Ok(total / terrains.len() as f64)
+    }
+}
+
+impl WalkFitness {
+    /// Pushed runs 1 to [`Shaping::keep_pushes`] of `params` on `course`, each walked when it
+    /// is taken, so that a check that has decided walks no more.
+    fn keep_walks<'a>(
+        &'a self,
+        params: CpgParams,
+        course: &ObstacleCourse,
+    ) -> impl Iterator<Item = Result<WalkMetrics, String>> + 'a {
+        let mut config = self.config.clone();
+        config.sim.terrain = course.clone();
+        (1..=self.shaping.keep_pushes).map(move |k| {
+            let mut c = config.clone();
+            c.pushes.extend(crate::ensemble::perturbation(k));
+            walk(&self.model, params, &c, &mut |_| {})
+                .map(|out| out.metrics)
+                .map_err(|e| e.to_string())
+        })
     }
 }
 

@@ -126,7 +126,7 @@ pub struct Shaping {
     /// for every individual leaves the search no slope to climb from random genes (measured:
     /// the worst of 3 pushed walks scored nothing for 35 generations), while the nominal score
     /// alone keeps and reports gaits that fall under a push of 2 mm/s.
-    #[serde(skip_serializing_if = "is_zero")]
+    #[serde(skip_serializing_if = "is_default")]
     pub keep_pushes: usize,
     /// What each of those pushed walks must do: score (the worst eq. 6 ranks what is kept,
     /// the default) or not fall ([`KeepBy::Falls`]: the nominal score ranks it). Why: eq. 6
@@ -135,10 +135,6 @@ pub struct Shaping {
     /// paper scale, seeds 0 and 4: 0.05 m/s, no swing), while a walk must only stand a push.
     #[serde(skip_serializing_if = "is_default")]
     pub keep_by: KeepBy,
-}
-
-fn is_zero(n: &usize) -> bool {
-    *n == 0
 }
 
 fn is_default<T: Default + PartialEq>(value: &T) -> bool {
