@@ -79,19 +79,22 @@ fn main() -> anyhow::Result<()> {
     let model = nao_sim::nao::model()?;
     for gait in &args[split + 1..] {
         let params = gait_params(gait)?;
-        let feedback = gait_feedback(gait)?;
+        let feedback = if own_feedback {
+            Some(gait_feedback(gait)?)
+        } else {
+            None
+        };
         for s in &settings {
-            let mut config = if own_feedback {
-                WalkSpec {
+            let mut config = match feedback {
+                Some(feedback) => WalkSpec {
                     feedback,
                     ..WalkSpec::default()
                 }
-                .config()?
-            } else {
-                WalkConfig {
+                .config()?,
+                None => WalkConfig {
                     control: ControllerConfig::open_loop(),
                     ..WalkConfig::default()
-                }
+                },
             };
             config.sim.physics.dt = s.dt_s;
             config.sim.physics.substeps = s.substeps;
@@ -104,11 +107,7 @@ fn main() -> anyhow::Result<()> {
             let sim_s: f64 = out.iter().map(|o| o.metrics.duration_s).sum();
             println!(
                 "{gait:32} {} dt {:4.1} ms x{} pgs {:2} {:3} Hz/{}: falls {}/{} median {:.3} m swings {:4.0} clearance {:5.1} mm lat {:.3} | {:5.0}x rt ({} threads)",
-                if own_feedback {
-                    feedback.describe()
-                } else {
-                    "open loop".to_owned()
-                },
+                feedback.map_or_else(|| "open loop".to_owned(), |f| f.describe()),
                 s.dt_s * 1000.0,
                 s.substeps,
                 s.pgs_iterations,
