@@ -64,7 +64,8 @@ def perturbations(n: int) -> list[list[Push]]:
     ]
 
 
-def _summary(runs: list[dict[str, Any]]) -> dict[str, Any]:
+def summary(runs: list[dict[str, Any]]) -> dict[str, Any]:
+    """The runs' falls and the medians of their metrics."""
     def median(key: str) -> float:
         return float(statistics.median(float(r[key]) for r in runs))
 
@@ -119,6 +120,21 @@ def _rapier_metrics(r: Any) -> dict[str, Any]:
     }
 
 
+def rapier_walks(
+    genes: list[float] | None, spec: WalkSpec, pushes: Sequence[Sequence[Push]]
+) -> list[dict[str, Any]]:
+    """Rapier's walk of ``spec`` once per push list (each added to the spec's own pushes):
+    the metrics of each run, as :func:`summary` takes them."""
+    runs = []
+    for p in pushes:
+        perturbed = dataclasses.replace(spec, pushes=[
+            *spec.pushes,
+            *(nao_cpg.spec.Push(at, (float(j[0]), float(j[1]), float(j[2]))) for at, j in p),
+        ])
+        runs.append(_rapier_metrics(nao_cpg.walk(genes, perturbed)))
+    return runs
+
+
 def crosscheck(
     gait: GaitArg,
     runs: int = 7,
@@ -156,14 +172,8 @@ def crosscheck(
     except (OSError, ValueError, TypeError) as e:
         raise InputError(str(e)) from None
     pushes = perturbations(runs)
-    rapier_runs = []
-    for p in pushes:
-        perturbed = dataclasses.replace(spec, pushes=[
-            *spec.pushes,
-            *(nao_cpg.spec.Push(at, (float(j[0]), float(j[1]), float(j[2]))) for at, j in p),
-        ])
-        rapier_runs.append(_rapier_metrics(nao_cpg.walk(genes, perturbed)))
-    rapier = _summary(rapier_runs)
+    rapier_runs = rapier_walks(genes, spec, pushes)
+    rapier = summary(rapier_runs)
     out: dict[str, Any] = {
         "gait": str(gait) if gait is not None else "table4",
         "walk": Experiment(walk=spec).to_dict()["walk"],
@@ -181,9 +191,9 @@ def crosscheck(
             mujoco_nao.walk_mujoco(genes, spec=spec, pushes=p, sim=sim)
             for p in pushes
         ]
-        summary = {**_summary(mj_runs), "dt": dt}
-        ok, reason = verdict(rapier, summary)
-        out["mujoco"][contact] = summary
+        mj = {**summary(mj_runs), "dt": dt}
+        ok, reason = verdict(rapier, mj)
+        out["mujoco"][contact] = mj
         out["verdict"][contact] = {"transfers": ok, "reason": reason}
         out["per_run"]["mujoco"][contact] = mj_runs
     return out
