@@ -1,5 +1,6 @@
 """`python -m nao_cpg.evolve --transfer N`: each generation's best are walked again in MuJoCo and
-keep the lower score; the rule, its log, its resume after a kill, Ray, and its refusals."""
+keep the lower score; the rule, its log, its resume after a kill, Ray, and its refusals; and
+`--transfer-kept`, the same check on what a search with `--keep-pushes` keeps."""
 
 from __future__ import annotations
 
@@ -59,6 +60,47 @@ def test_the_best_n_are_checked_until_the_best_n_are_all_checked(tmp_path: pathl
     assert [r["generation"] for r in rows] == ["7"] * 4
     assert [float(r["mujoco_fitness"]) for r in rows] == [0.0, 16.0, 1.0, 2.5]
     assert [json.loads(r["genes"])[0] for r in rows] == [0.0, 1.0, 2.0, 3.0]
+
+
+def test_the_kept_check_walks_only_what_held_and_keeps_the_lower(tmp_path: pathlib.Path) -> None:
+    mujoco = {0.0: walked(False, 0.05), 2.0: walked(True, 0.1), 3.0: walked(False, 0.2)}
+    asked: list[float] = []
+
+    def walk(genes: list[list[float]]) -> list[dict[str, Any]]:
+        asked.extend(g[0] for g in genes)
+        return [mujoco[g[0]] for g in genes]
+
+    check = TransferCheck(TransferSettings(best=0, kept=True), Shaping(), 16.0, walk,
+                          tmp_path / "log.csv")
+    genes = [[float(i)] * 11 for i in range(4)]
+    # Keep scores: 0 held (the falls rule's "no bound"), 1 fell under a push, 2 and 3 held.
+    after = check.adjust_kept(5, genes, [sys.float_info.max, 0.0, 3.0, 9.0])
+    assert asked == [0.0, 2.0, 3.0]
+    assert after == [4.0, 0.0, 0.0, 9.0]  # MuJoCo's 4.0; 2 falls there; 3's 16.0 is no lower
+    rows = log_rows(tmp_path / "log.csv")
+    assert [r["check"] for r in rows] == ["kept"] * 3
+    assert [float(r["mujoco_fitness"]) for r in rows] == [4.0, 0.0, 16.0]
+    assert check.checked == 3
+    assert check.adjust_kept(6, genes[:2], [0.0, -1.0]) == [0.0, -1.0] and check.checked == 3
+
+
+def test_a_run_checking_what_it_keeps_reports_a_genome_mujoco_walks(tmp_path: pathlib.Path) -> None:
+    out = tmp_path / "run"
+    evolve(out, "--population", "16", "--seconds", "8", "--seed", "10", "--quiet",
+           "--generations", "3", "--elites", "2", "--keep-pushes", "2", "--keep-by", "falls",
+           "--transfer-kept", "--transfer-contact", "stiff")
+    assert json.loads((out / transfer.SETTINGS_FILE).read_text()) == {
+        "best": 0, "contact": "stiff", "kept": True}
+    rows = log_rows(out)
+    assert rows and {r["check"] for r in rows} == {"kept"}
+    best = json.loads((out / "best.json").read_text())
+    genes = [best["params"][name] for name in nao_cpg.GENE_NAMES]
+    mine = [r for r in rows if json.loads(r["genes"]) == pytest.approx(genes, rel=1e-6)]
+    assert mine, "the reported best was never walked in MuJoCo"
+    assert 0 < best["fitness"] <= float(mine[0]["mujoco_fitness"])
+    # A kept check that MuJoCo scored at 0 or below was not carried over as the best.
+    refused = [r for r in rows if float(r["mujoco_fitness"]) <= 0]
+    assert all(json.loads(r["genes"]) != pytest.approx(genes, rel=1e-6) for r in refused)
 
 
 def test_the_mujoco_score_is_eq_6_with_the_searchs_gamma_and_fall_credit() -> None:
@@ -127,7 +169,9 @@ def test_bad_transfer_options_are_named_and_exit_2(tmp_path: pathlib.Path) -> No
         (["--transfer", "2", "--transfer-contact", "sticky"], "--transfer-contact"),
         (["--transfer", "2", "--obstacles", "2"], "obstacle courses"),
         (["--transfer", "2", "--urdf", str(urdf)], "the robot of --urdf"),
-        (["--resume", str(done), "--transfer", "2"], "--transfer and --transfer-contact are refused"),
+        (["--resume", str(done), "--transfer", "2"], "--transfer-kept and --transfer-contact are refused"),
+        (["--resume", str(done), "--transfer-kept"], "--transfer-kept and --transfer-contact are refused"),
+        (["--transfer-kept"], "it needs --keep-pushes N"),
         (["--resume", str(corrupt)], "transfer.json is not a transfer check's settings"),
     ]
     for args, named in cases:

@@ -12,7 +12,9 @@ result. ``--ray-chunk N`` sends N genomes per task (default 1).
 best N walks are walked again in MuJoCo, and each keeps the lower of the two engines' scores.
 The MuJoCo walks run in worker processes here, or as Ray tasks with ``--ray``; the run's
 folder keeps the check's settings (transfer.json, which ``--resume`` reads) and each MuJoCo
-walk's scores (transfer.csv).
+walk's scores (transfer.csv). ``--transfer-kept`` (with ``--keep-pushes``) applies the check
+to what the search keeps instead: a genome that held its pushed walks is walked in MuJoCo, and
+its keep score becomes the lower of the two (with ``--transfer N`` too, both checks run).
 """
 
 from __future__ import annotations
@@ -82,33 +84,34 @@ def run(job: EvolveJob, evaluate: Evaluator, *, quiet: bool = True,
         started = time.perf_counter()
         genes = [g for _, g, _ in candidates]
         values = evaluate(genes, keep) if candidates else []
-        checked = 0
-        if keep:
-            job.tell(generation, values)
-            continue
-        if check is not None:
-            before = check.checked
+        before = check.checked if check is not None else 0
+        if check is not None and keep and check.settings.kept:
+            values = check.adjust_kept(generation, genes, values)
+        elif check is not None and not keep and check.settings.best > 0:
             values = check.adjust(generation, genes, values)
-            checked = check.checked - before
         job.tell(generation, values)
         if not quiet:
             took = time.perf_counter() - started
-            also = f" and {checked} in MuJoCo" if check is not None else ""
-            print(f"generation {generation}: {len(candidates)} walks{also} in {took:.2f} s",
+            what = "keep checks" if keep else "walks"
+            also = f" and {check.checked - before} in MuJoCo" if check is not None else ""
+            print(f"generation {generation}: {len(candidates)} {what}{also} in {took:.2f} s",
                   file=sys.stderr, flush=True)
     job.finish()
 
 
 def _add_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--transfer", type=int, metavar="N")
+    p.add_argument("--transfer-kept", action="store_true")
     p.add_argument("--transfer-contact", choices=mujoco_nao.CONTACTS, metavar="CONTACT")
 
 
 OPTIONS = _ray.Options(
     add=_add_options,
-    usage="[--transfer N [--transfer-contact CONTACT]]",
+    usage="[--transfer N] [--transfer-kept] [--transfer-contact CONTACT]",
     help="""  --transfer N       walk each generation's best N again in MuJoCo, each keeping the
                      lower of the two engines' eq. 6 scores (nao_cpg.transfer); default: off
+  --transfer-kept    with --keep-pushes: walk each genome that held its pushed walks again in
+                     MuJoCo, its keep score the lower of the two; default: off
   --transfer-contact MuJoCo's contact for it: soft, stiff or rigid (default rigid)
 """,
 )
@@ -118,15 +121,17 @@ def transfer_settings(own: argparse.Namespace, resumed: bool, out: Path
                       ) -> TransferSettings | None:
     """The run's check: the options' for a new run, the folder's for a resumed one."""
     if resumed:
-        if own.transfer is not None or own.transfer_contact is not None:
+        if own.transfer is not None or own.transfer_contact is not None or own.transfer_kept:
             raise ValueError("--resume continues the run's own transfer check (its"
-                             " transfer.json); --transfer and --transfer-contact are refused")
+                             " transfer.json); --transfer, --transfer-kept and"
+                             " --transfer-contact are refused")
         return TransferSettings.read(out)
-    if own.transfer is None:
+    if own.transfer is None and not own.transfer_kept:
         if own.transfer_contact is not None:
-            raise ValueError("--transfer-contact needs --transfer N")
+            raise ValueError("--transfer-contact needs --transfer N or --transfer-kept")
         return None
-    return TransferSettings(best=own.transfer, contact=own.transfer_contact or "rigid")
+    return TransferSettings(best=0 if own.transfer is None else own.transfer,
+                            contact=own.transfer_contact or "rigid", kept=own.transfer_kept)
 
 
 @contextmanager
@@ -176,6 +181,8 @@ def transfer_check(job: EvolveJob, settings: TransferSettings | None, resumed: b
         mujoco_nao.mujoco_pushes(experiment.walk)
     except ValueError as e:
         raise ValueError(f"--transfer: {e}") from None
+    if settings.kept and (search is None or search.fitness.keep_pushes == 0):
+        raise ValueError("--transfer-kept checks what the search keeps: it needs --keep-pushes N")
     if resumed:
         transfer.drop_rows_from(out / transfer.LOG_FILE, job.generation)
     else:

@@ -1,5 +1,6 @@
 """The transferability check of ``python -m nao_cpg.evolve --transfer N``: each generation's
-best walks are walked again in MuJoCo, and each keeps the lower of the two engines' scores.
+best walks are walked again in MuJoCo, and each keeps the lower of the two engines' scores;
+and of ``--transfer-kept``, the same check on what the search keeps only.
 
 A genetic algorithm finds the places where its simulator is wrong (Koos, Mouret and Doncieux's
 "transferability approach" answers it with a second, slower opinion on the few individuals that
@@ -10,6 +11,13 @@ smaller of its Rapier score and its MuJoCo score. Checking repeats until the bes
 change are all checked, so each generation's best (and the run's best.json) is a genome both
 engines score: a best carried on was checked in the generation that found it. Each check is a pure function of the genes, so the run stays reproducible from
 its seed and resumes to the same end.
+
+With ``--transfer-kept`` (and ``--keep-pushes``) selection is left to Rapier's scores and the
+check is applied where the search keeps: a genome whose pushed walks held in Rapier is walked
+once in MuJoCo, and its keep score (what ranks the elites and the reported best) becomes the
+lower of its Rapier keep score and its MuJoCo score. So the early, small Rapier scores the
+search climbs on are untouched, and what it carries over and reports is a genome both
+engines walk.
 """
 
 from __future__ import annotations
@@ -30,26 +38,31 @@ SETTINGS_FILE = "transfer.json"
 #: One row per MuJoCo walk: generation, the Rapier and MuJoCo scores, the walk, the genes.
 LOG_FILE = "transfer.csv"
 LOG_HEADER = ["generation", "rapier_fitness", "mujoco_fitness", "mujoco_distance_m",
-              "mujoco_lateral_deviation_m", "mujoco_fell", "genes"]
+              "mujoco_lateral_deviation_m", "mujoco_fell", "genes", "check"]
 
 Checker = Callable[[list[list[float]]], list[dict[str, Any]]]
 
 
 @dataclass(frozen=True)
 class TransferSettings:
-    """How many of a generation's best are checked, and under which MuJoCo contact."""
+    """How many of a generation's best are checked (0: none), whether what the search keeps is
+    checked, and under which MuJoCo contact."""
 
     best: int
     contact: Contact = "rigid"
+    kept: bool = False
 
     def __post_init__(self) -> None:
-        if self.best < 1:
+        if self.best < (0 if self.kept else 1):
             raise ValueError(f"--transfer must be at least 1, got {self.best}")
         if self.contact not in CONTACTS:
             raise ValueError(f"--transfer-contact must be one of {CONTACTS}, got {self.contact!r}")
 
     def to_json(self) -> str:
-        return json.dumps({"best": self.best, "contact": self.contact}, indent=2) + "\n"
+        d: dict[str, Any] = {"best": self.best, "contact": self.contact}
+        if self.kept:
+            d["kept"] = True
+        return json.dumps(d, indent=2) + "\n"
 
     @staticmethod
     def read(out: Path) -> TransferSettings | None:
@@ -59,7 +72,10 @@ class TransferSettings:
             return None
         try:
             d = json.loads(path.read_text(encoding="utf-8"))
-            return TransferSettings(best=int(d["best"]), contact=d["contact"])
+            kept = d.get("kept", False)
+            if not isinstance(kept, bool):
+                raise TypeError(f"kept must be true or false, got {kept!r}")
+            return TransferSettings(best=int(d["best"]), contact=d["contact"], kept=kept)
         except (OSError, ValueError, KeyError, TypeError) as e:
             raise ValueError(f"{path} is not a transfer check's settings: {e}") from None
 
@@ -140,12 +156,35 @@ class TransferCheck:
             for i, m in zip(todo, walks):
                 score = mujoco_score(m, self.shaping.gamma, self.shaping.fall_credit,
                                      self.seconds)
-                rows.append([generation, out[i], score, m["distance_m"],
-                             m["lateral_deviation_m"], m["fell"], json.dumps(list(genes[i]))])
+                rows.append(self._row(generation, out[i], score, m, genes[i], "best"))
                 out[i] = min(out[i], score) if math.isfinite(score) else 0.0
                 done.add(i)
             self.checked += len(todo)
             self._append(rows)
+
+    def adjust_kept(self, generation: int, genes: Sequence[Sequence[float]],
+                    keep_scores: Sequence[float]) -> list[float]:
+        """The keep scores after the check of what the search keeps: each that held in Rapier
+        (above 0) becomes the lower of it and the genome's MuJoCo score."""
+        out = [float(v) for v in keep_scores]
+        todo = [i for i, v in enumerate(out) if v > 0]
+        if not todo:
+            return out
+        walks = self.walk([list(map(float, genes[i])) for i in todo])
+        rows = []
+        for i, m in zip(todo, walks):
+            score = mujoco_score(m, self.shaping.gamma, self.shaping.fall_credit, self.seconds)
+            rows.append(self._row(generation, out[i], score, m, genes[i], "kept"))
+            out[i] = min(out[i], score) if math.isfinite(score) else 0.0
+        self.checked += len(todo)
+        self._append(rows)
+        return out
+
+    @staticmethod
+    def _row(generation: int, rapier: float, mujoco: float, m: dict[str, Any],
+             genes: Sequence[float], check: str) -> list[Any]:
+        return [generation, rapier, mujoco, m["distance_m"], m["lateral_deviation_m"], m["fell"],
+                json.dumps(list(genes)), check]
 
     def _append(self, rows: list[list[Any]]) -> None:
         if self.log is None:
