@@ -84,6 +84,20 @@ def test_the_kept_check_walks_only_what_held_and_keeps_the_lower(tmp_path: pathl
     assert check.adjust_kept(6, genes[:2], [0.0, -1.0]) == [0.0, -1.0] and check.checked == 3
 
 
+def test_by_falls_the_kept_check_is_the_cross_checks_verdict(tmp_path: pathlib.Path) -> None:
+    def mj(fell: bool, distance: float, rapier: float) -> dict[str, Any]:
+        return {**walked(fell, distance / 16, 0.3), "rapier_distance_m": rapier}
+
+    mujoco = [mj(False, 0.6, 1.0), mj(False, 0.59, 1.0), mj(True, 1.0, 1.0), mj(False, 0.2, -0.1)]
+    check = TransferCheck(TransferSettings(best=0, kept=True), Shaping(keep_by="falls"), 16.0,
+                          lambda genes: mujoco[: len(genes)], tmp_path / "log.csv")
+    genes = [[float(i)] * 11 for i in range(4)]
+    # Eq. 6 in MuJoCo is below 0 for all four (0.3 m off the line): by falls it does not count.
+    assert check.adjust_kept(0, genes, [7.0, 7.0, 7.0, 7.0]) == [7.0, 0.0, 0.0, 0.0]
+    assert [float(r["rapier_distance_m"]) for r in log_rows(tmp_path / "log.csv")] == [
+        1.0, 1.0, 1.0, -0.1]
+
+
 def test_a_run_checking_what_it_keeps_reports_a_genome_mujoco_walks(tmp_path: pathlib.Path) -> None:
     out = tmp_path / "run"
     evolve(out, "--population", "16", "--seconds", "8", "--seed", "10", "--quiet",
@@ -97,10 +111,10 @@ def test_a_run_checking_what_it_keeps_reports_a_genome_mujoco_walks(tmp_path: pa
     genes = [best["params"][name] for name in nao_cpg.GENE_NAMES]
     mine = [r for r in rows if json.loads(r["genes"]) == pytest.approx(genes, rel=1e-6)]
     assert mine, "the reported best was never walked in MuJoCo"
-    assert 0 < best["fitness"] <= float(mine[0]["mujoco_fitness"])
-    # A kept check that MuJoCo scored at 0 or below was not carried over as the best.
-    refused = [r for r in rows if float(r["mujoco_fitness"]) <= 0]
-    assert all(json.loads(r["genes"]) != pytest.approx(genes, rel=1e-6) for r in refused)
+    # By falls, the cross-check's verdict decides: MuJoCo stood and went 60% of Rapier's way.
+    assert mine[0]["mujoco_fell"] == "False"
+    assert float(mine[0]["mujoco_distance_m"]) >= 0.6 * float(mine[0]["rapier_distance_m"]) > 0
+    assert best["fitness"] > 0
 
 
 def test_the_mujoco_score_is_eq_6_with_the_searchs_gamma_and_fall_credit() -> None:

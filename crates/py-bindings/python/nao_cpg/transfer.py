@@ -14,10 +14,12 @@ its seed and resumes to the same end.
 
 With ``--transfer-kept`` (and ``--keep-pushes``) selection is left to Rapier's scores and the
 check is applied where the search keeps: a genome whose pushed walks held in Rapier is walked
-once in MuJoCo, and its keep score (what ranks the elites and the reported best) becomes the
-lower of its Rapier keep score and its MuJoCo score. So the early, small Rapier scores the
-search climbs on are untouched, and what it carries over and reports is a genome both
-engines walk.
+once in MuJoCo and judged by the search's keep rule. By score, its keep score (what ranks the
+elites and the reported best) becomes the lower of its Rapier keep score and its MuJoCo
+score; by falls, the cross-check's verdict decides, as the falls decided the pushes: it is
+kept, at its own score, if MuJoCo's walk does not fall and goes at least 60% of Rapier's
+distance. So the early, small Rapier scores the search climbs on are untouched, and what it
+carries over and reports is a genome both engines walk.
 """
 
 from __future__ import annotations
@@ -30,6 +32,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from .crosscheck import MIN_DISTANCE_RATIO
 from .mujoco_nao import CONTACTS, Contact
 from .spec import Shaping
 
@@ -38,7 +41,7 @@ SETTINGS_FILE = "transfer.json"
 #: One row per MuJoCo walk: generation, the Rapier and MuJoCo scores, the walk, the genes.
 LOG_FILE = "transfer.csv"
 LOG_HEADER = ["generation", "rapier_fitness", "mujoco_fitness", "mujoco_distance_m",
-              "mujoco_lateral_deviation_m", "mujoco_fell", "genes", "check"]
+              "mujoco_lateral_deviation_m", "mujoco_fell", "genes", "check", "rapier_distance_m"]
 
 Checker = Callable[[list[list[float]]], list[dict[str, Any]]]
 
@@ -107,13 +110,24 @@ def mujoco_score(metrics: dict[str, Any], gamma: float, fall_credit: float = 0.0
     return 80.0 * float(metrics["velocity_mps"]) - gamma * dev
 
 
+def transfers(metrics: dict[str, Any]) -> bool:
+    """The cross-check's verdict on one walk: MuJoCo's does not fall and goes at least
+    ``MIN_DISTANCE_RATIO`` of Rapier's distance, forward."""
+    rapier = float(metrics["rapier_distance_m"])
+    return (not metrics["fell"] and rapier > 0
+            and float(metrics["distance_m"]) >= MIN_DISTANCE_RATIO * rapier)
+
+
 # The MuJoCo robot of each worker process, built once per (settings, contact).
 _SIM: dict[tuple[str, str], Any] = {}
 
 
 def walk_chunk(spec: tuple[str, str], genes: list[list[float]]) -> list[dict[str, Any]]:
     """A worker's job: the MuJoCo walks of ``genes`` under the search's walk spec (``spec``
-    is the run's settings JSON and the contact)."""
+    is the run's settings JSON and the contact), each with the distance of the same walk in
+    Rapier (``rapier_distance_m``), which the cross-check's ratio compares with."""
+    import nao_cpg
+
     from . import mujoco_nao
     from .spec import Experiment
 
@@ -125,7 +139,8 @@ def walk_chunk(spec: tuple[str, str], genes: list[list[float]]) -> list[dict[str
         _SIM[key] = (Experiment.from_json(settings).walk,
                      mujoco_nao.NaoMujoco(contact=c, dt=mujoco_nao.step_for(c)))
     walk, sim = _SIM[key]
-    return [mujoco_nao.walk_mujoco(g, spec=walk, sim=sim) for g in genes]
+    return [{**mujoco_nao.walk_mujoco(g, spec=walk, sim=sim),
+             "rapier_distance_m": float(nao_cpg.walk(g, walk).distance_m)} for g in genes]
 
 
 @dataclass
@@ -165,7 +180,7 @@ class TransferCheck:
     def adjust_kept(self, generation: int, genes: Sequence[Sequence[float]],
                     keep_scores: Sequence[float]) -> list[float]:
         """The keep scores after the check of what the search keeps: each that held in Rapier
-        (above 0) becomes the lower of it and the genome's MuJoCo score."""
+        (above 0) is judged by the search's keep rule (see the module's docstring)."""
         out = [float(v) for v in keep_scores]
         todo = [i for i, v in enumerate(out) if v > 0]
         if not todo:
@@ -175,7 +190,10 @@ class TransferCheck:
         for i, m in zip(todo, walks):
             score = mujoco_score(m, self.shaping.gamma, self.shaping.fall_credit, self.seconds)
             rows.append(self._row(generation, out[i], score, m, genes[i], "kept"))
-            out[i] = min(out[i], score) if math.isfinite(score) else 0.0
+            if self.shaping.keep_by == "falls":
+                out[i] = out[i] if transfers(m) else 0.0
+            else:
+                out[i] = min(out[i], score) if math.isfinite(score) else 0.0
         self.checked += len(todo)
         self._append(rows)
         return out
@@ -184,7 +202,7 @@ class TransferCheck:
     def _row(generation: int, rapier: float, mujoco: float, m: dict[str, Any],
              genes: Sequence[float], check: str) -> list[Any]:
         return [generation, rapier, mujoco, m["distance_m"], m["lateral_deviation_m"], m["fell"],
-                json.dumps(list(genes)), check]
+                json.dumps(list(genes)), check, m.get("rapier_distance_m", "")]
 
     def _append(self, rows: list[list[Any]]) -> None:
         if self.log is None:
