@@ -53,6 +53,18 @@ def test_each_rule_is_named_when_missed(case: dict[str, object], named: str) -> 
     assert len(missing) == 1 and named in missing[0], missing
 
 
+def test_slides_and_veers_are_noted_not_failed() -> None:
+    stepping = {"distance_m": 1.8, "swings": 40, "forward_slip_m": 0.3}
+    straight = {"lateral_deviation_m": 0.04, "swings": 38}
+    assert acceptance.notes(stepping, straight) == []
+    slide = acceptance.notes({**stepping, "swings": 2}, straight)
+    assert slide == ["slides in Rapier: 2 swings, forward slip 0.30 of 1.80 m"]
+    assert acceptance.notes({**stepping, "forward_slip_m": 1.0}, straight)[0].startswith(
+        "slides in Rapier: 40 swings, forward slip 1.00 of 1.80 m")
+    assert acceptance.notes(stepping, {**straight, "lateral_deviation_m": 1.3}) == [
+        "veers in MuJoCo: 1.30 m off the line (median), 38 swings"]
+
+
 def test_the_best_gait_meets_it_and_an_artifact_does_not(
         capsys: pytest.CaptureFixture[str], tmp_path: pathlib.Path) -> None:
     run = tmp_path / "run"
@@ -63,7 +75,8 @@ def test_the_best_gait_meets_it_and_an_artifact_does_not(
     rows = [line for line in out.splitlines() if line.startswith("| ")]
     assert rows[1].startswith(f"| {run / 'best.json'} (open loop") and rows[1].endswith("| yes |")
     assert rows[2].startswith(f"| {SEED_2} (") and rows[2].endswith("| no |")
-    assert f"{SEED_2}: the nominal walk falls" in out
+    assert f"{SEED_2}: misses the nominal walk falls" in out
+    assert f"{SEED_2}: note: slides in Rapier: 1 swings" in out
     assert "1 of 2 meet the acceptance" in out
 
 

@@ -15,8 +15,10 @@ runs, the first nominal. A gait meets the acceptance when
 - and Rapier at the finer step (1 ms, all else the same) is held to the same rule as MuJoCo:
   a gait that only the default step believes is an artifact of it.
 
-Prints one Markdown row per gait and what each failing gait misses. Exit code 0 when every
-gait meets it, 1 when one does not, 2 on bad input.
+Prints one Markdown row per gait and what each failing gait misses, and notes what the
+acceptance does not ask but a reader should know: a gait that slides in Rapier rather than
+stepping, and pushed runs that veer in MuJoCo. Exit code 0 when every gait meets it, 1 when
+one does not, 2 on bad input.
 """
 
 from __future__ import annotations
@@ -41,6 +43,10 @@ MAX_LATERAL_M = 0.05
 MAX_FALLS = 0
 #: The finer step the walk must survive, s.
 FINE_DT = 0.001
+#: A note, not a rule: a nominal walk with fewer swings, or more of its distance in forward
+#: slip, slides rather than steps.
+MIN_SWINGS = 8
+MAX_SLIP_SHARE = 0.5
 
 
 def gait_file(arg: str | Path) -> Path:
@@ -84,9 +90,24 @@ def judge(nominal: dict[str, Any], seconds: float, rapier: dict[str, Any],
     return missing
 
 
+def notes(nominal: dict[str, Any], mujoco: dict[str, Any]) -> list[str]:
+    """What the acceptance does not ask but a reader of its verdict should know: whether the
+    nominal walk slides in Rapier, and whether MuJoCo's runs veer off the line."""
+    out = []
+    slip, distance = nominal["forward_slip_m"], nominal["distance_m"]
+    if nominal["swings"] < MIN_SWINGS or (distance > 0 and slip > MAX_SLIP_SHARE * distance):
+        out.append(f"slides in Rapier: {nominal['swings']} swings, forward slip {slip:.2f} of"
+                   f" {distance:.2f} m")
+    if mujoco["lateral_deviation_m"] > MAX_LATERAL_M:
+        out.append(f"veers in MuJoCo: {mujoco['lateral_deviation_m']:.2f} m off the line"
+                   f" (median), {mujoco['swings']:.0f} swings")
+    return out
+
+
 def check(gait: Path, runs: int = 7, fine_dt: float = FINE_DT) -> dict[str, Any]:
     """Walks ``gait`` as :mod:`nao_cpg.acceptance` says and returns its figures: the nominal
-    run, the three summaries, and ``missing``, what it misses (empty: it meets the acceptance).
+    run, the three summaries, ``missing``, what it misses (empty: it meets the acceptance), and
+    :func:`notes`.
     Raises :class:`InputError` on bad input."""
     if not fine_dt > 0:
         raise InputError(f"the finer step must be positive, got {fine_dt}")
@@ -117,6 +138,7 @@ def check(gait: Path, runs: int = 7, fine_dt: float = FINE_DT) -> dict[str, Any]
         "fine": {**fine, "dt": fine_dt},
         "mujoco": mujoco,
         "missing": judge(nominal, spec.seconds, rapier, fine, mujoco),
+        "notes": notes(nominal, mujoco),
     }
 
 
@@ -184,7 +206,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     else:
         for r in results:
             if r["missing"]:
-                print(f"{r['gait']}: " + "; ".join(r["missing"]))
+                print(f"{r['gait']}: misses " + "; ".join(r["missing"]))
+            if r["notes"]:
+                print(f"{r['gait']}: note: " + "; ".join(r["notes"]))
         print(f"{sum(not r['missing'] for r in results)} of {len(results)} meet the acceptance"
               f" (finer step {1000 * args.fine_dt:g} ms, MuJoCo rigid)")
     return 0 if all(not r["missing"] for r in results) else 1
