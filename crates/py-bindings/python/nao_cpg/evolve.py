@@ -13,8 +13,9 @@ best N walks are walked again in MuJoCo, and each keeps the lower of the two eng
 The MuJoCo walks run in worker processes here, or as Ray tasks with ``--ray``; the run's
 folder keeps the check's settings (transfer.json, which ``--resume`` reads) and each MuJoCo
 walk's scores (transfer.csv). ``--transfer-kept`` (with ``--keep-pushes``) applies the check
-to what the search keeps instead: a genome that held its pushed walks is walked in MuJoCo, and
-its keep score becomes the lower of the two (with ``--transfer N`` too, both checks run).
+to what the search keeps instead: a genome that held its pushed walks is walked in MuJoCo and
+judged by the search's keep rule (:mod:`nao_cpg.transfer`; with ``--transfer N`` too, both
+checks run).
 """
 
 from __future__ import annotations
@@ -111,7 +112,8 @@ OPTIONS = _ray.Options(
     help="""  --transfer N       walk each generation's best N again in MuJoCo, each keeping the
                      lower of the two engines' eq. 6 scores (nao_cpg.transfer); default: off
   --transfer-kept    with --keep-pushes: walk each genome that held its pushed walks again in
-                     MuJoCo, its keep score the lower of the two; default: off
+                     MuJoCo and keep it only if MuJoCo agrees (by the keep rule: the lower
+                     score, or with --keep-by falls the cross-check's verdict); default: off
   --transfer-contact MuJoCo's contact for it: soft, stiff or rigid (default rigid)
 """,
 )

@@ -38,7 +38,8 @@ from .spec import Shaping
 
 #: What a run's folder records of its check, so that ``--resume`` checks as the run began.
 SETTINGS_FILE = "transfer.json"
-#: One row per MuJoCo walk: generation, the Rapier and MuJoCo scores, the walk, the genes.
+#: One row per MuJoCo walk: generation, the Rapier and MuJoCo scores, the walk, the genes,
+#: which check walked it and the distance of the same walk in Rapier.
 LOG_FILE = "transfer.csv"
 LOG_HEADER = ["generation", "rapier_fitness", "mujoco_fitness", "mujoco_distance_m",
               "mujoco_lateral_deviation_m", "mujoco_fell", "genes", "check", "rapier_distance_m"]
