@@ -167,16 +167,9 @@ class TransferCheck:
             todo = [i for i in order[: self.settings.best] if out[i] > 0 and i not in done]
             if not todo:
                 return out
-            walks = self.walk([list(map(float, genes[i])) for i in todo])
-            rows = []
-            for i, m in zip(todo, walks):
-                score = mujoco_score(m, self.shaping.gamma, self.shaping.fall_credit,
-                                     self.seconds)
-                rows.append(self._row(generation, out[i], score, m, genes[i], "best"))
+            for i, _, score in self._check(generation, genes, out, todo, "best"):
                 out[i] = min(out[i], score) if math.isfinite(score) else 0.0
                 done.add(i)
-            self.checked += len(todo)
-            self._append(rows)
 
     def adjust_kept(self, generation: int, genes: Sequence[Sequence[float]],
                     keep_scores: Sequence[float]) -> list[float]:
@@ -184,26 +177,31 @@ class TransferCheck:
         (above 0) is judged by the search's keep rule (see the module's docstring)."""
         out = [float(v) for v in keep_scores]
         todo = [i for i, v in enumerate(out) if v > 0]
-        if not todo:
-            return out
-        walks = self.walk([list(map(float, genes[i])) for i in todo])
-        rows = []
-        for i, m in zip(todo, walks):
-            score = mujoco_score(m, self.shaping.gamma, self.shaping.fall_credit, self.seconds)
-            rows.append(self._row(generation, out[i], score, m, genes[i], "kept"))
+        for i, m, score in self._check(generation, genes, out, todo, "kept"):
             if self.shaping.keep_by == "falls":
                 out[i] = out[i] if transfers(m) else 0.0
             else:
                 out[i] = min(out[i], score) if math.isfinite(score) else 0.0
+        return out
+
+    def _check(self, generation: int, genes: Sequence[Sequence[float]], rapier: list[float],
+               todo: list[int], check: str) -> list[tuple[int, dict[str, Any], float]]:
+        """Walks genomes ``todo`` in MuJoCo and logs each beside its Rapier value: per genome,
+        its index, MuJoCo's metrics and MuJoCo's eq. 6 score."""
+        if not todo:
+            return []
+        walks = self.walk([list(map(float, genes[i])) for i in todo])
+        out = []
+        rows = []
+        for i, m in zip(todo, walks):
+            score = mujoco_score(m, self.shaping.gamma, self.shaping.fall_credit, self.seconds)
+            rows.append([generation, rapier[i], score, m["distance_m"], m["lateral_deviation_m"],
+                         m["fell"], json.dumps(list(genes[i])), check,
+                         m.get("rapier_distance_m", "")])
+            out.append((i, m, score))
         self.checked += len(todo)
         self._append(rows)
         return out
-
-    @staticmethod
-    def _row(generation: int, rapier: float, mujoco: float, m: dict[str, Any],
-             genes: Sequence[float], check: str) -> list[Any]:
-        return [generation, rapier, mujoco, m["distance_m"], m["lateral_deviation_m"], m["fell"],
-                json.dumps(list(genes)), check, m.get("rapier_distance_m", "")]
 
     def _append(self, rows: list[list[Any]]) -> None:
         if self.log is None:
