@@ -56,13 +56,16 @@ def test_each_rule_is_named_when_missed(case: dict[str, object], named: str) -> 
 def test_slides_and_veers_are_noted_not_failed() -> None:
     stepping = {"distance_m": 1.8, "swings": 40, "forward_slip_m": 0.3}
     straight = {"lateral_deviation_m": 0.04, "swings": 38}
-    assert acceptance.notes(stepping, straight) == []
-    slide = acceptance.notes({**stepping, "swings": 2}, straight)
+    assert acceptance.notes(stepping, 16.0, straight) == []
+    slide = acceptance.notes({**stepping, "swings": 2}, 16.0, straight)
     assert slide == ["slides in Rapier: 2 swings, forward slip 0.30 of 1.80 m"]
-    assert acceptance.notes({**stepping, "forward_slip_m": 1.0}, straight)[0].startswith(
+    assert acceptance.notes({**stepping, "forward_slip_m": 1.0}, 16.0, straight)[0].startswith(
         "slides in Rapier: 40 swings, forward slip 1.00 of 1.80 m")
-    assert acceptance.notes(stepping, {**straight, "lateral_deviation_m": 1.3}) == [
+    assert acceptance.notes(stepping, 16.0, {**straight, "lateral_deviation_m": 1.3}) == [
         "veers in MuJoCo: 1.30 m off the line (median), 38 swings"]
+    # The search's rule, a rate: 4 swings in 8 s step.
+    assert acceptance.notes({**stepping, "swings": 4}, 8.0, straight) == []
+    assert acceptance.MIN_SWING_RATE_HZ * 16 == 8 and acceptance.MAX_SLIP_SHARE == 0.5
 
 
 def test_the_best_gait_meets_it_and_an_artifact_does_not(

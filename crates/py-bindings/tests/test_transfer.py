@@ -17,7 +17,7 @@ from test_evolve import evolve, kill_after_a_checkpoint, ray_address, result
 
 import nao_cpg
 from nao_cpg import transfer
-from nao_cpg.spec import Shaping
+from nao_cpg.spec import KeepBy, Shaping
 from nao_cpg.transfer import TransferCheck, TransferSettings
 
 # A small search whose first generation already has walks that score: 8 s walks, seed 10.
@@ -84,12 +84,14 @@ def test_the_kept_check_walks_only_what_held_and_keeps_the_lower(tmp_path: pathl
     assert check.adjust_kept(6, genes[:2], [0.0, -1.0]) == [0.0, -1.0] and check.checked == 3
 
 
-def test_by_falls_the_kept_check_is_the_cross_checks_verdict(tmp_path: pathlib.Path) -> None:
+@pytest.mark.parametrize("keep_by", ["falls", "steps"])
+def test_by_falls_the_kept_check_is_the_cross_checks_verdict(
+        tmp_path: pathlib.Path, keep_by: KeepBy) -> None:
     def mj(fell: bool, distance: float, rapier: float) -> dict[str, Any]:
         return {**walked(fell, distance / 16, 0.3), "rapier_distance_m": rapier}
 
     mujoco = [mj(False, 0.6, 1.0), mj(False, 0.59, 1.0), mj(True, 1.0, 1.0), mj(False, 0.2, -0.1)]
-    check = TransferCheck(TransferSettings(best=0, kept=True), Shaping(keep_by="falls"), 16.0,
+    check = TransferCheck(TransferSettings(best=0, kept=True), Shaping(keep_by=keep_by), 16.0,
                           lambda genes: mujoco[: len(genes)], tmp_path / "log.csv")
     genes = [[float(i)] * 11 for i in range(4)]
     # Eq. 6 in MuJoCo is below 0 for all four (0.3 m off the line): by falls it does not count.

@@ -121,6 +121,24 @@ pub enum KeepBy {
     /// Not fall: the kept score is the nominal walk's if no pushed walk falls, else 0. A push
     /// turns a stepping gait, and eq. 6's γ·dev charges the new heading as if it were drift.
     Falls,
+    /// Not fall, and step: as [`KeepBy::Falls`], and the nominal walk must also [`steps`]. A
+    /// search kept by falls alone reports gaits that slide their feet in Rapier and shuffle in
+    /// MuJoCo.
+    Steps,
+}
+
+/// Swings per second, both feet together, that a walk must make to step rather than slide
+/// (8 in the paper's 16 s).
+pub const MIN_SWING_RATE_HZ: f64 = 0.5;
+/// The largest share of a walk's distance that may be forward slip for it to step.
+pub const MAX_SLIP_SHARE: f64 = 0.5;
+
+/// Whether the walk `m` of `seconds` steps: it does not fall, swings at least
+/// [`MIN_SWING_RATE_HZ`] and slips forward no more than [`MAX_SLIP_SHARE`] of its distance.
+pub fn steps(m: &WalkMetrics, seconds: f64) -> bool {
+    !m.fell
+        && m.swings as f64 >= MIN_SWING_RATE_HZ * seconds
+        && m.forward_slip_m <= MAX_SLIP_SHARE * m.distance_m.max(0.0)
 }
 
 /// The factor by which [`Shaping::clearance_m`] scales a walk's score.
@@ -269,14 +287,22 @@ impl ga::Fitness for WalkFitness {
     /// Per course, the worst score of pushed runs 1 to [`Shaping::keep_pushes`] (stopping at
     /// the first that scores nothing), then their mean over the courses. With
     /// [`KeepBy::Falls`]: 0 if one of them falls on any course (the first fall ends the
-    /// check), else `f64::MAX`, which leaves the nominal score as the kept one.
+    /// check), else `f64::MAX`, which leaves the nominal score as the kept one; with
+    /// [`KeepBy::Steps`] also 0 if a nominal walk does not [`steps`] (walked first, since a
+    /// slide is the likelier reason to refuse).
     fn keep_score(&self, genes: &[f64], _seed: u64) -> Result<f64, String> {
         let params = params_from_genes(genes)?;
         let terrains = self.terrains();
-        if self.shaping.keep_by == KeepBy::Falls {
+        let keep_by = self.shaping.keep_by;
+        if keep_by != KeepBy::Score {
+            let seconds = self.config.seconds;
             for course in terrains {
-                for metrics in self.keep_walks(params, course) {
-                    if metrics?.fell {
+                if keep_by == KeepBy::Steps && !steps(&self.keep_walk(params, course, 0)?, seconds)
+                {
+                    return Ok(0.0);
+                }
+                for k in 1..=self.shaping.keep_pushes {
+                    if self.keep_walk(params, course, k)?.fell {
                         return Ok(0.0);
                     }
                 }
@@ -286,7 +312,8 @@ impl ga::Fitness for WalkFitness {
         let mut total = 0.0;
         for course in terrains {
             let mut worst = f64::INFINITY;
-            for metrics in self.keep_walks(params, course) {
+            for metrics in (1..=self.shaping.keep_pushes).map(|k| self.keep_walk(params, course, k))
+            {
                 let m = metrics?;
                 worst = worst.min(self.score(&m) + self.bonus(&m, course));
                 if worst <= 0.0 {
@@ -300,22 +327,20 @@ impl ga::Fitness for WalkFitness {
 }
 
 impl WalkFitness {
-    /// Pushed runs 1 to [`Shaping::keep_pushes`] of `params` on `course`, each walked when it
-    /// is taken, so that a check that has decided walks no more.
-    fn keep_walks<'a>(
-        &'a self,
+    /// Run `k` of [`crate::ensemble::perturbation`] (0: the nominal walk) of `params` on
+    /// `course`, walked one at a time so that a check that has decided walks no more.
+    fn keep_walk(
+        &self,
         params: CpgParams,
         course: &ObstacleCourse,
-    ) -> impl Iterator<Item = Result<WalkMetrics, String>> + 'a {
+        k: usize,
+    ) -> Result<WalkMetrics, String> {
         let mut config = self.config.clone();
         config.sim.terrain = course.clone();
-        (1..=self.shaping.keep_pushes).map(move |k| {
-            let mut c = config.clone();
-            c.pushes.extend(crate::ensemble::perturbation(k));
-            walk(&self.model, params, &c, &mut |_| {})
-                .map(|out| out.metrics)
-                .map_err(|e| e.to_string())
-        })
+        config.pushes.extend(crate::ensemble::perturbation(k));
+        walk(&self.model, params, &config, &mut |_| {})
+            .map(|out| out.metrics)
+            .map_err(|e| e.to_string())
     }
 }
 
@@ -349,6 +374,21 @@ mod tests {
             swing_advance_m: 1.6,
             torso_path: Vec::new(),
         }
+    }
+
+    #[test]
+    fn a_walk_steps_with_enough_swings_and_little_slip() {
+        let walk = |fell, swings, slip| WalkMetrics {
+            fell,
+            forward_slip_m: slip,
+            ..metrics(0.0, swings)
+        };
+        // 8 swings in 16 s, half the distance slip: still a step.
+        assert!(steps(&walk(false, 8, 0.8), 16.0));
+        assert!(!steps(&walk(false, 7, 0.0), 16.0), "too few swings");
+        assert!(!steps(&walk(false, 40, 0.81), 16.0), "mostly slip");
+        assert!(!steps(&walk(true, 40, 0.0), 16.0), "a fall");
+        assert!(steps(&walk(false, 2, 0.0), 4.0), "the rate, not the count");
     }
 
     #[test]

@@ -138,3 +138,39 @@ fn kept_by_falls_a_genome_is_kept_at_its_nominal_score_unless_a_pushed_walk_fall
         }
     }
 }
+
+#[test]
+fn kept_by_steps_a_slide_that_stands_the_pushes_is_not_kept() {
+    use ga::Fitness;
+    let (model, config) = short_walks();
+    let fitness = |keep_by| WalkFitness {
+        shaping: Shaping {
+            keep_pushes: 3,
+            keep_by,
+            ..Shaping::default()
+        },
+        ..WalkFitness::paper(model.clone(), config.clone())
+    };
+    // jump-gait steps; slide-gait stands the pushes without lifting a foot.
+    for (name, stepping) in [("jump-gait", true), ("slide-gait", false)] {
+        let params = common::gait(name);
+        let runs = walked(&fitness(KeepBy::Steps), params, 0..=3);
+        assert!(runs.iter().all(|m| !m.fell), "{name} falls: {runs:?}");
+        assert_eq!(
+            nao_walk::steps(&runs[0], config.seconds),
+            stepping,
+            "{name}: {} swings, slip {} of {} m",
+            runs[0].swings,
+            runs[0].forward_slip_m,
+            runs[0].distance_m
+        );
+        let genes: Vec<f64> = params.genes().map(f64::from).to_vec();
+        assert_eq!(
+            fitness(KeepBy::Falls).keep_score(&genes, 0).unwrap(),
+            f64::MAX,
+            "{name}"
+        );
+        let by_steps = fitness(KeepBy::Steps).keep_score(&genes, 0).unwrap();
+        assert_eq!(by_steps, if stepping { f64::MAX } else { 0.0 }, "{name}");
+    }
+}

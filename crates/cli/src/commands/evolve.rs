@@ -386,6 +386,7 @@ fn finish(
         let what = match fitness.shaping.keep_by {
             nao_walk::KeepBy::Score => "its score under",
             nao_walk::KeepBy::Falls => "standing",
+            nao_walk::KeepBy::Steps => "stepping and standing",
         };
         println!(
             "kept for {what} {} pushes: {kept:.3}",

@@ -24,6 +24,8 @@ __all__ = [
     "FitnessError",
     "GENE_NAMES",
     "GYRO_LIMIT_RAD",
+    "MAX_SLIP_SHARE",
+    "MIN_SWING_RATE_HZ",
     "INTEGRAL_LIMIT_RAD",
     "GaResult",
     "GeneError",
@@ -78,6 +80,8 @@ JOINT_NAMES: list[str]
 GENE_NAMES: list[str]
 INTEGRAL_LIMIT_RAD: float
 GYRO_LIMIT_RAD: float
+MIN_SWING_RATE_HZ: float
+MAX_SLIP_SHARE: float
 
 class NaoCpgError(Exception): ...
 class InvalidParameterError(NaoCpgError, ValueError): ...

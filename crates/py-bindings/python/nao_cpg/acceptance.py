@@ -43,10 +43,10 @@ MAX_LATERAL_M = 0.05
 MAX_FALLS = 0
 #: The finer step the walk must survive, s.
 FINE_DT = 0.001
-#: A note, not a rule: a nominal walk with fewer swings, or more of its distance in forward
-#: slip, slides rather than steps.
-MIN_SWINGS = 8
-MAX_SLIP_SHARE = 0.5
+#: A note, not a rule: a nominal walk with fewer swings per second, or more of its distance
+#: in forward slip, slides rather than steps (the search's ``--keep-by steps`` rule).
+MIN_SWING_RATE_HZ = nao_cpg.MIN_SWING_RATE_HZ
+MAX_SLIP_SHARE = nao_cpg.MAX_SLIP_SHARE
 
 
 def gait_file(arg: str | Path) -> Path:
@@ -90,12 +90,14 @@ def judge(nominal: dict[str, Any], seconds: float, rapier: dict[str, Any],
     return missing
 
 
-def notes(nominal: dict[str, Any], mujoco: dict[str, Any]) -> list[str]:
+def notes(nominal: dict[str, Any], seconds: float, mujoco: dict[str, Any]) -> list[str]:
     """What the acceptance does not ask but a reader of its verdict should know: whether the
-    nominal walk slides in Rapier, and whether MuJoCo's runs veer off the line."""
+    nominal walk (of ``seconds``) slides in Rapier, and whether MuJoCo's runs veer off the
+    line."""
     out = []
     slip, distance = nominal["forward_slip_m"], nominal["distance_m"]
-    if nominal["swings"] < MIN_SWINGS or (distance > 0 and slip > MAX_SLIP_SHARE * distance):
+    if (nominal["swings"] < MIN_SWING_RATE_HZ * seconds
+            or slip > MAX_SLIP_SHARE * max(distance, 0.0)):
         out.append(f"slides in Rapier: {nominal['swings']} swings, forward slip {slip:.2f} of"
                    f" {distance:.2f} m")
     if mujoco["lateral_deviation_m"] > MAX_LATERAL_M:
@@ -138,7 +140,7 @@ def check(gait: Path, runs: int = 7, fine_dt: float = FINE_DT) -> dict[str, Any]
         "fine": {**fine, "dt": fine_dt},
         "mujoco": mujoco,
         "missing": judge(nominal, spec.seconds, rapier, fine, mujoco),
-        "notes": notes(nominal, mujoco),
+        "notes": notes(nominal, spec.seconds, mujoco),
     }
 
 

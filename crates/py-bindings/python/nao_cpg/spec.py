@@ -40,7 +40,7 @@ VERSION = 1
 ResetMethod = Literal["hold", "jump"]
 Robust = Literal["mean", "worst"]
 Credit = Literal["torso", "steps"]
-KeepBy = Literal["score", "falls"]
+KeepBy = Literal["score", "falls", "steps"]
 
 
 @dataclass
@@ -196,7 +196,10 @@ class Shaping:
     #: ranked by the worst of eq. 6 over their nominal walk and pushed runs 1 to N.
     keep_pushes: int = 0
     #: What each of those pushed walks must do: score (the worst eq. 6 ranks the kept), or
-    #: only not fall ("falls": the nominal score ranks them; needs ``keep_pushes`` > 0).
+    #: only not fall ("falls": the nominal score ranks them; needs ``keep_pushes`` > 0), or
+    #: not fall and step ("steps": as "falls", and the nominal walk must step, not slide:
+    #: ``MIN_SWING_RATE_HZ`` swings per second or more, forward slip at most ``MAX_SLIP_SHARE``
+    #: of its distance).
     keep_by: KeepBy = "score"
 
 

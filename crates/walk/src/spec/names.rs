@@ -78,7 +78,11 @@ named!(
 named!(
     crate::KeepBy,
     "keep check",
-    [crate::KeepBy::Score, crate::KeepBy::Falls,]
+    [
+        crate::KeepBy::Score,
+        crate::KeepBy::Falls,
+        crate::KeepBy::Steps,
+    ]
 );
 named!(
     ga::Crossover,

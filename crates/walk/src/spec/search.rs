@@ -133,6 +133,9 @@ pub struct Shaping {
     /// charges a pushed stepping gait's new heading as lateral deviation, so by score the
     /// kept are the gaits a push cannot turn, those that never lift a foot (measured at
     /// paper scale, seeds 0 and 4: 0.05 m/s, no swing), while a walk must only stand a push.
+    /// [`KeepBy::Steps`] also asks the nominal walk to step ([`crate::steps`]): kept by falls,
+    /// the bests that met the numbers slid in Rapier (1–5 swings in 16 s, up to 97% of their
+    /// distance forward slip).
     #[serde(skip_serializing_if = "is_default")]
     pub keep_by: KeepBy,
 }
@@ -220,7 +223,10 @@ impl Shaping {
         }
         if self.keep_by != KeepBy::Score && self.keep_pushes == 0 {
             return Err(WalkError::Spec {
-                reason: "keep_by `falls` needs pushed walks to check: keep_pushes is 0".into(),
+                reason: format!(
+                    "keep_by `{}` needs pushed walks to check: keep_pushes is 0",
+                    super::names::name_of(&self.keep_by)
+                ),
             });
         }
         Ok(())
