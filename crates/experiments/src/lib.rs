@@ -12,24 +12,23 @@ use nao_walk::spec::{Feedback, GaitFile};
 /// The genes of a gait named on the command line: a gait file, or `table4` for the paper's
 /// Table 4.
 pub fn gait_params(name: &str) -> anyhow::Result<CpgParams> {
-    if name == "table4" {
-        return Ok(CpgParams::TABLE_4);
-    }
-    Ok(read_gait(name)?.params)
+    Ok(gait_with_feedback(name)?.0)
 }
 
-/// The feedback a gait named on the command line walks with: its replay's, or that of the
-/// search that evolved it; open loop for `table4` and for a file of bare genes.
-pub fn gait_feedback(name: &str) -> anyhow::Result<Feedback> {
+/// The genes of a gait named on the command line and the feedback it walks with: its
+/// replay's, or that of the search that evolved it; open loop for `table4` and for a file of
+/// bare genes.
+pub fn gait_with_feedback(name: &str) -> anyhow::Result<(CpgParams, Feedback)> {
     if name == "table4" {
-        return Ok(Feedback::OPEN_LOOP);
+        return Ok((CpgParams::TABLE_4, Feedback::OPEN_LOOP));
     }
     let gait = read_gait(name)?;
-    Ok(if gait.knows_its_walk() {
+    let feedback = if gait.knows_its_walk() {
         gait.replay_walk().feedback
     } else {
         Feedback::OPEN_LOOP
-    })
+    };
+    Ok((gait.params, feedback))
 }
 
 fn read_gait(name: &str) -> anyhow::Result<GaitFile> {

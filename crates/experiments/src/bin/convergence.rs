@@ -11,7 +11,7 @@ use std::time::Instant;
 
 use anyhow::{Context, bail};
 use cpg_core::ControllerConfig;
-use nao_cpg_experiments::{gait_feedback, gait_params};
+use nao_cpg_experiments::gait_with_feedback;
 use nao_walk::WalkConfig;
 use nao_walk::ensemble::{EnsembleSummary, walk_perturbed};
 use nao_walk::spec::WalkSpec;
@@ -78,12 +78,8 @@ fn main() -> anyhow::Result<()> {
     };
     let model = nao_sim::nao::model()?;
     for gait in &args[split + 1..] {
-        let params = gait_params(gait)?;
-        let feedback = if own_feedback {
-            Some(gait_feedback(gait)?)
-        } else {
-            None
-        };
+        let (params, own) = gait_with_feedback(gait)?;
+        let feedback = own_feedback.then_some(own);
         for s in &settings {
             let mut config = match feedback {
                 Some(feedback) => WalkSpec {
