@@ -144,6 +144,8 @@ def test_a_run_with_the_check_keeps_only_what_mujoco_also_scores(tmp_path: pathl
     # Every genome checked scored above 0 in Rapier; one run's best of each generation is among
     # the checked, with the lower of the two scores as its history's best.
     assert all(float(r["rapier_fitness"]) > 0 for r in rows)
+    # A check by score compares scores: it walks no Rapier distance for a ratio.
+    assert all(r["rapier_distance_m"] == "" for r in rows)
     history = [line.split(",") for line in (out / "history.csv").read_text().splitlines()[1:]]
     checked = {round(min(float(r["rapier_fitness"]), float(r["mujoco_fitness"])), 9) for r in rows}
     assert all(round(float(h[1]), 9) in checked for h in history if float(h[1]) > 0), history

@@ -137,7 +137,7 @@ def transfer_settings(own: argparse.Namespace, resumed: bool, out: Path
 
 
 @contextmanager
-def _local_walks(spec: tuple[str, str], workers: int) -> Iterator[transfer.Checker]:
+def _local_walks(spec: tuple[str, str, bool], workers: int) -> Iterator[transfer.Checker]:
     """MuJoCo walks on `workers` processes of this machine (MuJoCo's Python loop holds the
     GIL, so threads would not run them side by side). Spawned, not forked: the Rust side
     already runs threads."""
@@ -190,8 +190,9 @@ def transfer_check(job: EvolveJob, settings: TransferSettings | None, resumed: b
     else:
         out.mkdir(parents=True, exist_ok=True)
         (out / transfer.SETTINGS_FILE).write_text(settings.to_json(), encoding="utf-8")
-    spec = (job.settings, settings.contact)
     shaping = search.fitness if search is not None else Shaping()
+    # Only the verdict on the kept compares distances; a score check needs no Rapier walk.
+    spec = (job.settings, settings.contact, settings.kept and shaping.keep_by != "score")
     with ExitStack() as stack:
         if own.ray is None:
             walk = stack.enter_context(_local_walks(spec, os.cpu_count() or 1))

@@ -123,16 +123,17 @@ def transfers(metrics: dict[str, Any]) -> bool:
 _SIM: dict[tuple[str, str], Any] = {}
 
 
-def walk_chunk(spec: tuple[str, str], genes: list[list[float]]) -> list[dict[str, Any]]:
+def walk_chunk(spec: tuple[str, str, bool], genes: list[list[float]]) -> list[dict[str, Any]]:
     """A worker's job: the MuJoCo walks of ``genes`` under the search's walk spec (``spec``
-    is the run's settings JSON and the contact), each with the distance of the same walk in
-    Rapier (``rapier_distance_m``), which the cross-check's ratio compares with."""
+    is the run's settings JSON, the contact, and whether the verdict needs Rapier's walk),
+    each, when it does, with the distance of the same walk in Rapier (``rapier_distance_m``),
+    which the cross-check's ratio compares with."""
     import nao_cpg
 
     from . import mujoco_nao
     from .spec import Experiment
 
-    settings, contact = spec
+    settings, contact, with_rapier = spec
     key = (settings, contact)
     if key not in _SIM:
         _SIM.clear()
@@ -140,8 +141,11 @@ def walk_chunk(spec: tuple[str, str], genes: list[list[float]]) -> list[dict[str
         _SIM[key] = (Experiment.from_json(settings).walk,
                      mujoco_nao.NaoMujoco(contact=c, dt=mujoco_nao.step_for(c)))
     walk, sim = _SIM[key]
-    return [{**mujoco_nao.walk_mujoco(g, spec=walk, sim=sim),
-             "rapier_distance_m": float(nao_cpg.walk(g, walk).distance_m)} for g in genes]
+    walks = [mujoco_nao.walk_mujoco(g, spec=walk, sim=sim) for g in genes]
+    if with_rapier:
+        for g, m in zip(genes, walks):
+            m["rapier_distance_m"] = float(nao_cpg.walk(g, walk).distance_m)
+    return walks
 
 
 @dataclass
