@@ -550,8 +550,9 @@ pub struct EvolveArgs {
     /// What each pushed walk of --keep-pushes must do: score (the worst eq. 6 of them ranks
     /// the kept) or only not fall (falls: the nominal score ranks the kept, and a genome that
     /// falls in one of them is not kept). A push turns a stepping gait, which eq. 6 charges as
-    /// lateral deviation. steps: as falls, and the nominal walk must step (at least 0.5
-    /// swings/s, no more than half its distance forward slip), not slide.
+    /// lateral deviation. steps: as falls, and the nominal walk and each pushed one must step
+    /// (at least 0.5 swings/s, no more than half its distance forward slip), not slide or
+    /// stand.
     #[arg(long, value_name = "score|falls|steps", default_value = "score", value_parser = named::<KeepBy>)]
     pub keep_by: KeepBy,
     /// Probability that two parents are crossed.

@@ -121,9 +121,9 @@ pub enum KeepBy {
     /// Not fall: the kept score is the nominal walk's if no pushed walk falls, else 0. A push
     /// turns a stepping gait, and eq. 6's γ·dev charges the new heading as if it were drift.
     Falls,
-    /// Not fall, and step: as [`KeepBy::Falls`], and the nominal walk must also [`steps`]. A
-    /// search kept by falls alone reports gaits that slide their feet in Rapier and shuffle in
-    /// MuJoCo.
+    /// Step: as [`KeepBy::Falls`], and the nominal walk and every pushed walk must also
+    /// [`steps`]. Kept by falls alone, the search reports gaits that slide their feet in
+    /// Rapier, or that step unpushed and stand still, feet down, after a push.
     Steps,
 }
 
@@ -288,21 +288,22 @@ impl ga::Fitness for WalkFitness {
     /// the first that scores nothing), then their mean over the courses. With
     /// [`KeepBy::Falls`]: 0 if one of them falls on any course (the first fall ends the
     /// check), else `f64::MAX`, which leaves the nominal score as the kept one; with
-    /// [`KeepBy::Steps`] also 0 if a nominal walk does not [`steps`] (walked first, since a
-    /// slide is the likelier reason to refuse).
+    /// [`KeepBy::Steps`] 0 unless the nominal walk and each of those [`steps`] (the nominal
+    /// walked again first, since a slide is the likelier reason to refuse).
     fn keep_score(&self, genes: &[f64], _seed: u64) -> Result<f64, String> {
         let params = params_from_genes(genes)?;
         let terrains = self.terrains();
         let keep_by = self.shaping.keep_by;
         if keep_by != KeepBy::Score {
             let seconds = self.config.seconds;
+            let holds = |m: &WalkMetrics| match keep_by {
+                KeepBy::Steps => steps(m, seconds),
+                _ => !m.fell,
+            };
+            let first = if keep_by == KeepBy::Steps { 0 } else { 1 };
             for course in terrains {
-                if keep_by == KeepBy::Steps && !steps(&self.keep_walk(params, course, 0)?, seconds)
-                {
-                    return Ok(0.0);
-                }
-                for k in 1..=self.shaping.keep_pushes {
-                    if self.keep_walk(params, course, k)?.fell {
+                for k in first..=self.shaping.keep_pushes {
+                    if !holds(&self.keep_walk(params, course, k)?) {
                         return Ok(0.0);
                     }
                 }

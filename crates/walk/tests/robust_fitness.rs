@@ -174,3 +174,51 @@ fn kept_by_steps_a_slide_that_stands_the_pushes_is_not_kept() {
         assert_eq!(by_steps, if stepping { f64::MAX } else { 0.0 }, "{name}");
     }
 }
+
+#[test]
+fn kept_by_steps_a_gait_that_stands_still_after_a_push_is_not_kept() {
+    use ga::Fitness;
+    use nao_walk::spec::{Feedback, WalkSpec};
+    // A search's best kept by falls (gyro 0.06 s, seed 0): 42 swings unpushed, 0 after a push.
+    let params = cpg_core::CpgParams::new([
+        0.282_945_07,
+        0.238_697_71,
+        0.114_260_3,
+        0.049_067_635,
+        0.338_870_05,
+        0.123_036_06,
+        0.080_632_19,
+        -0.830_198_4,
+        0.628_879_96,
+        -0.329_586_8,
+        1.976_831_3,
+    ])
+    .unwrap();
+    let config = WalkSpec {
+        feedback: Feedback {
+            gyro: 0.06,
+            ..Feedback::OPEN_LOOP
+        },
+        ..WalkSpec::default()
+    }
+    .config()
+    .unwrap();
+    let fitness = |keep_by| WalkFitness {
+        shaping: Shaping {
+            keep_pushes: 1,
+            keep_by,
+            ..Shaping::default()
+        },
+        ..WalkFitness::paper(nao_sim::nao::model().unwrap(), config.clone())
+    };
+    let runs = walked(&fitness(KeepBy::Steps), params, 0..=1);
+    let swings: Vec<usize> = runs.iter().map(|m| m.swings).collect();
+    assert!(runs.iter().all(|m| !m.fell), "{runs:?}");
+    assert!(swings[0] >= 8 && swings[1] < 8, "swings {swings:?}");
+    let genes: Vec<f64> = params.genes().map(f64::from).to_vec();
+    assert_eq!(
+        fitness(KeepBy::Falls).keep_score(&genes, 0).unwrap(),
+        f64::MAX
+    );
+    assert_eq!(fitness(KeepBy::Steps).keep_score(&genes, 0).unwrap(), 0.0);
+}

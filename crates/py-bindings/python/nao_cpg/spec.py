@@ -197,7 +197,7 @@ class Shaping:
     keep_pushes: int = 0
     #: What each of those pushed walks must do: score (the worst eq. 6 ranks the kept), or
     #: only not fall ("falls": the nominal score ranks them; needs ``keep_pushes`` > 0), or
-    #: not fall and step ("steps": as "falls", and the nominal walk must step, not slide:
+    #: step ("steps": as "falls", and the nominal walk and each pushed one must step:
     #: ``MIN_SWING_RATE_HZ`` swings per second or more, forward slip at most ``MAX_SLIP_SHARE``
     #: of its distance).
     keep_by: KeepBy = "score"

@@ -133,9 +133,10 @@ pub struct Shaping {
     /// charges a pushed stepping gait's new heading as lateral deviation, so by score the
     /// kept are the gaits a push cannot turn, those that never lift a foot (measured at
     /// paper scale, seeds 0 and 4: 0.05 m/s, no swing), while a walk must only stand a push.
-    /// [`KeepBy::Steps`] also asks the nominal walk to step ([`crate::steps`]): kept by falls,
-    /// the bests that met the numbers slid in Rapier (1–5 swings in 16 s, up to 97% of their
-    /// distance forward slip).
+    /// [`KeepBy::Steps`] also asks the nominal walk and each pushed walk to step
+    /// ([`crate::steps`]): kept by falls, the bests that met the numbers slid in Rapier (1–5
+    /// swings in 16 s, up to 97% of their distance forward slip), and a stepping one stood
+    /// still, feet down, after each push (0–1 swings, 0.17–0.23 m in 16 s).
     #[serde(skip_serializing_if = "is_default")]
     pub keep_by: KeepBy,
 }
