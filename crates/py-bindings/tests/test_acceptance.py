@@ -56,15 +56,19 @@ def test_each_rule_is_named_when_missed(case: dict[str, object], named: str) -> 
 def test_slides_and_veers_are_noted_not_failed() -> None:
     stepping = {"distance_m": 1.8, "swings": 40, "forward_slip_m": 0.3}
     straight = {"lateral_deviation_m": 0.04, "swings": 38}
-    assert acceptance.notes(stepping, 16.0, straight) == []
-    slide = acceptance.notes({**stepping, "swings": 2}, 16.0, straight)
+    pushed = {"swings": 40, "distance_m": 1.7}
+    assert acceptance.notes(stepping, 16.0, pushed, straight) == []
+    slide = acceptance.notes({**stepping, "swings": 2}, 16.0, pushed, straight)
     assert slide == ["slides in Rapier: 2 swings, forward slip 0.30 of 1.80 m"]
-    assert acceptance.notes({**stepping, "forward_slip_m": 1.0}, 16.0, straight)[0].startswith(
-        "slides in Rapier: 40 swings, forward slip 1.00 of 1.80 m")
-    assert acceptance.notes(stepping, 16.0, {**straight, "lateral_deviation_m": 1.3}) == [
+    slips = acceptance.notes({**stepping, "forward_slip_m": 1.0}, 16.0, pushed, straight)
+    assert slips == ["slides in Rapier: 40 swings, forward slip 1.00 of 1.80 m"]
+    assert acceptance.notes(stepping, 16.0, pushed, {**straight, "lateral_deviation_m": 1.3}) == [
         "veers in MuJoCo: 1.30 m off the line (median), 38 swings"]
+    # Stepping unpushed and standing after a push (the median run has too few swings).
+    assert acceptance.notes(stepping, 16.0, {"swings": 1, "distance_m": 0.19}, straight) == [
+        "stands in Rapier's pushed runs: 1 swings, median 0.19 m"]
     # The search's rule, a rate: 4 swings in 8 s step.
-    assert acceptance.notes({**stepping, "swings": 4}, 8.0, straight) == []
+    assert acceptance.notes({**stepping, "swings": 4}, 8.0, pushed, straight) == []
     assert acceptance.MIN_SWING_RATE_HZ * 16 == 8 and acceptance.MAX_SLIP_SHARE == 0.5
 
 

@@ -90,16 +90,20 @@ def judge(nominal: dict[str, Any], seconds: float, rapier: dict[str, Any],
     return missing
 
 
-def notes(nominal: dict[str, Any], seconds: float, mujoco: dict[str, Any]) -> list[str]:
+def notes(nominal: dict[str, Any], seconds: float, rapier: dict[str, Any],
+          mujoco: dict[str, Any]) -> list[str]:
     """What the acceptance does not ask but a reader of its verdict should know: whether the
-    nominal walk (of ``seconds``) slides in Rapier, and whether MuJoCo's runs veer off the
-    line."""
+    nominal walk (of ``seconds``) slides in Rapier, whether its perturbed runs there (their
+    summary ``rapier``) stop stepping, and whether MuJoCo's runs veer off the line."""
     out = []
     slip, distance = nominal["forward_slip_m"], nominal["distance_m"]
-    if (nominal["swings"] < MIN_SWING_RATE_HZ * seconds
-            or slip > MAX_SLIP_SHARE * max(distance, 0.0)):
+    min_swings = MIN_SWING_RATE_HZ * seconds
+    if nominal["swings"] < min_swings or slip > MAX_SLIP_SHARE * max(distance, 0.0):
         out.append(f"slides in Rapier: {nominal['swings']} swings, forward slip {slip:.2f} of"
                    f" {distance:.2f} m")
+    elif rapier["swings"] < min_swings:
+        out.append(f"stands in Rapier's pushed runs: {rapier['swings']:.0f} swings, median"
+                   f" {rapier['distance_m']:.2f} m")
     if mujoco["lateral_deviation_m"] > MAX_LATERAL_M:
         out.append(f"veers in MuJoCo: {mujoco['lateral_deviation_m']:.2f} m off the line"
                    f" (median), {mujoco['swings']:.0f} swings")
@@ -140,7 +144,7 @@ def check(gait: Path, runs: int = 7, fine_dt: float = FINE_DT) -> dict[str, Any]
         "fine": {**fine, "dt": fine_dt},
         "mujoco": mujoco,
         "missing": judge(nominal, spec.seconds, rapier, fine, mujoco),
-        "notes": notes(nominal, spec.seconds, mujoco),
+        "notes": notes(nominal, spec.seconds, rapier, mujoco),
     }
 
 
