@@ -32,6 +32,24 @@ fn walked(
     .collect()
 }
 
+/// The paper's fitness on `config`, keeping by `keep_by` what holds in `keep_pushes` pushed
+/// walks.
+fn keeping(
+    keep_by: KeepBy,
+    keep_pushes: usize,
+    model: &nao_sim::RobotModel,
+    config: &WalkConfig,
+) -> WalkFitness {
+    WalkFitness {
+        shaping: Shaping {
+            keep_pushes,
+            keep_by,
+            ..Shaping::default()
+        },
+        ..WalkFitness::paper(model.clone(), config.clone())
+    }
+}
+
 /// Eq. 6 (as `fitness` scores one walk) of `params` walked with each of the perturbations
 /// `runs`, walked here one by one.
 fn by_hand(
@@ -110,14 +128,7 @@ fn the_keep_score_is_the_worst_of_the_pushed_walks_and_only_asked_with_keep_push
 fn kept_by_falls_a_genome_is_kept_at_its_nominal_score_unless_a_pushed_walk_falls() {
     use ga::Fitness;
     let (model, config) = short_walks();
-    let fitness = |keep_by| WalkFitness {
-        shaping: Shaping {
-            keep_pushes: 3,
-            keep_by,
-            ..Shaping::default()
-        },
-        ..WalkFitness::paper(model.clone(), config.clone())
-    };
+    let fitness = |keep_by| keeping(keep_by, 3, &model, &config);
     // A gait that stands the pushes, and one that falls (closed-loop-gait falls at 1.5 s open
     // loop).
     let stands = common::walking_gait();
@@ -143,14 +154,7 @@ fn kept_by_falls_a_genome_is_kept_at_its_nominal_score_unless_a_pushed_walk_fall
 fn kept_by_steps_a_slide_that_stands_the_pushes_is_not_kept() {
     use ga::Fitness;
     let (model, config) = short_walks();
-    let fitness = |keep_by| WalkFitness {
-        shaping: Shaping {
-            keep_pushes: 3,
-            keep_by,
-            ..Shaping::default()
-        },
-        ..WalkFitness::paper(model.clone(), config.clone())
-    };
+    let fitness = |keep_by| keeping(keep_by, 3, &model, &config);
     // jump-gait steps; slide-gait stands the pushes without lifting a foot.
     for (name, stepping) in [("jump-gait", true), ("slide-gait", false)] {
         let params = common::gait(name);
@@ -203,14 +207,8 @@ fn kept_by_steps_a_gait_that_stands_still_after_a_push_is_not_kept() {
     }
     .config()
     .unwrap();
-    let fitness = |keep_by| WalkFitness {
-        shaping: Shaping {
-            keep_pushes: 1,
-            keep_by,
-            ..Shaping::default()
-        },
-        ..WalkFitness::paper(nao_sim::nao::model().unwrap(), config.clone())
-    };
+    let model = nao_sim::nao::model().unwrap();
+    let fitness = |keep_by| keeping(keep_by, 1, &model, &config);
     let runs = walked(&fitness(KeepBy::Steps), params, 0..=1);
     let swings: Vec<usize> = runs.iter().map(|m| m.swings).collect();
     assert!(runs.iter().all(|m| !m.fell), "{runs:?}");
