@@ -18,8 +18,8 @@ once in MuJoCo and judged by the search's keep rule. By score, its keep score (w
 elites and the reported best) becomes the lower of its Rapier keep score and its MuJoCo
 score; by falls (or steps), the cross-check's verdict decides, as the falls decided the
 pushes: it is kept, at its own score, if MuJoCo's walk does not fall and goes at least 60% of
-Rapier's distance. So the early, small Rapier scores the search climbs on are untouched, and what it
-carries over and reports is a genome both engines walk.
+Rapier's distance. So the early, small Rapier scores the search climbs on are untouched, and
+what it carries over and reports is a genome both engines walk.
 """
 
 from __future__ import annotations
