@@ -17,7 +17,7 @@ runs, the first nominal. A gait meets the acceptance when
 
 Prints one Markdown row per gait and what each failing gait misses, and notes what the
 acceptance does not ask but a reader should know: a gait that slides in Rapier rather than
-stepping, and pushed runs that veer in MuJoCo. Exit code 0 when every gait meets it, 1 when
+stepping, perturbed runs that stop stepping in Rapier, and pushed runs that veer in MuJoCo. Exit code 0 when every gait meets it, 1 when
 one does not, 2 on bad input.
 """
 

@@ -113,7 +113,8 @@ OPTIONS = _ray.Options(
                      lower of the two engines' eq. 6 scores (nao_cpg.transfer); default: off
   --transfer-kept    with --keep-pushes: walk each genome that held its pushed walks again in
                      MuJoCo and keep it only if MuJoCo agrees (by the keep rule: the lower
-                     score, or with --keep-by falls the cross-check's verdict); default: off
+                     score, or with --keep-by falls or steps the cross-check's verdict);
+                     default: off
   --transfer-contact MuJoCo's contact for it: soft, stiff or rigid (default rigid)
 """,
 )
