@@ -338,6 +338,10 @@ pub struct PyWalkResult {
     forward_slip_m: f64,
     /// How far along +x the feet were carried in their swings, m (mean of the two).
     swing_advance_m: f64,
+    /// Whether it steps rather than slides, by the search's `--keep-by steps` rule
+    /// (`nao_walk::steps`): no fall, at least `MIN_SWING_RATE_HZ` swings per second of the
+    /// walk's length, forward slip at most `MAX_SLIP_SHARE` of its distance.
+    stepping: bool,
     /// Eq. 6: `80 vel - 100 dev`, 0 after a fall or strong oscillation.
     fitness: f64,
     /// Phase resets the controller started (0 open loop).
@@ -477,6 +481,7 @@ pub fn walk(
         swings: m.swings,
         forward_slip_m: m.forward_slip_m,
         swing_advance_m: m.swing_advance_m,
+        stepping: nao_walk::steps(m, config.seconds),
         fitness: outcome.fitness,
         phase_resets: outcome.phase_resets,
         duration_s: m.duration_s,

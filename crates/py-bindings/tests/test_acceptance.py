@@ -53,23 +53,27 @@ def test_each_rule_is_named_when_missed(case: dict[str, object], named: str) -> 
     assert len(missing) == 1 and named in missing[0], missing
 
 
-def test_slides_and_veers_are_noted_not_failed() -> None:
-    stepping = {"distance_m": 1.8, "swings": 40, "forward_slip_m": 0.3}
+def _run(**kw: object) -> dict[str, object]:
+    return {"distance_m": 1.8, "fell": False, "swings": 40, "forward_slip_m": 0.3,
+            "stepping": True, **kw}
+
+
+def test_slides_stops_and_veers_are_noted_not_failed() -> None:
     straight = {"lateral_deviation_m": 0.04, "swings": 38}
-    pushed = {"swings": 40, "distance_m": 1.7}
-    assert acceptance.notes(stepping, 16.0, pushed, straight) == []
-    slide = acceptance.notes({**stepping, "swings": 2}, 16.0, pushed, straight)
+    runs = [_run() for _ in range(7)]
+    assert acceptance.notes(runs, straight) == []
+    slide = acceptance.notes([_run(swings=2, stepping=False), *runs[1:]], straight)
     assert slide == ["slides in Rapier: 2 swings, forward slip 0.30 of 1.80 m"]
-    slips = acceptance.notes({**stepping, "forward_slip_m": 1.0}, 16.0, pushed, straight)
-    assert slips == ["slides in Rapier: 40 swings, forward slip 1.00 of 1.80 m"]
-    assert acceptance.notes(stepping, 16.0, pushed, {**straight, "lateral_deviation_m": 1.3}) == [
+    assert acceptance.notes(runs, {**straight, "lateral_deviation_m": 1.3}) == [
         "veers in MuJoCo: 1.30 m off the line (median), 38 swings"]
-    # Stepping unpushed and standing after a push (the median run has too few swings).
-    assert acceptance.notes(stepping, 16.0, {"swings": 1, "distance_m": 0.19}, straight) == [
-        "stands in Rapier's pushed runs: 1 swings, median 0.19 m"]
-    # The search's rule, a rate: 4 swings in 8 s step.
-    assert acceptance.notes({**stepping, "swings": 4}, 8.0, pushed, straight) == []
-    assert acceptance.MIN_SWING_RATE_HZ * 16 == 8 and acceptance.MAX_SLIP_SHARE == 0.5
+    # Stepping unpushed and standing after two of the pushes; a pushed fall is the judge's.
+    stands = [*runs[:4], _run(swings=1, distance_m=0.19, stepping=False),
+              _run(swings=0, distance_m=0.17, stepping=False),
+              _run(fell=True, stepping=False)]
+    assert acceptance.notes(stands, straight) == [
+        "stops stepping in 2 of Rapier's 6 pushed runs (fewest: 0 swings, 0.17 m)"]
+    # A nominal fall is the judge's too, and it is no slide.
+    assert acceptance.notes([_run(fell=True, stepping=False), *runs[1:]], straight) == []
 
 
 def test_the_best_gait_meets_it_and_an_artifact_does_not(
@@ -83,7 +87,7 @@ def test_the_best_gait_meets_it_and_an_artifact_does_not(
     assert rows[1].startswith(f"| {run / 'best.json'} (open loop") and rows[1].endswith("| yes |")
     assert rows[2].startswith(f"| {SEED_2} (") and rows[2].endswith("| no |")
     assert f"{SEED_2}: misses the nominal walk falls" in out
-    assert f"{SEED_2}: note: slides in Rapier: 1 swings" in out
+    assert f"{run / 'best.json'}: note: slides" not in out  # it steps
     assert "1 of 2 meet the acceptance" in out
 
 

@@ -2,7 +2,8 @@
 trajectories, open loop its pacemaker is exactly the free network's, it is
 the walk fitness the GA uses, it is reproducible, it takes the course, the
 time step, the URDF, the feedback and the pushes its spec gives, by default
-the walk the gait replays, and it releases the GIL."""
+the walk the gait replays, it says whether it steps as the search judges it, and it releases
+the GIL."""
 
 import json
 import re
@@ -75,6 +76,20 @@ def test_swings_are_the_intervals_without_foot_force(open_walk: nao_cpg.WalkResu
                 start = None
     assert swings > 0 and r.swings == swings
     assert 0.0 < r.swing_clearance_m < 0.1
+
+
+GAITS = pathlib.Path(__file__).resolve().parents[3] / "gaits"
+
+
+@pytest.mark.parametrize(("gait", "steps"), [("seed-3-gait.json", True),
+                                             ("slide-gait.json", False)])
+def test_stepping_is_the_searchs_rule(gait: str, steps: bool) -> None:
+    # The rule of `--keep-by steps`, on a gait that steps and one that slides its feet.
+    w = nao_cpg.walk(str(GAITS / gait))
+    seconds = 16.0
+    assert w.stepping is steps
+    assert w.stepping is (not w.fell and w.swings >= nao_cpg.MIN_SWING_RATE_HZ * seconds
+                          and w.forward_slip_m <= nao_cpg.MAX_SLIP_SHARE * w.distance_m)
 
 
 def test_open_loop_the_pacemaker_is_the_free_network(open_walk: nao_cpg.WalkResult) -> None:

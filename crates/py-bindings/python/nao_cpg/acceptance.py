@@ -17,8 +17,9 @@ runs, the first nominal. A gait meets the acceptance when
 
 Prints one Markdown row per gait and what each failing gait misses, and notes what the
 acceptance does not ask but a reader should know: a gait that slides in Rapier rather than
-stepping, perturbed runs that stop stepping in Rapier, and pushed runs that veer in MuJoCo. Exit code 0 when every gait meets it, 1 when
-one does not, 2 on bad input.
+stepping, pushed runs that stop stepping in Rapier, and pushed runs that veer in MuJoCo (the
+first two by the search's ``--keep-by steps`` rule). Exit code 0 when every gait meets it, 1
+when one does not, 2 on bad input.
 """
 
 from __future__ import annotations
@@ -43,10 +44,6 @@ MAX_LATERAL_M = 0.05
 MAX_FALLS = 0
 #: The finer step the walk must survive, s.
 FINE_DT = 0.001
-#: A note, not a rule: a nominal walk with fewer swings per second, or more of its distance
-#: in forward slip, slides rather than steps (the search's ``--keep-by steps`` rule).
-MIN_SWING_RATE_HZ = nao_cpg.MIN_SWING_RATE_HZ
-MAX_SLIP_SHARE = nao_cpg.MAX_SLIP_SHARE
 
 
 def gait_file(arg: str | Path) -> Path:
@@ -78,32 +75,27 @@ def judge(nominal: dict[str, Any], seconds: float, rapier: dict[str, Any],
                        f" {MAX_LATERAL_M:.2f}")
     if rapier["falls"] > MAX_FALLS:
         missing.append(f"falls in {rapier['falls']} of {n} runs in Rapier")
-    for name, other in (("at the finer step", fine), ("in MuJoCo", mujoco)):
-        if other["falls"] > crosscheck.MAX_FALLS:
-            missing.append(f"falls in {other['falls']} of {n} {name}")
-        # A ratio of a distance that is not forward says nothing; the nominal's bar fails it.
-        if 0 < rapier["distance_m"] and (
-                other["distance_m"] < crosscheck.MIN_DISTANCE_RATIO * rapier["distance_m"]):
-            missing.append(f"walks {other['distance_m']:.3f} m {name}, below"
-                           f" {crosscheck.MIN_DISTANCE_RATIO:.0%} of Rapier's"
-                           f" {rapier['distance_m']:.3f} m")
+    missing += crosscheck.disagreements(rapier, fine, "at the finer step")
+    missing += crosscheck.disagreements(rapier, mujoco, "in MuJoCo")
     return missing
 
 
-def notes(nominal: dict[str, Any], seconds: float, rapier: dict[str, Any],
-          mujoco: dict[str, Any]) -> list[str]:
-    """What the acceptance does not ask but a reader of its verdict should know: whether the
-    nominal walk (of ``seconds``) slides in Rapier, whether its perturbed runs there (their
-    summary ``rapier``) stop stepping, and whether MuJoCo's runs veer off the line."""
+def notes(runs: list[dict[str, Any]], mujoco: dict[str, Any]) -> list[str]:
+    """What the acceptance does not ask but a reader of its verdict should know, from Rapier's
+    runs (their metrics, the nominal first) and MuJoCo's summary: whether the nominal walk
+    slides rather than steps, whether pushed runs that stay up stop stepping (each by the
+    search's ``--keep-by steps`` rule, the runs' ``stepping``), and whether MuJoCo's runs veer
+    off the line."""
     out = []
-    slip, distance = nominal["forward_slip_m"], nominal["distance_m"]
-    min_swings = MIN_SWING_RATE_HZ * seconds
-    if nominal["swings"] < min_swings or slip > MAX_SLIP_SHARE * max(distance, 0.0):
-        out.append(f"slides in Rapier: {nominal['swings']} swings, forward slip {slip:.2f} of"
-                   f" {distance:.2f} m")
-    elif rapier["swings"] < min_swings:
-        out.append(f"stands in Rapier's pushed runs: {rapier['swings']:.0f} swings, median"
-                   f" {rapier['distance_m']:.2f} m")
+    nominal, pushed = runs[0], runs[1:]
+    standing = [r for r in pushed if not r["fell"] and not r["stepping"]]
+    if not nominal["fell"] and not nominal["stepping"]:
+        out.append(f"slides in Rapier: {nominal['swings']} swings, forward slip"
+                   f" {nominal['forward_slip_m']:.2f} of {nominal['distance_m']:.2f} m")
+    elif standing:
+        fewest = min(standing, key=lambda r: r["swings"])
+        out.append(f"stops stepping in {len(standing)} of Rapier's {len(pushed)} pushed runs"
+                   f" (fewest: {fewest['swings']} swings, {fewest['distance_m']:.2f} m)")
     if mujoco["lateral_deviation_m"] > MAX_LATERAL_M:
         out.append(f"veers in MuJoCo: {mujoco['lateral_deviation_m']:.2f} m off the line"
                    f" (median), {mujoco['swings']:.0f} swings")
@@ -144,7 +136,7 @@ def check(gait: Path, runs: int = 7, fine_dt: float = FINE_DT) -> dict[str, Any]
         "fine": {**fine, "dt": fine_dt},
         "mujoco": mujoco,
         "missing": judge(nominal, spec.seconds, rapier, fine, mujoco),
-        "notes": notes(nominal, spec.seconds, rapier, mujoco),
+        "notes": notes(cc["per_run"]["rapier"], mujoco),
     }
 
 

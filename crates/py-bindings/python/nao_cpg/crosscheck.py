@@ -4,7 +4,8 @@ Runs a gait in both engines over the same perturbed runs (the nominal walk and s
 horizontal blows on the torso) and compares falls, distance, swings, clearance and
 lateral deviation. The verdict, per MuJoCo contact setting: the gait *transfers* when
 Rapier falls in at most 1 of the N runs, MuJoCo falls in at most 1 of N, and MuJoCo's
-median distance is at least 60% of Rapier's.
+median distance is at least 60% of Rapier's (when Rapier's is forward: a ratio of a distance
+that is not says nothing).
 
     python -m nao_cpg.crosscheck GAIT.json [--runs 7] [--open-loop | --closed-loop]
         [--gyro 0.06 --reset-method jump --no-phase-reset --no-pose-control --k1 10 --ki 0
@@ -82,20 +83,29 @@ def summary(runs: list[dict[str, Any]]) -> dict[str, Any]:
     }
 
 
+def disagreements(rapier: dict[str, Any], other: dict[str, Any], name: str) -> list[str]:
+    """What keeps a second simulation from confirming Rapier, from the summaries of the same
+    runs in both: more than :data:`MAX_FALLS` falls, or a median distance under
+    :data:`MIN_DISTANCE_RATIO` of Rapier's. ``name`` ends each reason ("in MuJoCo")."""
+    n = rapier["runs"]
+    out = []
+    if other["falls"] > MAX_FALLS:
+        out.append(f"falls in {other['falls']} of {n} {name}")
+    # A ratio of a distance that is not forward says nothing.
+    need = MIN_DISTANCE_RATIO * rapier["distance_m"]
+    if 0 < rapier["distance_m"] and other["distance_m"] < need:
+        out.append(f"walks {other['distance_m']:.3f} m {name}, below {MIN_DISTANCE_RATIO:.0%}"
+                   f" of Rapier's {rapier['distance_m']:.3f} m")
+    return out
+
+
 def verdict(rapier: dict[str, Any], mujoco: dict[str, Any]) -> tuple[bool, str]:
     """Whether the gait transfers, and why (not)."""
     n = rapier["runs"]
     reasons = []
     if rapier["falls"] > MAX_FALLS:
         reasons.append(f"Rapier itself falls in {rapier['falls']} of {n} runs")
-    if mujoco["falls"] > MAX_FALLS:
-        reasons.append(f"MuJoCo falls in {mujoco['falls']} of {n} runs")
-    need = MIN_DISTANCE_RATIO * rapier["distance_m"]
-    if mujoco["distance_m"] < need:
-        reasons.append(
-            f"MuJoCo's median distance {mujoco['distance_m']:.3f} m is below"
-            f" {MIN_DISTANCE_RATIO:.0%} of Rapier's {rapier['distance_m']:.3f} m"
-        )
+    reasons += disagreements(rapier, mujoco, "in MuJoCo")
     if reasons:
         return False, "; ".join(reasons)
     return True, (
@@ -117,6 +127,7 @@ def _rapier_metrics(r: Any) -> dict[str, Any]:
         "swing_clearance_m": float(r.swing_clearance_m),
         "forward_slip_m": float(r.forward_slip_m),
         "swing_advance_m": float(r.swing_advance_m),
+        "stepping": bool(r.stepping),
     }
 
 
