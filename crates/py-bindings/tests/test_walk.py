@@ -17,6 +17,7 @@ import nao_cpg
 from nao_cpg.spec import Course, Experiment, Feedback, Physics, RandomCourse, WalkSpec
 
 TABLE_4 = nao_cpg.CpgParams.table_4()
+GAITS = pathlib.Path(__file__).resolve().parents[3] / "gaits"
 
 
 @pytest.fixture(scope="module")
@@ -76,9 +77,6 @@ def test_swings_are_the_intervals_without_foot_force(open_walk: nao_cpg.WalkResu
                 start = None
     assert swings > 0 and r.swings == swings
     assert 0.0 < r.swing_clearance_m < 0.1
-
-
-GAITS = pathlib.Path(__file__).resolve().parents[3] / "gaits"
 
 
 @pytest.mark.parametrize(("gait", "steps"), [("seed-3-gait.json", True),
