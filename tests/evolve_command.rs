@@ -374,6 +374,7 @@ fn a_spec_with_defaults_left_out_resumes_as_the_same_run() {
         ["--window", "5"],
         ["--keep-pushes", "6"],
         ["--keep-by", "falls"],
+        ["--select-by", "kept"],
     ] {
         let mut args = vec!["evolve", "--resume", "old"];
         args.extend(flag);
@@ -487,6 +488,10 @@ fn bad_evolve_input_is_named_and_keeps_finished_work() {
         (
             vec!["evolve", "--keep-by", "falls", "--out", "k3"],
             "--keep-by",
+        ),
+        (
+            vec!["evolve", "--select-by", "kept", "--out", "k4"],
+            "--select-by",
         ),
         (
             vec![
@@ -849,6 +854,8 @@ fn a_spec_file_runs_the_search_its_flags_describe() {
         "2",
         "--keep-by",
         "falls",
+        "--select-by",
+        "kept",
     ];
     let mut print = vec!["evolve"];
     print.extend(flags);
@@ -872,6 +879,7 @@ fn a_spec_file_runs_the_search_its_flags_describe() {
     assert_eq!(a["spec"]["search"]["ga"]["elites"], 2);
     assert_eq!(a["spec"]["search"]["fitness"]["keep_pushes"], 2);
     assert_eq!(a["spec"]["search"]["fitness"]["keep_by"], "falls");
+    assert_eq!(a["spec"]["search"]["ga"]["select_by"], "kept");
     // A gait file is a spec too: its search again, to the same bits.
     ok(
         dir.path(),

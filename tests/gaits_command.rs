@@ -89,5 +89,8 @@ fn a_gait_file_is_the_spec_of_its_own_search() {
     }
     // A setting added after the file was written, inert without stabilization passes.
     assert_eq!(physics["stabilization_iterations"], 0);
+    // One added after it, at its default: the paper's selection by fitness.
+    let ga = printed["search"]["ga"].as_object_mut().unwrap();
+    assert_eq!(ga.remove("select_by"), Some(serde_json::json!("fitness")));
     assert_eq!(printed, file["spec"]);
 }

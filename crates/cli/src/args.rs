@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
 use cpg_core::ResetMethod;
-use ga::{Crossover, Mutation, NegativeFitness};
+use ga::{Crossover, Mutation, NegativeFitness, SelectBy};
 use nao_cpg_plots::Size;
 use nao_walk::spec::Preset;
 use nao_walk::{Credit, KeepBy, Robust};
@@ -447,10 +447,10 @@ pub struct EvolveArgs {
     pub out: PathBuf,
     /// Run the search an experiment spec FILE describes (JSON, see nao_walk::spec; a run's
     /// evolve.json is one) instead of the options that set the evaluation and the GA.
-    #[arg(long, value_name = "FILE", conflicts_with_all = ["population", "generations", "seed", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "course_length", "fall_credit", "clearance", "gamma", "traverse_bonus", "perturbed_runs", "robust", "friction_spread", "slip_penalty", "credit", "keep_pushes", "keep_by", "no_phase_reset", "no_pose_control", "pose_reference", "k1", "ki", "gyro", "reset_method", "crossover_probability", "mutation_probability", "elites", "crossover", "mutation", "negative_fitness", "epsilon", "window"])]
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["population", "generations", "seed", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "course_length", "fall_credit", "clearance", "gamma", "traverse_bonus", "perturbed_runs", "robust", "friction_spread", "slip_penalty", "credit", "keep_pushes", "keep_by", "no_phase_reset", "no_pose_control", "pose_reference", "k1", "ki", "gyro", "reset_method", "crossover_probability", "mutation_probability", "elites", "crossover", "mutation", "negative_fitness", "select_by", "epsilon", "window"])]
     pub spec: Option<PathBuf>,
     /// Continue the run checkpointed in DIR (its settings are the checkpoint's); outputs go to DIR.
-    #[arg(long, value_name = "DIR", conflicts_with_all = ["spec", "population", "generations", "seed", "out", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "course_length", "fall_credit", "clearance", "gamma", "traverse_bonus", "perturbed_runs", "robust", "friction_spread", "slip_penalty", "credit", "keep_pushes", "keep_by", "no_phase_reset", "no_pose_control", "pose_reference", "k1", "ki", "gyro", "reset_method", "init", "crossover_probability", "mutation_probability", "elites", "crossover", "mutation", "negative_fitness", "epsilon", "window"])]
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["spec", "population", "generations", "seed", "out", "seconds", "closed_loop", "obstacles", "course_seed", "courses", "max_height", "course_length", "fall_credit", "clearance", "gamma", "traverse_bonus", "perturbed_runs", "robust", "friction_spread", "slip_penalty", "credit", "keep_pushes", "keep_by", "no_phase_reset", "no_pose_control", "pose_reference", "k1", "ki", "gyro", "reset_method", "init", "crossover_probability", "mutation_probability", "elites", "crossover", "mutation", "negative_fitness", "select_by", "epsilon", "window"])]
     pub resume: Option<PathBuf>,
     /// Seconds each individual walks (a resumed run keeps its own, from DIR/evolve.json).
     #[arg(long, default_value_t = 16.0, value_name = "T")]
@@ -575,6 +575,10 @@ pub struct EvolveArgs {
     /// What roulette selection does with negative fitness: count it as 0, or shift all by the lowest.
     #[arg(long, value_name = "clamp|shift", default_value = "clamp", value_parser = named::<NegativeFitness>)]
     pub negative_fitness: NegativeFitness,
+    /// What roulette selection weighs parents by: their fitness (the paper's), or, with
+    /// --keep-pushes, their keep score once checked, so that what the check refused is not bred.
+    #[arg(long, value_name = "fitness|kept", default_value = "fitness", value_parser = named::<SelectBy>)]
+    pub select_by: SelectBy,
     /// Stop when the best fitness of the last --window generations spans less than this (0: never).
     #[arg(long, default_value_t = 0.01, value_name = "EPS")]
     pub epsilon: f64,

@@ -12,7 +12,7 @@ use nao_walk::spec::{
 use crate::args::{EvolveArgs, FeedbackArgs};
 
 /// The spec's names of the settings that options set, and those options.
-const OPTIONS: [(&str, &str); 21] = [
+const OPTIONS: [(&str, &str); 22] = [
     ("seconds", "--seconds"),
     ("k1", "--k1"),
     ("ki", "--ki"),
@@ -32,6 +32,7 @@ const OPTIONS: [(&str, &str); 21] = [
     ("slip_penalty", "--slip-penalty"),
     ("keep_pushes", "--keep-pushes"),
     ("keep_by", "--keep-by"),
+    ("select_by", "--select-by"),
     ("population", "--population"),
     ("elites", "--elites"),
 ];
@@ -156,6 +157,7 @@ impl EvolveArgs {
                 crossover: self.crossover,
                 mutation: self.mutation,
                 negative_fitness: self.negative_fitness,
+                select_by: self.select_by,
                 convergence: Convergence {
                     epsilon: self.epsilon,
                     window: self.window,

@@ -64,6 +64,20 @@ pub enum NegativeFitness {
     Shift,
 }
 
+/// What roulette selection weighs parents by.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SelectBy {
+    /// Their fitness (the paper's, and the default).
+    #[default]
+    Fitness,
+    /// Their keep rank ([`Individual::keep_rank`](crate::Individual::keep_rank)): in a search
+    /// that checks what it keeps, an individual whose check refused it breeds no more than its
+    /// keep score says (a refused one: not at all), instead of by the fitness the check did not
+    /// believe. Without checks the same as `Fitness`.
+    Kept,
+}
+
 /// When the run stops before [`GaConfig::generations`]: the paper stops
 /// "when the variation of the fitness function is lower than ε".
 ///
@@ -120,6 +134,8 @@ pub struct GaConfig {
     pub mutation: Mutation,
     /// Negative fitness under roulette selection.
     pub negative_fitness: NegativeFitness,
+    /// What roulette selection weighs parents by.
+    pub select_by: SelectBy,
     /// Early stopping.
     pub convergence: Convergence,
     /// The seed that fixes the whole run.
@@ -137,6 +153,7 @@ impl Default for GaConfig {
             crossover: Crossover::Blend { alpha: 0.5 },
             mutation: Mutation::Uniform,
             negative_fitness: NegativeFitness::Clamp,
+            select_by: SelectBy::Fitness,
             convergence: Convergence::default(),
             seed: 0,
         }

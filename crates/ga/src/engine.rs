@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::operators::{Roulette, cross, mutate};
 use crate::search::{Ask, Search};
-use crate::{Bounds, GaConfig, GaError};
+use crate::{Bounds, GaConfig, GaError, SelectBy};
 
 /// A fitness function over genes: the GA knows nothing else of the problem.
 ///
@@ -371,7 +371,11 @@ impl Ga {
             .iter()
             .map(|&i| population[i].genes.clone())
             .collect();
-        let wheel = Roulette::new(&fitness, c.negative_fitness);
+        let weights = match c.select_by {
+            SelectBy::Fitness => &fitness,
+            SelectBy::Kept => &rank,
+        };
+        let wheel = Roulette::new(weights, c.negative_fitness);
         while next.len() < c.population {
             let mut a = population[wheel.spin(&mut rng)].genes.clone();
             let mut b = population[wheel.spin(&mut rng)].genes.clone();

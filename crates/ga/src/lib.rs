@@ -52,7 +52,7 @@ mod operators;
 mod search;
 
 pub use checkpoint::Checkpoint;
-pub use config::{Bounds, Convergence, Crossover, GaConfig, Mutation, NegativeFitness};
+pub use config::{Bounds, Convergence, Crossover, GaConfig, Mutation, NegativeFitness, SelectBy};
 pub use engine::{
     Fitness, Ga, GenerationStats, Individual, Outcome, Progress, evaluate_ask, evaluate_population,
     evaluation_seed,

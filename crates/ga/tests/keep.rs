@@ -1,10 +1,10 @@
-//! A search that checks what it keeps: selection by the fitness, elites and the reported best by
-//! the keep score (the lower of the fitness and `Fitness::keep_score`), asked only of the few
-//! individuals that could be kept; reproducible as any run is.
+//! A search that checks what it keeps: selection by the fitness (or by the keep rank), elites
+//! and the reported best by the keep score (the lower of the fitness and `Fitness::keep_score`),
+//! asked only of the few individuals that could be kept; reproducible as any run is.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use ga::{Bounds, Fitness, Ga, GaConfig, Outcome, Search};
+use ga::{Bounds, Fitness, Ga, GaConfig, Outcome, Search, SelectBy};
 
 /// Two peaks: a high one at (0.7, 0.7) that the keep score says does not hold (a gait that
 /// falls when pushed), and a lower one at (-0.5, -0.5) that does.
@@ -49,10 +49,15 @@ fn two_peaks(check: bool) -> TwoPeaks {
 }
 
 fn ga(elites: usize) -> Ga {
+    ga_selecting(elites, SelectBy::Fitness)
+}
+
+fn ga_selecting(elites: usize, select_by: SelectBy) -> Ga {
     let config = GaConfig {
         population: 40,
         generations: 25,
         elites,
+        select_by,
         seed: 11,
         ..GaConfig::default()
     };
@@ -100,6 +105,31 @@ fn checking_what_it_keeps_the_search_reports_the_best_that_holds() {
         assert!(w[1].best_so_far >= w[0].best_so_far, "{w:?}");
     }
     assert!(checked.population.iter().any(|i| i.genes == best.genes));
+}
+
+#[test]
+fn selecting_by_the_keep_rank_the_search_stops_breeding_what_its_checks_refused() {
+    let on_high = |o: &Outcome| {
+        o.population
+            .iter()
+            .filter(|i| high(&i.genes) > low(&i.genes) && i.fitness > 0.0)
+            .count()
+    };
+    let by_fitness = ga(4).run(&two_peaks(true), None, &mut |_| {}).unwrap();
+    let by_kept = ga_selecting(4, SelectBy::Kept)
+        .run(&two_peaks(true), None, &mut |_| {})
+        .unwrap();
+    let (f, k) = (on_high(&by_fitness), on_high(&by_kept));
+    // By fitness the refused peak is still bred; by the keep rank it is not.
+    assert!(
+        f > 20 && k < f / 2,
+        "on the refused peak: {f} by fitness, {k} by rank"
+    );
+    assert!(low(&by_kept.best.genes) > 1.5, "{:?}", by_kept.best);
+    // Without checks the keep rank is the fitness: the same run.
+    let plain = |s| ga_selecting(4, s).run(&two_peaks(false), None, &mut |_| {});
+    let plain = |s| result(plain(s).unwrap());
+    assert_eq!(plain(SelectBy::Kept), plain(SelectBy::Fitness));
 }
 
 #[test]

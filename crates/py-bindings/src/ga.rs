@@ -19,6 +19,7 @@ use std::sync::Mutex;
 
 use ga::{
     Bounds, Convergence, Crossover, Fitness, Ga, GaConfig, GaError, Mutation, NegativeFitness,
+    SelectBy,
 };
 use numpy::{AllowTypeChange, PyArray1, PyArray2, PyArrayLike2, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyRuntimeError, PyTypeError};
@@ -345,6 +346,8 @@ impl Settings<'_> {
             crossover: crossover(self.crossover, self.blend_alpha)?,
             mutation: mutation(self.mutation, self.mutation_sigma)?,
             negative_fitness: negative(self.negative_fitness)?,
+            // A Python fitness has no keep checks, so its parents weigh by their fitness.
+            select_by: SelectBy::Fitness,
             convergence: Convergence {
                 epsilon: self.convergence_epsilon,
                 window: self.convergence_window,

@@ -77,6 +77,8 @@ def test_a_bad_setting_is_named() -> None:
         Experiment(search=SearchSpec(fitness=Shaping(keep_by="falls"))).to_json()
     with pytest.raises(nao_cpg.InvalidParameterError, match="keep_by `steps` needs pushed walks"):
         Experiment(search=SearchSpec(fitness=Shaping(keep_by="steps"))).to_json()
+    with pytest.raises(nao_cpg.InvalidParameterError, match="select_by `kept` needs keep checks"):
+        Experiment(search=SearchSpec(ga=GaSettings(select_by="kept"))).to_json()
     with pytest.raises(nao_cpg.InvalidParameterError, match="contact_frequency_hz"):
         WalkSpec(physics=Physics(contact_frequency_hz=float("nan"))).to_json()
     with pytest.raises(nao_cpg.InvalidParameterError, match="version"):

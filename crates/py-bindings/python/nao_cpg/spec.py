@@ -275,6 +275,7 @@ class GaSettings:
     crossover: Crossover = field(default_factory=BlendCrossover)
     mutation: Mutation = field(default_factory=UniformMutation)
     negative_fitness: Literal["clamp", "shift"] = "clamp"
+    select_by: Literal["fitness", "kept"] = "fitness"
     convergence: Convergence = field(default_factory=Convergence)
     seed: int = 0
 

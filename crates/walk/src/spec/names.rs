@@ -105,6 +105,11 @@ named!(
     [ga::NegativeFitness::Clamp, ga::NegativeFitness::Shift,]
 );
 named!(
+    ga::SelectBy,
+    "selection weight",
+    [ga::SelectBy::Fitness, ga::SelectBy::Kept,]
+);
+named!(
     nao_sim::ObstacleShape,
     "obstacle shape",
     [
@@ -136,6 +141,7 @@ mod tests {
         round_trip::<ga::Crossover>();
         round_trip::<ga::Mutation>();
         round_trip::<ga::NegativeFitness>();
+        round_trip::<ga::SelectBy>();
         round_trip::<nao_sim::ObstacleShape>();
         assert_eq!(name_of(&ga::Crossover::SinglePoint), "single_point");
         assert_eq!(name_of(&cpg_core::ResetMethod::Jump), "jump");

@@ -244,6 +244,12 @@ impl SearchSpec {
             }
             c.course.ranges()?;
         }
+        if self.ga.select_by == ga::SelectBy::Kept && self.fitness.keep_pushes == 0 {
+            return Err(WalkError::Spec {
+                reason: "ga select_by `kept` needs keep checks to weigh by: keep_pushes is 0"
+                    .into(),
+            });
+        }
         self.ga.validate().map_err(|e| WalkError::Spec {
             reason: format!("ga: {e}"),
         })
