@@ -375,6 +375,7 @@ fn a_spec_with_defaults_left_out_resumes_as_the_same_run() {
         ["--keep-pushes", "6"],
         ["--keep-by", "falls"],
         ["--select-by", "kept"],
+        ["--keep-fine-dt", "0.001"],
     ] {
         let mut args = vec!["evolve", "--resume", "old"];
         args.extend(flag);
@@ -492,6 +493,24 @@ fn bad_evolve_input_is_named_and_keeps_finished_work() {
         (
             vec!["evolve", "--select-by", "kept", "--out", "k4"],
             "--select-by",
+        ),
+        (
+            vec!["evolve", "--keep-fine-dt", "0.001", "--out", "k5"],
+            "--keep-fine-dt",
+        ),
+        (
+            vec![
+                "evolve",
+                "--keep-pushes",
+                "2",
+                "--keep-by",
+                "steps",
+                "--keep-fine-dt",
+                "0.003",
+                "--out",
+                "k6",
+            ],
+            "not finer than the walk's step",
         ),
         (
             vec![

@@ -12,7 +12,7 @@ use nao_walk::spec::{
 use crate::args::{EvolveArgs, FeedbackArgs};
 
 /// The spec's names of the settings that options set, and those options.
-const OPTIONS: [(&str, &str); 22] = [
+const OPTIONS: [(&str, &str); 23] = [
     ("seconds", "--seconds"),
     ("k1", "--k1"),
     ("ki", "--ki"),
@@ -32,6 +32,7 @@ const OPTIONS: [(&str, &str); 22] = [
     ("slip_penalty", "--slip-penalty"),
     ("keep_pushes", "--keep-pushes"),
     ("keep_by", "--keep-by"),
+    ("keep_fine_dt", "--keep-fine-dt"),
     ("select_by", "--select-by"),
     ("population", "--population"),
     ("elites", "--elites"),
@@ -147,6 +148,7 @@ impl EvolveArgs {
                 credit: self.credit,
                 keep_pushes: self.keep_pushes,
                 keep_by: self.keep_by,
+                keep_fine_dt: self.keep_fine_dt,
             },
             ga: GaConfig {
                 population: self.population,

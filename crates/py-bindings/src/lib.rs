@@ -64,6 +64,7 @@ fn _nao_cpg(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("GYRO_LIMIT_RAD", cpg_core::feedback::GYRO_LIMIT_RAD)?;
     m.add("MIN_SWING_RATE_HZ", nao_walk::MIN_SWING_RATE_HZ)?;
     m.add("MAX_SLIP_SHARE", nao_walk::MAX_SLIP_SHARE)?;
+    m.add("MIN_FINE_SHARE", nao_walk::MIN_FINE_SHARE)?;
     m.add_function(wrap_pyfunction!(ga::ga_run, m)?)?;
     m.add_function(wrap_pyfunction!(ga::ga_resume, m)?)?;
     m.add_function(wrap_pyfunction!(ga::ga_evaluate_population, m)?)?;

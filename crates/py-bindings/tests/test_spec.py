@@ -42,6 +42,7 @@ def test_a_spec_reads_back_what_it_writes() -> None:
                 credit="steps",
                 keep_pushes=6,
                 keep_by="falls",
+                keep_fine_dt=0.001,
             ),
             ga=GaSettings(population=40, mutation=GaussianMutation(sigma=0.2)),
         ),
@@ -77,6 +78,11 @@ def test_a_bad_setting_is_named() -> None:
         Experiment(search=SearchSpec(fitness=Shaping(keep_by="falls"))).to_json()
     with pytest.raises(nao_cpg.InvalidParameterError, match="keep_by `steps` needs pushed walks"):
         Experiment(search=SearchSpec(fitness=Shaping(keep_by="steps"))).to_json()
+    with pytest.raises(nao_cpg.InvalidParameterError, match="keep_fine_dt needs a keep rule"):
+        Experiment(search=SearchSpec(fitness=Shaping(keep_pushes=2, keep_fine_dt=0.001))).to_json()
+    steps = Shaping(keep_pushes=2, keep_by="steps", keep_fine_dt=0.002)
+    with pytest.raises(nao_cpg.InvalidParameterError, match="keep_fine_dt 0.002 s is not finer"):
+        Experiment(search=SearchSpec(fitness=steps)).to_json()
     with pytest.raises(nao_cpg.InvalidParameterError, match="select_by `kept` needs keep checks"):
         Experiment(search=SearchSpec(ga=GaSettings(select_by="kept"))).to_json()
     with pytest.raises(nao_cpg.InvalidParameterError, match="contact_frequency_hz"):

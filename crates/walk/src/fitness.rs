@@ -133,6 +133,10 @@ pub const MIN_SWING_RATE_HZ: f64 = 0.5;
 /// The largest share of a walk's distance that may be forward slip for it to step.
 pub const MAX_SLIP_SHARE: f64 = 0.5;
 
+/// The least share of the nominal walk's distance that each walk of the keep check at the
+/// finer step ([`Shaping::keep_fine_dt`]) must go: the cross-check's bar for a second opinion.
+pub const MIN_FINE_SHARE: f64 = 0.6;
+
 /// Whether the walk `m` of `seconds` steps: it does not fall, swings at least
 /// [`MIN_SWING_RATE_HZ`] and slips forward no more than [`MAX_SLIP_SHARE`] of its distance.
 pub fn steps(m: &WalkMetrics, seconds: f64) -> bool {
@@ -289,7 +293,9 @@ impl ga::Fitness for WalkFitness {
     /// [`KeepBy::Falls`]: 0 if one of them falls on any course (the first fall ends the
     /// check), else `f64::MAX`, which leaves the nominal score as the kept one; with
     /// [`KeepBy::Steps`] 0 unless the nominal walk and each of those [`steps`] (the nominal
-    /// walked again first, since a slide is the likelier reason to refuse).
+    /// walked again first, since a slide is the likelier reason to refuse). With
+    /// [`Shaping::keep_fine_dt`], after those hold, the nominal and pushed walks again at the
+    /// finer step, each held to the same rule and to [`MIN_FINE_SHARE`] of the nominal distance.
     fn keep_score(&self, genes: &[f64], _seed: u64) -> Result<f64, String> {
         let params = params_from_genes(genes)?;
         let terrains = self.terrains();
@@ -300,11 +306,31 @@ impl ga::Fitness for WalkFitness {
                 KeepBy::Steps => steps(m, seconds),
                 _ => !m.fell,
             };
-            let first = if keep_by == KeepBy::Steps { 0 } else { 1 };
+            let fine_dt = self.shaping.keep_fine_dt;
+            // The nominal walk is walked when it is judged, or when the finer step needs its
+            // distance.
+            let first = if keep_by == KeepBy::Steps || fine_dt > 0.0 {
+                0
+            } else {
+                1
+            };
             for course in terrains {
+                let mut nominal_m = 0.0;
                 for k in first..=self.shaping.keep_pushes {
-                    if !holds(&self.keep_walk(params, course, k)?) {
+                    let m = self.keep_walk(params, course, k, None)?;
+                    if !holds(&m) {
                         return Ok(0.0);
+                    }
+                    if k == 0 {
+                        nominal_m = m.distance_m;
+                    }
+                }
+                if fine_dt > 0.0 {
+                    for k in 0..=self.shaping.keep_pushes {
+                        let m = self.keep_walk(params, course, k, Some(fine_dt as f32))?;
+                        if !holds(&m) || m.distance_m < MIN_FINE_SHARE * nominal_m {
+                            return Ok(0.0);
+                        }
                     }
                 }
             }
@@ -313,7 +339,8 @@ impl ga::Fitness for WalkFitness {
         let mut total = 0.0;
         for course in terrains {
             let mut worst = f64::INFINITY;
-            for metrics in (1..=self.shaping.keep_pushes).map(|k| self.keep_walk(params, course, k))
+            for metrics in
+                (1..=self.shaping.keep_pushes).map(|k| self.keep_walk(params, course, k, None))
             {
                 let m = metrics?;
                 worst = worst.min(self.score(&m) + self.bonus(&m, course));
@@ -329,15 +356,20 @@ impl ga::Fitness for WalkFitness {
 
 impl WalkFitness {
     /// Run `k` of [`crate::ensemble::perturbation`] (0: the nominal walk) of `params` on
-    /// `course`, walked one at a time so that a check that has decided walks no more.
+    /// `course`, at the physics step `dt` if given, walked one at a time so that a check that
+    /// has decided walks no more.
     fn keep_walk(
         &self,
         params: CpgParams,
         course: &ObstacleCourse,
         k: usize,
+        dt: Option<f32>,
     ) -> Result<WalkMetrics, String> {
         let mut config = self.config.clone();
         config.sim.terrain = course.clone();
+        if let Some(dt) = dt {
+            config.sim.physics.dt = dt;
+        }
         config.pushes.extend(crate::ensemble::perturbation(k));
         walk(&self.model, params, &config, &mut |_| {})
             .map(|out| out.metrics)

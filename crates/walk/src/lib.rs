@@ -30,8 +30,8 @@ pub mod spec;
 pub use config::{Push, WalkConfig, cpg_sim_options};
 pub use error::WalkError;
 pub use fitness::{
-    ALPHA, Credit, GAMMA, KeepBy, MAX_SLIP_SHARE, MIN_SWING_RATE_HZ, Robust, WalkFitness,
-    clearance_factor, fitness, gene_bounds, params_from_genes, steps,
+    ALPHA, Credit, GAMMA, KeepBy, MAX_SLIP_SHARE, MIN_FINE_SHARE, MIN_SWING_RATE_HZ, Robust,
+    WalkFitness, clearance_factor, fitness, gene_bounds, params_from_genes, steps,
 };
 pub use pilot::Pilot;
 pub use run::{Controller, StepView, WalkOutcome, walk, walk_with};

@@ -220,3 +220,75 @@ fn kept_by_steps_a_gait_that_stands_still_after_a_push_is_not_kept() {
     );
     assert_eq!(fitness(KeepBy::Steps).keep_score(&genes, 0).unwrap(), 0.0);
 }
+
+#[test]
+fn kept_at_a_finer_step_a_gait_that_loses_its_distance_there_is_not_kept() {
+    use ga::Fitness;
+    use nao_walk::spec::{Feedback, WalkSpec};
+    // Two searches' bests under the steps rule (gyro 0.06, γ = 20): seed 0's, which rigid
+    // MuJoCo walks 86% as far, and seed 4's, which it walks 58% as far.
+    let believed = [
+        0.2403041,
+        0.2374181,
+        0.40615022,
+        0.092341304,
+        0.09085391,
+        0.013923035,
+        0.04188216,
+        -0.7288122,
+        0.8360447,
+        -0.3572232,
+        1.905005,
+    ];
+    let dropped = [
+        0.35982603,
+        0.48230153,
+        0.4183886,
+        0.057670057,
+        0.47455823,
+        0.12912798,
+        0.45140466,
+        -0.5332866,
+        0.9165108,
+        -0.4840111,
+        1.2559878,
+    ];
+    let config = WalkSpec {
+        feedback: Feedback {
+            gyro: 0.06,
+            ..Feedback::OPEN_LOOP
+        },
+        ..WalkSpec::default()
+    }
+    .config()
+    .unwrap();
+    let model = nao_sim::nao::model().unwrap();
+    let fitness = |keep_fine_dt| {
+        let mut f = keeping(KeepBy::Steps, 6, &model, &config);
+        f.shaping.keep_fine_dt = keep_fine_dt;
+        f
+    };
+    let genes = |g: [f32; 11]| g.map(f64::from).to_vec();
+    // At the search's step both step through the six pushes.
+    assert_eq!(
+        fitness(0.0).keep_score(&genes(dropped), 0).unwrap(),
+        f64::MAX
+    );
+    // At 1 ms the first push costs the dropped one over 40% of its distance.
+    let mut fine = config.clone();
+    fine.sim.physics.dt = 0.001;
+    fine.pushes = ensemble::perturbation(1);
+    let params = cpg_core::CpgParams::new(dropped).unwrap();
+    let pushed = walk(&model, params, &fine, &mut |_| {}).unwrap().metrics;
+    let nominal = walked(&fitness(0.0), params, 0..=0)[0].distance_m;
+    assert!(
+        pushed.distance_m < nao_walk::MIN_FINE_SHARE * nominal,
+        "{} of {nominal} m at 1 ms",
+        pushed.distance_m
+    );
+    assert_eq!(fitness(0.001).keep_score(&genes(dropped), 0).unwrap(), 0.0);
+    assert_eq!(
+        fitness(0.001).keep_score(&genes(believed), 0).unwrap(),
+        f64::MAX
+    );
+}

@@ -388,8 +388,14 @@ fn finish(
             nao_walk::KeepBy::Falls => "standing",
             nao_walk::KeepBy::Steps => "stepping and standing",
         };
+        let dt = fitness.shaping.keep_fine_dt;
+        let fine = if dt > 0.0 {
+            format!(", and at the finer step of {dt} s")
+        } else {
+            String::new()
+        };
         println!(
-            "kept for {what} {} pushes: {kept:.3}",
+            "kept for {what} {} pushes{fine}: {kept:.3}",
             fitness.shaping.keep_pushes
         );
     }

@@ -27,6 +27,7 @@ __all__ = [
     "INTEGRAL_LIMIT_RAD",
     "MAX_SLIP_SHARE",
     "MIN_SWING_RATE_HZ",
+    "MIN_FINE_SHARE",
     "GaResult",
     "GeneError",
     "GenerationStats",
@@ -82,6 +83,7 @@ INTEGRAL_LIMIT_RAD: float
 GYRO_LIMIT_RAD: float
 MIN_SWING_RATE_HZ: float
 MAX_SLIP_SHARE: float
+MIN_FINE_SHARE: float
 
 class NaoCpgError(Exception): ...
 class InvalidParameterError(NaoCpgError, ValueError): ...

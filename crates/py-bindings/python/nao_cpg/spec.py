@@ -201,6 +201,10 @@ class Shaping:
     #: ``MIN_SWING_RATE_HZ`` swings per second or more, forward slip at most ``MAX_SLIP_SHARE``
     #: of its distance).
     keep_by: KeepBy = "score"
+    #: A finer physics step, s, at which a "falls" or "steps" check walks the nominal and
+    #: pushed walks again: each must hold there too and go at least ``MIN_FINE_SHARE`` of the
+    #: nominal walk's distance (0: no second step).
+    keep_fine_dt: float = 0.0
 
 
 @dataclass

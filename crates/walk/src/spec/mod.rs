@@ -122,6 +122,7 @@ impl Experiment {
         self.walk.validate()?;
         if let Some(search) = &self.search {
             search.validate()?;
+            search.check_fine_step(&self.walk)?;
         }
         Ok(())
     }

@@ -139,6 +139,14 @@ pub struct Shaping {
     /// still, feet down, after each push (0–1 swings, 0.17–0.23 m in 16 s).
     #[serde(skip_serializing_if = "is_default")]
     pub keep_by: KeepBy,
+    /// A finer physics step, s, at which the check of [`KeepBy::Falls`] or [`KeepBy::Steps`]
+    /// walks the nominal and pushed walks again (0, the default: none). Each must hold there
+    /// by the same rule and go at least [`crate::MIN_FINE_SHARE`] of the nominal walk's
+    /// distance at the search's step. Why: the bests that the second engine dropped are those
+    /// whose pushed walks at half the step lose half their distance (measured: 0.81 of 1.71 m),
+    /// while the bests it believes lose at most 11%.
+    #[serde(skip_serializing_if = "is_default")]
+    pub keep_fine_dt: f64,
 }
 
 fn is_default<T: Default + PartialEq>(value: &T) -> bool {
@@ -159,6 +167,7 @@ impl Default for Shaping {
             credit: Credit::Torso,
             keep_pushes: 0,
             keep_by: KeepBy::Score,
+            keep_fine_dt: 0.0,
         }
     }
 }
@@ -230,6 +239,20 @@ impl Shaping {
                 ),
             });
         }
+        if !(self.keep_fine_dt.is_finite() && self.keep_fine_dt >= 0.0) {
+            return invalid(
+                "keep_fine_dt",
+                self.keep_fine_dt,
+                "must be a physics step in s, or 0 for none",
+            );
+        }
+        if self.keep_fine_dt > 0.0 && self.keep_by == KeepBy::Score {
+            return Err(WalkError::Spec {
+                reason: "keep_fine_dt needs a keep rule that judges walks: keep_by `falls` or \
+                         `steps`, not `score`"
+                    .into(),
+            });
+        }
         Ok(())
     }
 }
@@ -255,10 +278,33 @@ impl SearchSpec {
         })
     }
 
+    /// Checks that the keep check's finer step ([`Shaping::keep_fine_dt`]) is finer than the
+    /// walk's and a step the walk can take.
+    pub fn check_fine_step(&self, walk: &WalkSpec) -> Result<(), WalkError> {
+        let fine_dt = self.fitness.keep_fine_dt;
+        if fine_dt > 0.0 {
+            if fine_dt as f32 >= walk.physics.dt {
+                return Err(WalkError::Spec {
+                    reason: format!(
+                        "keep_fine_dt {fine_dt} s is not finer than the walk's step of {} s",
+                        walk.physics.dt
+                    ),
+                });
+            }
+            let mut fine = walk.clone();
+            fine.physics.dt = fine_dt as f32;
+            fine.validate().map_err(|e| WalkError::Spec {
+                reason: format!("keep_fine_dt {fine_dt} s: {e}"),
+            })?;
+        }
+        Ok(())
+    }
+
     /// What each individual's fitness is when it walks `walk` on `model`.
     pub fn fitness(&self, walk: &WalkSpec, model: RobotModel) -> Result<WalkFitness, WalkError> {
         self.validate()?;
         let config = walk.config()?;
+        self.check_fine_step(walk)?;
         let courses = match &self.courses {
             None => Vec::new(),
             Some(c) => (0..c.count as u64)
