@@ -16,6 +16,20 @@ fn short_walks() -> (nao_sim::RobotModel, WalkConfig) {
     (nao_sim::nao::model().unwrap(), config)
 }
 
+/// The walks of the searches with the gyro: 16 s, the gyro feedback (gain 0.06) alone.
+fn gyro_walks() -> WalkConfig {
+    use nao_walk::spec::{Feedback, WalkSpec};
+    WalkSpec {
+        feedback: Feedback {
+            gyro: 0.06,
+            ..Feedback::OPEN_LOOP
+        },
+        ..WalkSpec::default()
+    }
+    .config()
+    .unwrap()
+}
+
 /// The metrics of `params` walked with each of the perturbations `runs`, one by one.
 fn walked(
     fitness: &WalkFitness,
@@ -182,7 +196,6 @@ fn kept_by_steps_a_slide_that_stands_the_pushes_is_not_kept() {
 #[test]
 fn kept_by_steps_a_gait_that_stands_still_after_a_push_is_not_kept() {
     use ga::Fitness;
-    use nao_walk::spec::{Feedback, WalkSpec};
     // A search's best kept by falls (gyro 0.06 s, seed 0): 42 swings unpushed, 0 after a push.
     let params = cpg_core::CpgParams::new([
         0.282_945_07,
@@ -198,15 +211,7 @@ fn kept_by_steps_a_gait_that_stands_still_after_a_push_is_not_kept() {
         1.976_831_3,
     ])
     .unwrap();
-    let config = WalkSpec {
-        feedback: Feedback {
-            gyro: 0.06,
-            ..Feedback::OPEN_LOOP
-        },
-        ..WalkSpec::default()
-    }
-    .config()
-    .unwrap();
+    let config = gyro_walks();
     let model = nao_sim::nao::model().unwrap();
     let fitness = |keep_by| keeping(keep_by, 1, &model, &config);
     let runs = walked(&fitness(KeepBy::Steps), params, 0..=1);
@@ -224,7 +229,6 @@ fn kept_by_steps_a_gait_that_stands_still_after_a_push_is_not_kept() {
 #[test]
 fn kept_at_a_finer_step_a_gait_that_loses_its_distance_there_is_not_kept() {
     use ga::Fitness;
-    use nao_walk::spec::{Feedback, WalkSpec};
     // Two searches' bests under the steps rule (gyro 0.06, γ = 20): seed 0's, which rigid
     // MuJoCo walks 86% as far, and seed 4's, which it walks 58% as far.
     let believed = [
@@ -253,15 +257,7 @@ fn kept_at_a_finer_step_a_gait_that_loses_its_distance_there_is_not_kept() {
         -0.4840111,
         1.2559878,
     ];
-    let config = WalkSpec {
-        feedback: Feedback {
-            gyro: 0.06,
-            ..Feedback::OPEN_LOOP
-        },
-        ..WalkSpec::default()
-    }
-    .config()
-    .unwrap();
+    let config = gyro_walks();
     let model = nao_sim::nao::model().unwrap();
     let fitness = |keep_fine_dt| {
         let mut f = keeping(KeepBy::Steps, 6, &model, &config);

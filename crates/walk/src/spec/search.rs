@@ -142,10 +142,10 @@ pub struct Shaping {
     /// A finer physics step, s, at which the check of [`KeepBy::Falls`] or [`KeepBy::Steps`]
     /// walks the nominal and pushed walks again (0, the default: none). Each must hold there
     /// by the same rule and go at least [`crate::MIN_FINE_SHARE`] of the nominal walk's
-    /// distance at the search's step. Why: bests that the second engine dropped had pushed walks
-    /// that lose half their distance at half the step (measured: 0.81 of 1.71 m), where the
-    /// bests it believes lose at most 11%. (Measured at paper scale on seed 4, though, the
-    /// search then found a best both steps agree on and MuJoCo drops: 6 falls of 7.)
+    /// distance at the search's step. Why: a best that MuJoCo walked 58% as far lost over half
+    /// its distance in a pushed walk at half the step (0.81 of 1.71 m), one it walked 86% as
+    /// far at most 11%. (Measured at paper scale on seed 4, though, the search then found a
+    /// best both steps agree on and MuJoCo drops: 6 falls of 7.)
     #[serde(skip_serializing_if = "is_default")]
     pub keep_fine_dt: f64,
 }
