@@ -167,7 +167,8 @@ def servo_torque(s: ServoArrays, target: F64, q: F64, qd: F64) -> F64:
     tau = s.kp * (target - q) - s.kd * qd
     line = np.maximum(0.0, np.minimum(s.effort, s.stall * (1.0 - np.abs(qd) / s.omega)))
     limit = np.where((tau * qd > 0.0) & s.speed_limited, line, s.effort)
-    out: F64 = np.clip(tau, -limit, limit)
+    # np.clip's dispatch costs more than the arithmetic on 12 joints; the same bits.
+    out: F64 = np.minimum(np.maximum(tau, -limit), limit)
     return out
 
 
@@ -670,11 +671,11 @@ class NaoMujoco:
         physics step are delivered in it. Returns the sensors at its end."""
         for _ in range(self.substeps):
             start, end = self.steps * self.dt, (self.steps + 1) * self.dt
+            due = [j for at, j in pushes if start <= at < end]
             impulse = np.zeros(3)
-            for at, j in pushes:
-                if start <= at < end:
-                    impulse += np.asarray(j, dtype=np.float64)
-            self.step(list(impulse) if np.any(impulse) else None)
+            for j in due:
+                impulse += np.asarray(j, dtype=np.float64)
+            self.step(list(impulse) if due and np.any(impulse) else None)
         return self.sensors()
 
 
