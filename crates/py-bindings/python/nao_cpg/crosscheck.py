@@ -44,9 +44,10 @@ from nao_cpg.mujoco_nao import CONTACTS, Contact, GaitArg, Push
 from nao_cpg._nao_cpg import spec_describe
 from nao_cpg.spec import VERSION, Experiment, Feedback, WalkSpec
 
-#: The verdict's thresholds.
+#: The verdict's thresholds; the distance bar is the one the search's keep check holds a
+#: finer step to (``nao_cpg.MIN_FINE_SHARE``).
 MAX_FALLS = 1
-MIN_DISTANCE_RATIO = 0.6
+MIN_DISTANCE_RATIO = nao_cpg.MIN_FINE_SHARE
 RESET_METHODS = ("hold", "jump")
 
 
