@@ -16,7 +16,7 @@ import pytest
 from test_evolve import evolve, kill_after_a_checkpoint, ray_address, result
 
 import nao_cpg
-from nao_cpg import transfer
+from nao_cpg import crosscheck, transfer
 from nao_cpg.spec import KeepBy, Shaping
 from nao_cpg.transfer import TransferCheck, TransferSettings
 
@@ -44,9 +44,10 @@ def test_the_best_n_are_checked_until_the_best_n_are_all_checked(tmp_path: pathl
               3.0: walked(False, 0.03125, 0.0)}
     asked: list[float] = []
 
-    def walk(genes: list[list[float]]) -> list[dict[str, Any]]:
-        asked.extend(g[0] for g in genes)
-        return [mujoco[g[0]] for g in genes]
+    def walk(jobs: list[transfer.Job]) -> list[dict[str, Any]]:
+        assert all(run == 0 for _, run in jobs)
+        asked.extend(g[0] for g, _ in jobs)
+        return [mujoco[g[0]] for g, _ in jobs]
 
     check = TransferCheck(TransferSettings(best=2), Shaping(), 16.0, walk, tmp_path / "log.csv")
     genes = [[float(i)] * 11 for i in range(6)]
@@ -66,9 +67,10 @@ def test_the_kept_check_walks_only_what_held_and_keeps_the_lower(tmp_path: pathl
     mujoco = {0.0: walked(False, 0.05), 2.0: walked(True, 0.1), 3.0: walked(False, 0.2)}
     asked: list[float] = []
 
-    def walk(genes: list[list[float]]) -> list[dict[str, Any]]:
-        asked.extend(g[0] for g in genes)
-        return [mujoco[g[0]] for g in genes]
+    def walk(jobs: list[transfer.Job]) -> list[dict[str, Any]]:
+        assert all(run == 0 for _, run in jobs)
+        asked.extend(g[0] for g, _ in jobs)
+        return [mujoco[g[0]] for g, _ in jobs]
 
     check = TransferCheck(TransferSettings(best=0, kept=True), Shaping(), 16.0, walk,
                           tmp_path / "log.csv")
@@ -78,7 +80,7 @@ def test_the_kept_check_walks_only_what_held_and_keeps_the_lower(tmp_path: pathl
     assert asked == [0.0, 2.0, 3.0]
     assert after == [4.0, 0.0, 0.0, 9.0]  # MuJoCo's 4.0; 2 falls there; 3's 16.0 is no lower
     rows = log_rows(tmp_path / "log.csv")
-    assert [r["check"] for r in rows] == ["kept"] * 3
+    assert [r["check"] for r in rows] == ["kept"] * 3 and {r["run"] for r in rows} == {"0"}
     assert [float(r["mujoco_fitness"]) for r in rows] == [4.0, 0.0, 16.0]
     assert check.checked == 3
     assert check.adjust_kept(6, genes[:2], [0.0, -1.0]) == [0.0, -1.0] and check.checked == 3
@@ -100,22 +102,87 @@ def test_by_falls_the_kept_check_is_the_cross_checks_verdict(
         1.0, 1.0, 1.0, -0.1]
 
 
+@pytest.mark.parametrize("keep_by", ["falls", "steps"])
+def test_over_r_runs_the_kept_check_is_the_cross_checks_verdict_over_them(
+        tmp_path: pathlib.Path, keep_by: KeepBy) -> None:
+    def mj(fell: bool, distance: float) -> dict[str, Any]:
+        return {**walked(fell, distance / 16), "rapier_distance_m": 1.0}
+
+    # Per genome (its first gene) and run: 0 stands in all but one pushed run; 1 falls in two
+    # pushed runs; 2 falls in its nominal walk; 3 stands but its median is 0.525 of Rapier's;
+    # 4 falls only in its nominal walk.
+    mujoco = {
+        0.0: [mj(False, 0.9), mj(True, 0.2), mj(False, 0.7), mj(False, 0.6)],
+        1.0: [mj(False, 0.9), mj(True, 0.2), mj(True, 0.3), mj(False, 0.9)],
+        2.0: [mj(True, 0.9)],
+        3.0: [mj(False, 0.9), mj(False, 0.5), mj(False, 0.55), mj(False, 0.5)],
+        4.0: [mj(True, 0.9), mj(False, 0.9), mj(False, 0.9), mj(False, 0.9)],
+    }
+    asked: list[list[transfer.Job]] = []
+
+    def walk(jobs: list[transfer.Job]) -> list[dict[str, Any]]:
+        asked.append(jobs)
+        return [mujoco[g[0]][run] for g, run in jobs]
+
+    check = TransferCheck(TransferSettings(best=0, kept=True, runs=4), Shaping(keep_by=keep_by),
+                          16.0, walk, tmp_path / "log.csv")
+    genes = [[float(i)] * 11 for i in range(5)]
+    assert check.adjust_kept(3, genes, [5.0, 6.0, 7.0, 8.0, 9.0]) == [5.0, 0.0, 0.0, 0.0, 0.0]
+    # The nominal walks first, all in one batch; then, in one batch, the pushed runs of the
+    # genomes whose nominal walk stood and went 60% of the way.
+    assert [[(g[0], run) for g, run in jobs] for jobs in asked] == [
+        [(0.0, 0), (1.0, 0), (2.0, 0), (3.0, 0), (4.0, 0)],
+        [(i, k) for i in (0.0, 1.0, 3.0) for k in (1, 2, 3)],
+    ]
+    rows = log_rows(tmp_path / "log.csv")
+    assert [r["run"] for r in rows] == ["0"] * 5 + ["1", "2", "3"] * 3
+    assert check.checked == 14
+    assert transfer.transfers([mj(False, 0.6)]) and not transfer.transfers([mj(False, 0.59)])
+
+
+def test_the_settings_round_trip_with_their_runs(tmp_path: pathlib.Path) -> None:
+    s = TransferSettings(best=0, kept=True, runs=7, contact="stiff")
+    (tmp_path / transfer.SETTINGS_FILE).write_text(s.to_json())
+    assert TransferSettings.read(tmp_path) == s
+    # A run begun before the option reads as one run.
+    (tmp_path / transfer.SETTINGS_FILE).write_text('{"best": 0, "contact": "rigid", "kept": true}')
+    assert TransferSettings.read(tmp_path) == TransferSettings(best=0, kept=True)
+    for bad, named in [('"runs": 2.5', "runs must be a whole number"),
+                       ('"runs": true', "runs must be a whole number"),
+                       ('"runs": 0', "--transfer-runs must be at least 1")]:
+        (tmp_path / transfer.SETTINGS_FILE).write_text(
+            '{"best": 0, "contact": "rigid", "kept": true, %s}' % bad)
+        with pytest.raises(ValueError, match=named):
+            TransferSettings.read(tmp_path)
+    with pytest.raises(ValueError, match="it needs --transfer-kept"):
+        TransferSettings(best=2, runs=3)
+
+
 def test_a_run_checking_what_it_keeps_reports_a_genome_mujoco_walks(tmp_path: pathlib.Path) -> None:
     out = tmp_path / "run"
     evolve(out, "--population", "16", "--seconds", "8", "--seed", "10", "--quiet",
            "--generations", "3", "--elites", "2", "--keep-pushes", "2", "--keep-by", "falls",
-           "--transfer-kept", "--transfer-contact", "stiff")
+           "--transfer-kept", "--transfer-runs", "2", "--transfer-contact", "stiff")
     assert json.loads((out / transfer.SETTINGS_FILE).read_text()) == {
-        "best": 0, "contact": "stiff", "kept": True}
+        "best": 0, "contact": "stiff", "kept": True, "runs": 2}
     rows = log_rows(out)
     assert rows and {r["check"] for r in rows} == {"kept"}
     best = json.loads((out / "best.json").read_text())
     genes = [best["params"][name] for name in nao_cpg.GENE_NAMES]
     mine = [r for r in rows if json.loads(r["genes"]) == pytest.approx(genes, rel=1e-6)]
-    assert mine, "the reported best was never walked in MuJoCo"
-    # By falls, the cross-check's verdict decides: MuJoCo stood and went 60% of Rapier's way.
-    assert mine[0]["mujoco_fell"] == "False"
-    assert float(mine[0]["mujoco_distance_m"]) >= 0.6 * float(mine[0]["rapier_distance_m"]) > 0
+    assert [r["run"] for r in mine[:2]] == ["0", "1"], "the best's two runs were not walked"
+    # By falls, the cross-check's verdict over the two runs decides: the nominal walk stood,
+    # and the median distance is 60% of Rapier's.
+    nominal, pushed = mine[:2]
+    assert nominal["mujoco_fell"] == "False"
+    median = (float(nominal["mujoco_distance_m"]) + float(pushed["mujoco_distance_m"])) / 2
+    rapier = (float(nominal["rapier_distance_m"]) + float(pushed["rapier_distance_m"])) / 2
+    assert median >= 0.6 * rapier > 0
+    # Run 1 is the cross-check's first pushed run, in Rapier as in the keep check.
+    spec = nao_cpg.spec.Experiment.from_json((out / "evolve.json").read_text()).walk
+    runs = crosscheck.rapier_walks(genes, spec, crosscheck.perturbations(2))
+    assert [r["distance_m"] for r in runs] == pytest.approx(
+        [float(nominal["rapier_distance_m"]), float(pushed["rapier_distance_m"])], rel=1e-9)
     assert best["fitness"] > 0
 
 
@@ -187,9 +254,17 @@ def test_bad_transfer_options_are_named_and_exit_2(tmp_path: pathlib.Path) -> No
         (["--transfer", "2", "--transfer-contact", "sticky"], "--transfer-contact"),
         (["--transfer", "2", "--obstacles", "2"], "obstacle courses"),
         (["--transfer", "2", "--urdf", str(urdf)], "the robot of --urdf"),
-        (["--resume", str(done), "--transfer", "2"], "--transfer-kept and --transfer-contact are refused"),
-        (["--resume", str(done), "--transfer-kept"], "--transfer-kept and --transfer-contact are refused"),
+        (["--resume", str(done), "--transfer", "2"], "--transfer-runs and --transfer-contact are refused"),
+        (["--resume", str(done), "--transfer-kept"], "--transfer-runs and --transfer-contact are refused"),
         (["--transfer-kept"], "it needs --keep-pushes N"),
+        (["--transfer-runs", "2"], "it needs --transfer-kept"),
+        (["--transfer-kept", "--keep-pushes", "2", "--keep-by", "falls", "--transfer-runs", "0"],
+         "--transfer-runs must be at least 1"),
+        (["--transfer-kept", "--keep-pushes", "2", "--transfer-runs", "2"],
+         "--transfer-runs widens the verdict of --keep-by falls or steps"),
+        (["--transfer-kept", "--keep-pushes", "2", "--keep-by", "steps", "--transfer-runs", "4"],
+         "--transfer-runs 4 walks more runs in MuJoCo than Rapier's keep check did"),
+        (["--resume", str(done), "--transfer-runs", "2"], "--transfer-runs"),
         (["--resume", str(corrupt)], "transfer.json is not a transfer check's settings"),
     ]
     for args, named in cases:

@@ -15,7 +15,7 @@ folder keeps the check's settings (transfer.json, which ``--resume`` reads) and 
 walk's scores (transfer.csv). ``--transfer-kept`` (with ``--keep-pushes``) applies the check
 to what the search keeps instead: a genome that held its pushed walks is walked in MuJoCo and
 judged by the search's keep rule (:mod:`nao_cpg.transfer`; with ``--transfer N`` too, both
-checks run).
+checks run); ``--transfer-runs R`` widens that verdict to the nominal walk and R - 1 pushed runs.
 """
 
 from __future__ import annotations
@@ -104,17 +104,22 @@ def _add_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--transfer", type=int, metavar="N")
     p.add_argument("--transfer-kept", action="store_true")
     p.add_argument("--transfer-contact", choices=mujoco_nao.CONTACTS, metavar="CONTACT")
+    p.add_argument("--transfer-runs", type=int, metavar="R")
 
 
 OPTIONS = _ray.Options(
     add=_add_options,
-    usage="[--transfer N] [--transfer-kept] [--transfer-contact CONTACT]",
+    usage="[--transfer N] [--transfer-kept] [--transfer-runs R] [--transfer-contact CONTACT]",
     help="""  --transfer N       walk each generation's best N again in MuJoCo, each keeping the
                      lower of the two engines' eq. 6 scores (nao_cpg.transfer); default: off
   --transfer-kept    with --keep-pushes: walk each genome that held its pushed walks again in
                      MuJoCo and keep it only if MuJoCo agrees (by the keep rule: the lower
                      score, or with --keep-by falls or steps the cross-check's verdict);
                      default: off
+  --transfer-runs R  with --transfer-kept and --keep-by falls or steps: judge the kept over
+                     MuJoCo's nominal walk and pushed runs 1 to R-1 (at most --keep-pushes),
+                     as the cross-check does: the nominal walk stands, at most one run falls,
+                     the median distance is 60% of Rapier's; default 1 (the nominal walk)
   --transfer-contact MuJoCo's contact for it: soft, stiff or rigid (default rigid)
 """,
 )
@@ -124,17 +129,22 @@ def transfer_settings(own: argparse.Namespace, resumed: bool, out: Path
                       ) -> TransferSettings | None:
     """The run's check: the options' for a new run, the folder's for a resumed one."""
     if resumed:
-        if own.transfer is not None or own.transfer_contact is not None or own.transfer_kept:
+        if (own.transfer is not None or own.transfer_contact is not None or own.transfer_kept
+                or own.transfer_runs is not None):
             raise ValueError("--resume continues the run's own transfer check (its"
-                             " transfer.json); --transfer, --transfer-kept and"
-                             " --transfer-contact are refused")
+                             " transfer.json); --transfer, --transfer-kept, --transfer-runs"
+                             " and --transfer-contact are refused")
         return TransferSettings.read(out)
     if own.transfer is None and not own.transfer_kept:
         if own.transfer_contact is not None:
             raise ValueError("--transfer-contact needs --transfer N or --transfer-kept")
+        if own.transfer_runs is not None:
+            raise ValueError("--transfer-runs judges what the search keeps: it needs"
+                             " --transfer-kept")
         return None
     return TransferSettings(best=0 if own.transfer is None else own.transfer,
-                            contact=own.transfer_contact or "rigid", kept=own.transfer_kept)
+                            contact=own.transfer_contact or "rigid", kept=own.transfer_kept,
+                            runs=1 if own.transfer_runs is None else own.transfer_runs)
 
 
 @contextmanager
@@ -145,8 +155,8 @@ def _local_walks(spec: tuple[str, str, bool], workers: int) -> Iterator[transfer
     context = multiprocessing.get_context("spawn")
     with concurrent.futures.ProcessPoolExecutor(workers, mp_context=context) as pool:
 
-        def walk(genes: list[list[float]]) -> list[dict[str, Any]]:
-            parts = pool.map(transfer.walk_chunk, itertools.repeat(spec), [[g] for g in genes])
+        def walk(jobs: list[transfer.Job]) -> list[dict[str, Any]]:
+            parts = pool.map(transfer.walk_chunk, itertools.repeat(spec), [[j] for j in jobs])
             return [m for part in parts for m in part]
 
         yield walk
@@ -186,6 +196,15 @@ def transfer_check(job: EvolveJob, settings: TransferSettings | None, resumed: b
         raise ValueError(f"--transfer: {e}") from None
     if settings.kept and (search is None or search.fitness.keep_pushes == 0):
         raise ValueError("--transfer-kept checks what the search keeps: it needs --keep-pushes N")
+    if settings.runs > 1:
+        assert search is not None  # --transfer-kept needs a search's --keep-pushes
+        if search.fitness.keep_by == "score":
+            raise ValueError("--transfer-runs widens the verdict of --keep-by falls or steps;"
+                             " by score the kept keep the lower score of the nominal walk")
+        if settings.runs > search.fitness.keep_pushes + 1:
+            raise ValueError(f"--transfer-runs {settings.runs} walks more runs in MuJoCo than"
+                             f" Rapier's keep check did (the nominal walk and"
+                             f" --keep-pushes {search.fitness.keep_pushes})")
     if resumed:
         transfer.drop_rows_from(out / transfer.LOG_FILE, job.generation)
     else:

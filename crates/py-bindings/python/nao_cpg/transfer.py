@@ -18,54 +18,73 @@ once in MuJoCo and judged by the search's keep rule. By score, its keep score (w
 elites and the reported best) becomes the lower of its Rapier keep score and its MuJoCo
 score; by falls (or steps), the cross-check's verdict decides, as the falls decided the
 pushes: it is kept, at its own score, if MuJoCo's walk does not fall and goes at least 60% of
-Rapier's distance. So the early, small Rapier scores the search climbs on are untouched, and
-what it carries over and reports is a genome both engines walk.
+Rapier's distance. With ``--transfer-runs R`` the verdict is the cross-check's over R runs
+(the nominal walk and pushed runs 1 to R-1, the runs Rapier's keep check walked): the nominal
+walk stands, at most one run falls, and the median distance is at least 60% of Rapier's
+median; the pushed runs are walked only for a genome whose nominal walk passed. So the early,
+small Rapier scores the search climbs on are untouched, and what it carries over and reports
+is a genome both engines walk.
 """
 
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
 import math
+import statistics
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .crosscheck import MIN_DISTANCE_RATIO
+from .crosscheck import MAX_FALLS, MIN_DISTANCE_RATIO, perturbations
 from .mujoco_nao import CONTACTS, Contact
 from .spec import Shaping
 
 #: What a run's folder records of its check, so that ``--resume`` checks as the run began.
 SETTINGS_FILE = "transfer.json"
 #: One row per MuJoCo walk: generation, the Rapier and MuJoCo scores, the walk, the genes,
-#: which check walked it and the distance of the same walk in Rapier.
+#: which check walked it, the distance of the same walk in Rapier and which perturbed run it
+#: is (0: the nominal walk).
 LOG_FILE = "transfer.csv"
 LOG_HEADER = ["generation", "rapier_fitness", "mujoco_fitness", "mujoco_distance_m",
-              "mujoco_lateral_deviation_m", "mujoco_fell", "genes", "check", "rapier_distance_m"]
+              "mujoco_lateral_deviation_m", "mujoco_fell", "genes", "check", "rapier_distance_m",
+              "run"]
 
-Checker = Callable[[list[list[float]]], list[dict[str, Any]]]
+#: A MuJoCo walk to take: the genes and the perturbed run (0: the nominal walk).
+Job = tuple[list[float], int]
+Checker = Callable[[list[Job]], list[dict[str, Any]]]
 
 
 @dataclass(frozen=True)
 class TransferSettings:
     """How many of a generation's best are checked (0: none), whether what the search keeps is
-    checked, and under which MuJoCo contact."""
+    checked, under which MuJoCo contact, and over how many runs the check of the kept judges
+    (the nominal walk and pushed runs 1 to ``runs`` - 1)."""
 
     best: int
     contact: Contact = "rigid"
     kept: bool = False
+    runs: int = 1
 
     def __post_init__(self) -> None:
         if self.best < (0 if self.kept else 1):
             raise ValueError(f"--transfer must be at least 1, got {self.best}")
         if self.contact not in CONTACTS:
             raise ValueError(f"--transfer-contact must be one of {CONTACTS}, got {self.contact!r}")
+        if self.runs < 1:
+            raise ValueError(f"--transfer-runs must be at least 1, got {self.runs}")
+        if self.runs > 1 and not self.kept:
+            raise ValueError("--transfer-runs judges what the search keeps: it needs"
+                             " --transfer-kept")
 
     def to_json(self) -> str:
         d: dict[str, Any] = {"best": self.best, "contact": self.contact}
         if self.kept:
             d["kept"] = True
+        if self.runs > 1:
+            d["runs"] = self.runs
         return json.dumps(d, indent=2) + "\n"
 
     @staticmethod
@@ -76,10 +95,13 @@ class TransferSettings:
             return None
         try:
             d = json.loads(path.read_text(encoding="utf-8"))
-            kept = d.get("kept", False)
+            kept, runs = d.get("kept", False), d.get("runs", 1)
             if not isinstance(kept, bool):
                 raise TypeError(f"kept must be true or false, got {kept!r}")
-            return TransferSettings(best=int(d["best"]), contact=d["contact"], kept=kept)
+            if not isinstance(runs, int) or isinstance(runs, bool):
+                raise TypeError(f"runs must be a whole number, got {runs!r}")
+            return TransferSettings(best=int(d["best"]), contact=d["contact"], kept=kept,
+                                    runs=runs)
         except (OSError, ValueError, KeyError, TypeError) as e:
             raise ValueError(f"{path} is not a transfer check's settings: {e}") from None
 
@@ -111,27 +133,30 @@ def mujoco_score(metrics: dict[str, Any], gamma: float, fall_credit: float = 0.0
     return 80.0 * float(metrics["velocity_mps"]) - gamma * dev
 
 
-def transfers(metrics: dict[str, Any]) -> bool:
-    """The cross-check's verdict on one walk: MuJoCo's does not fall and goes at least
-    ``MIN_DISTANCE_RATIO`` of Rapier's distance, forward."""
-    rapier = float(metrics["rapier_distance_m"])
-    return (not metrics["fell"] and rapier > 0
-            and float(metrics["distance_m"]) >= MIN_DISTANCE_RATIO * rapier)
+def transfers(runs: Sequence[dict[str, Any]]) -> bool:
+    """The cross-check's verdict on a genome's MuJoCo runs, the nominal walk first: that walk
+    does not fall, at most ``MAX_FALLS`` runs do, and the median distance is at least
+    ``MIN_DISTANCE_RATIO`` of Rapier's median of the same runs, forward. (Of one walk: it
+    stands and goes 60% of Rapier's way.)"""
+    rapier = statistics.median(float(m["rapier_distance_m"]) for m in runs)
+    mujoco = statistics.median(float(m["distance_m"]) for m in runs)
+    return (not runs[0]["fell"] and sum(1 for m in runs if m["fell"]) <= MAX_FALLS
+            and rapier > 0 and mujoco >= MIN_DISTANCE_RATIO * rapier)
 
 
 # The MuJoCo robot of each worker process, built once per (settings, contact).
 _SIM: dict[tuple[str, str], Any] = {}
 
 
-def walk_chunk(spec: tuple[str, str, bool], genes: list[list[float]]) -> list[dict[str, Any]]:
-    """A worker's job: the MuJoCo walks of ``genes`` under the search's walk spec (``spec``
-    is the run's settings JSON, the contact, and whether the verdict needs Rapier's walk),
-    each, when it does, with the distance of the same walk in Rapier (``rapier_distance_m``),
-    which the cross-check's ratio compares with."""
+def walk_chunk(spec: tuple[str, str, bool], jobs: list[Job]) -> list[dict[str, Any]]:
+    """A worker's job: the MuJoCo walks of ``jobs`` under the search's walk spec, each with
+    its run's pushes (``spec`` is the run's settings JSON, the contact, and whether the
+    verdict needs Rapier's walk), each, when it does, with the distance of the same walk in
+    Rapier (``rapier_distance_m``), which the cross-check's ratio compares with."""
     import nao_cpg
 
     from . import mujoco_nao
-    from .spec import Experiment
+    from .spec import Experiment, Push
 
     settings, contact, with_rapier = spec
     key = (settings, contact)
@@ -141,10 +166,13 @@ def walk_chunk(spec: tuple[str, str, bool], genes: list[list[float]]) -> list[di
         _SIM[key] = (Experiment.from_json(settings).walk,
                      mujoco_nao.NaoMujoco(contact=c, dt=mujoco_nao.step_for(c)))
     walk, sim = _SIM[key]
-    walks = [mujoco_nao.walk_mujoco(g, spec=walk, sim=sim) for g in genes]
+    runs = perturbations(1 + max((k for _, k in jobs), default=0))
+    walks = [mujoco_nao.walk_mujoco(g, spec=walk, pushes=runs[k], sim=sim) for g, k in jobs]
     if with_rapier:
-        for g, m in zip(genes, walks):
-            m["rapier_distance_m"] = float(nao_cpg.walk(g, walk).distance_m)
+        for (g, k), m in zip(jobs, walks):
+            pushed = dataclasses.replace(walk, pushes=[
+                *walk.pushes, *(Push(at, (j[0], j[1], j[2])) for at, j in runs[k])])
+            m["rapier_distance_m"] = float(nao_cpg.walk(g, pushed).distance_m)
     return walks
 
 
@@ -171,7 +199,8 @@ class TransferCheck:
             todo = [i for i in order[: self.settings.best] if out[i] > 0 and i not in done]
             if not todo:
                 return out
-            for i, _, score in self._check(generation, genes, out, todo, "best"):
+            nominal = [(i, 0) for i in todo]
+            for i, _, score in self._check(generation, genes, out, nominal, "best"):
                 out[i] = min(out[i], score) if math.isfinite(score) else 0.0
                 done.add(i)
 
@@ -181,27 +210,35 @@ class TransferCheck:
         (above 0) is judged by the search's keep rule (see the module's docstring)."""
         out = [float(v) for v in keep_scores]
         todo = [i for i, v in enumerate(out) if v > 0]
-        for i, m, score in self._check(generation, genes, out, todo, "kept"):
-            if self.shaping.keep_by != "score":
-                out[i] = out[i] if transfers(m) else 0.0
-            else:
+        nominal = self._check(generation, genes, out, [(i, 0) for i in todo], "kept")
+        if self.shaping.keep_by == "score":
+            for i, _, score in nominal:
                 out[i] = min(out[i], score) if math.isfinite(score) else 0.0
+            return out
+        runs = {i: [m] for i, m, _ in nominal if transfers([m])}
+        pushed = [(i, k) for i in runs for k in range(1, self.settings.runs)]
+        for i, m, _ in self._check(generation, genes, out, pushed, "kept"):
+            runs[i].append(m)
+        for i in todo:
+            out[i] = out[i] if i in runs and transfers(runs[i]) else 0.0
         return out
 
     def _check(self, generation: int, genes: Sequence[Sequence[float]], rapier: list[float],
-               todo: list[int], check: str) -> list[tuple[int, dict[str, Any], float]]:
-        """Walks genomes ``todo`` in MuJoCo and logs each beside its Rapier value: per genome,
-        its index, MuJoCo's metrics and MuJoCo's eq. 6 score."""
+               todo: list[tuple[int, int]], check: str
+               ) -> list[tuple[int, dict[str, Any], float]]:
+        """Walks ``todo`` (genome, perturbed run) in MuJoCo and logs each beside its Rapier
+        value: per walk, the genome's index, MuJoCo's metrics and MuJoCo's eq. 6 score, in
+        the order of ``todo``."""
         if not todo:
             return []
-        walks = self.walk([list(map(float, genes[i])) for i in todo])
+        walks = self.walk([(list(map(float, genes[i])), run) for i, run in todo])
         out = []
         rows = []
-        for i, m in zip(todo, walks):
+        for (i, run), m in zip(todo, walks):
             score = mujoco_score(m, self.shaping.gamma, self.shaping.fall_credit, self.seconds)
             rows.append([generation, rapier[i], score, m["distance_m"], m["lateral_deviation_m"],
                          m["fell"], json.dumps(list(genes[i])), check,
-                         m.get("rapier_distance_m", "")])
+                         m.get("rapier_distance_m", ""), run])
             out.append((i, m, score))
         self.checked += len(todo)
         self._append(rows)
