@@ -664,6 +664,17 @@ fn bad_evolve_input_is_named_and_keeps_finished_work() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
+    // A run the Python search checks in MuJoCo is not continued without its check.
+    std::fs::write(done.join("transfer.json"), r#"{"best": 0, "kept": true}"#).unwrap();
+    common::fails(
+        dir.path(),
+        &["evolve", "--resume", "done"],
+        "python -m nao_cpg.evolve --resume done",
+    );
+    assert_eq!(
+        std::fs::read_to_string(done.join("checkpoint.json")).unwrap(),
+        cp
+    );
 }
 
 #[test]
