@@ -672,10 +672,13 @@ class NaoMujoco:
         for _ in range(self.substeps):
             start, end = self.steps * self.dt, (self.steps + 1) * self.dt
             due = [j for at, j in pushes if start <= at < end]
+            if not due:
+                self.step(None)
+                continue
             impulse = np.zeros(3)
             for j in due:
                 impulse += np.asarray(j, dtype=np.float64)
-            self.step(list(impulse) if due and np.any(impulse) else None)
+            self.step(list(impulse) if np.any(impulse) else None)
         return self.sensors()
 
 

@@ -29,7 +29,6 @@ is a genome both engines walk.
 from __future__ import annotations
 
 import csv
-import dataclasses
 import json
 import math
 import statistics
@@ -38,7 +37,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .crosscheck import MAX_FALLS, MIN_DISTANCE_RATIO, perturbations
+from .crosscheck import MAX_FALLS, MIN_DISTANCE_RATIO, perturbations, rapier_walks
 from .mujoco_nao import CONTACTS, Contact
 from .spec import Shaping
 
@@ -153,10 +152,8 @@ def walk_chunk(spec: tuple[str, str, bool], jobs: list[Job]) -> list[dict[str, A
     its run's pushes (``spec`` is the run's settings JSON, the contact, and whether the
     verdict needs Rapier's walk), each, when it does, with the distance of the same walk in
     Rapier (``rapier_distance_m``), which the cross-check's ratio compares with."""
-    import nao_cpg
-
     from . import mujoco_nao
-    from .spec import Experiment, Push
+    from .spec import Experiment
 
     settings, contact, with_rapier = spec
     key = (settings, contact)
@@ -170,9 +167,7 @@ def walk_chunk(spec: tuple[str, str, bool], jobs: list[Job]) -> list[dict[str, A
     walks = [mujoco_nao.walk_mujoco(g, spec=walk, pushes=runs[k], sim=sim) for g, k in jobs]
     if with_rapier:
         for (g, k), m in zip(jobs, walks):
-            pushed = dataclasses.replace(walk, pushes=[
-                *walk.pushes, *(Push(at, (j[0], j[1], j[2])) for at, j in runs[k])])
-            m["rapier_distance_m"] = float(nao_cpg.walk(g, pushed).distance_m)
+            m["rapier_distance_m"] = float(rapier_walks(g, walk, [runs[k]])[0]["distance_m"])
     return walks
 
 
