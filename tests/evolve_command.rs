@@ -664,17 +664,109 @@ fn bad_evolve_input_is_named_and_keeps_finished_work() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    // A run the Python search checks in MuJoCo is not continued without its check.
+}
+
+/// `nao-cpg evolve ARGS` with the interpreter `python` (NAO_CPG_PYTHON) in `dir`.
+fn evolve_with_python(dir: &Path, python: &Path, args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_nao-cpg"))
+        .arg("evolve")
+        .args(args)
+        .current_dir(dir)
+        .env("NAO_CPG_PYTHON", python)
+        .output()
+        .expect("the nao-cpg binary runs")
+}
+
+#[test]
+fn a_search_checked_in_mujoco_is_handed_to_the_python_search_as_typed() {
+    // A stand-in interpreter: answers the probe with $FAKE_VERSION, and records what it was
+    // asked to run in `asked`, exiting 3.
+    let dir = tempfile::tempdir().unwrap();
+    let python = dir.path().join("python");
+    std::fs::write(
+        &python,
+        "#!/bin/sh\nif [ \"$1\" = -c ]; then printf %s \"$FAKE_VERSION\"; exit 0; fi\n\
+         printf '%s\\n' \"$@\" > asked; exit 3\n",
+    )
+    .unwrap();
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(&python, std::fs::Permissions::from_mode(0o755)).unwrap();
+    let version = env!("CARGO_PKG_VERSION");
+    let asked = || std::fs::read_to_string(dir.path().join("asked")).unwrap();
+    let typed = [
+        "--transfer-kept",
+        "--transfer-runs",
+        "7",
+        "--keep-pushes",
+        "6",
+        "--seed",
+        "4",
+        "--out",
+        "run",
+    ];
+    let out = Command::new(env!("CARGO_BIN_EXE_nao-cpg"))
+        .arg("evolve")
+        .args(typed)
+        .current_dir(dir.path())
+        .env("NAO_CPG_PYTHON", &python)
+        .env("FAKE_VERSION", version)
+        .output()
+        .unwrap();
+    // Python's exit status is the command's; the options go over unchanged.
+    assert_eq!(out.status.code(), Some(3), "{out:?}");
+    let expected: Vec<&str> = ["-m", "nao_cpg.evolve"].into_iter().chain(typed).collect();
+    assert_eq!(asked().lines().collect::<Vec<_>>(), expected);
+    assert!(
+        !dir.path().join("run").exists(),
+        "the command wrote the run itself"
+    );
+
+    // A run begun with the check resumes with it.
+    let cp = r#"{"generation": 3}"#;
+    let done = dir.path().join("done");
+    std::fs::create_dir(&done).unwrap();
+    std::fs::write(done.join("checkpoint.json"), cp).unwrap();
     std::fs::write(done.join("transfer.json"), r#"{"best": 0, "kept": true}"#).unwrap();
-    common::fails(
-        dir.path(),
-        &["evolve", "--resume", "done"],
-        "python -m nao_cpg.evolve --resume done",
+    let out = Command::new(env!("CARGO_BIN_EXE_nao-cpg"))
+        .args(["evolve", "--resume", "done", "--threads", "2"])
+        .current_dir(dir.path())
+        .env("NAO_CPG_PYTHON", &python)
+        .env("FAKE_VERSION", version)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(3), "{out:?}");
+    assert_eq!(
+        asked().lines().collect::<Vec<_>>(),
+        ["-m", "nao_cpg.evolve", "--resume", "done", "--threads", "2"]
     );
     assert_eq!(
         std::fs::read_to_string(done.join("checkpoint.json")).unwrap(),
         cp
     );
+
+    // What cannot run it is named: a package of another version, no interpreter, --live.
+    std::fs::remove_file(dir.path().join("asked")).unwrap();
+    let out = evolve_with_python(dir.path(), &python, &typed);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains(&format!("its nao_cpg is , this command {version}")),
+        "{stderr}"
+    );
+    let out = evolve_with_python(dir.path(), &dir.path().join("missing"), &typed);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("missing: cannot run it") && stderr.contains("NAO_CPG_PYTHON"),
+        "{stderr}"
+    );
+    let out = evolve_with_python(dir.path(), &python, &["--resume", "done", "--live"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("cannot stream --live"), "{stderr}");
+    let out = evolve_with_python(dir.path(), &python, &["--transfer-kept", "--print-spec"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(!dir.path().join("asked").exists(), "Python was run");
 }
 
 #[test]

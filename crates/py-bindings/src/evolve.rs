@@ -53,11 +53,16 @@ pub(crate) fn job_error(py: Python<'_>, err: &anyhow::Error) -> PyErr {
     errors::raise(py, kind, message, None)
 }
 
-/// The help of `python -m nao_cpg.evolve`'s options: those of `nao-cpg evolve`.
+/// The help of `python -m nao_cpg.evolve`'s options: those of `nao-cpg evolve`, without the
+/// MuJoCo check's, which the module lists as its own.
 #[pyfunction]
 pub fn evolve_help() -> String {
     use clap::CommandFactory;
-    Command::command().render_help().to_string()
+    ["transfer", "transfer_kept", "transfer_runs", "transfer_contact"]
+        .into_iter()
+        .fold(Command::command(), |c, id| c.mut_arg(id, |a| a.hide(true)))
+        .render_help()
+        .to_string()
 }
 
 /// A search in its output folder, built from `nao-cpg evolve`'s options (`argv`, without the
@@ -79,6 +84,14 @@ impl PyEvolveJob {
             // The stream lives in the command's own loop, which a Python search replaces.
             return Err(PyValueError::new_err(
                 "--live streams from the command only: run `nao-cpg evolve --live`",
+            ));
+        }
+        if command.args.mujoco.any() {
+            // The check is Python's own loop (nao_cpg.evolve), not the job's.
+            return Err(PyValueError::new_err(
+                "--transfer, --transfer-kept, --transfer-runs and --transfer-contact are \
+                 options of `python -m nao_cpg.evolve`, whose loop walks MuJoCo; a job \
+                 built here would ignore them",
             ));
         }
         let job = py

@@ -39,6 +39,23 @@ def ray_cluster() -> Iterator[ModuleType]:
         ray.shutdown()
 
 
+@pytest.fixture(scope="session")
+def nao_cpg_command() -> pathlib.Path:
+    """The `nao-cpg` binary `cargo test` built (scripts/test runs it before these tests), or
+    $NAO_CPG_COMMAND; skipped where there is none, failed then with NAO_CPG_REQUIRE_TOOLS=1."""
+    if (named := os.environ.get("NAO_CPG_COMMAND")) is not None:
+        return pathlib.Path(named)
+    root = pathlib.Path(__file__).resolve().parents[3]
+    target = pathlib.Path(os.environ.get("CARGO_TARGET_DIR", root / "target"))
+    for profile in ["release-tests", "release", "debug"]:
+        if (binary := target / profile / "nao-cpg").is_file():
+            return binary
+    problem = f"no nao-cpg binary in {target}: build it with `cargo build --release`"
+    if os.environ.get("NAO_CPG_REQUIRE_TOOLS") == "1":
+        pytest.fail(problem)
+    pytest.skip(problem)
+
+
 def kill_one_ray_worker(driver: "subprocess.Popen[str]", task: str, timeout_s: float = 300.0) -> int:
     """SIGKILLs the first Ray worker seen running `task` (a worker is titled ``ray::<task>``
     while it runs one) while `driver` runs; returns how many were killed (0 or 1)."""

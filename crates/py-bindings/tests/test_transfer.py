@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import csv
 import json
+import os
 import pathlib
 import subprocess
 import sys
@@ -218,15 +219,44 @@ def test_a_run_with_the_check_keeps_only_what_mujoco_also_scores(tmp_path: pathl
     assert all(round(float(h[1]), 9) in checked for h in history if float(h[1]) > 0), history
 
 
-def test_a_killed_run_resumes_to_the_same_result_and_log(tmp_path: pathlib.Path) -> None:
-    args = [*SMALL, "--generations", "4"]
-    whole = tmp_path / "whole"
-    evolve(whole, *args)
+# A run of four generations, for what a killed and resumed one must end as.
+FOUR = [*SMALL, "--generations", "4"]
+
+
+@pytest.fixture(scope="module")
+def whole(tmp_path_factory: pytest.TempPathFactory) -> pathlib.Path:
+    """The run of FOUR, uninterrupted."""
+    out = tmp_path_factory.mktemp("whole")
+    evolve(out, *FOUR)
+    return out
+
+
+def test_a_killed_run_resumes_to_the_same_result_and_log(tmp_path: pathlib.Path,
+                                                         whole: pathlib.Path) -> None:
     killed = tmp_path / "killed"
-    kill_after_a_checkpoint(evolve(killed, *args, wait=False), killed)
+    kill_after_a_checkpoint(evolve(killed, *FOUR, wait=False), killed)
     evolve(killed, "--resume", str(killed), "--quiet")
     assert result(killed) == result(whole)
     assert log_rows(killed) == log_rows(whole)
+
+
+def test_the_command_hands_the_checked_search_and_its_resume_to_python(
+        tmp_path: pathlib.Path, whole: pathlib.Path, nao_cpg_command: pathlib.Path) -> None:
+    env = {**os.environ, "NAO_CPG_PYTHON": sys.executable}
+    killed = tmp_path / "killed"
+    started = subprocess.Popen([nao_cpg_command, "evolve", *FOUR, "--out", str(killed)], env=env,
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    kill_after_a_checkpoint(started, killed)
+    resumed = subprocess.run([nao_cpg_command, "evolve", "--resume", str(killed), "--quiet"],
+                             env=env, capture_output=True, text=True, timeout=600)
+    assert resumed.returncode == 0, resumed.stderr
+    assert result(killed) == result(whole)
+    assert log_rows(killed) == log_rows(whole)
+    # Python's refusals are the command's, with their exit status.
+    bad = subprocess.run([nao_cpg_command, "evolve", "--transfer-runs", "2", "--out",
+                          str(tmp_path / "bad")], env=env, capture_output=True, text=True,
+                         timeout=120)
+    assert bad.returncode == 2 and "it needs --transfer-kept" in bad.stderr, bad.stderr
 
 
 def test_ray_checks_as_the_local_processes_do(tmp_path: pathlib.Path, ray_cluster: ModuleType) -> None:
@@ -279,3 +309,6 @@ def test_bad_transfer_options_are_named_and_exit_2(tmp_path: pathlib.Path) -> No
     helped = subprocess.run([sys.executable, "-m", "nao_cpg.evolve", "--help"],
                             capture_output=True, text=True)
     assert helped.returncode == 0 and "--transfer N" in helped.stdout
+    # Listed once: as the module's options, not again among the command's.
+    assert "MuJoCo's check (run by" not in helped.stdout, helped.stdout
+    assert helped.stdout.count("--transfer-contact <CONTACT>") == 0, helped.stdout

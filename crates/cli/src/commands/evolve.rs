@@ -15,6 +15,7 @@ use nao_walk::{WalkFitness, params_from_genes, walk};
 use serde_json::json;
 
 use super::evolve_live::LiveEvolve;
+use super::evolve_mujoco;
 use crate::args::EvolveArgs;
 use crate::{body, live, params_file, workers};
 
@@ -192,30 +193,27 @@ pub fn fitness_of_settings(settings_json: &str, model: RobotModel) -> Result<Wal
     Ok(spec.fitness(model)?)
 }
 
-/// What the Python search writes beside the checkpoint of a run that checks genomes in MuJoCo.
-const TRANSFER_SETTINGS: &str = "transfer.json";
-
-/// A run begun by `python -m nao_cpg.evolve --transfer...` continues only there: resumed here,
-/// it would go on without the MuJoCo check it was started with.
-fn refuse_a_mujoco_checked_run(dir: &Path) -> Result<()> {
-    if dir.join(TRANSFER_SETTINGS).exists() {
-        bail!(
-            "{} checks genomes in MuJoCo ({TRANSFER_SETTINGS}), which nao-cpg cannot walk: \
-             resume it with `python -m nao_cpg.evolve --resume {}`",
-            dir.display(),
-            dir.display()
-        );
-    }
-    Ok(())
-}
-
 pub fn run(args: &EvolveArgs) -> Result<()> {
     if args.print_spec {
         println!("{}", args.experiment()?.to_json());
         return Ok(());
     }
-    if let Some(dir) = &args.resume {
-        refuse_a_mujoco_checked_run(dir)?;
+    let checked = args
+        .resume
+        .as_deref()
+        .filter(|dir| evolve_mujoco::is_checked_run(dir));
+    if let Some(dir) = checked
+        && args.live.live.is_some()
+    {
+        bail!(
+            "{} is checked in MuJoCo ({}), by the Python search, which cannot stream \
+             --live",
+            dir.display(),
+            evolve_mujoco::TRANSFER_SETTINGS
+        );
+    }
+    if args.mujoco.any() || checked.is_some() {
+        return evolve_mujoco::hand_over(&evolve_mujoco::own_args());
     }
     // Served first, so that an address in use fails before the output folder is touched.
     let server = args.live.live.map(live::serve).transpose()?;

@@ -9,6 +9,7 @@ use crate::args::{Cli, Command};
 mod csv;
 pub mod evolve;
 mod evolve_live;
+mod evolve_mujoco;
 mod gaits;
 mod network;
 mod oscillator;
