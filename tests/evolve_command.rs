@@ -721,6 +721,20 @@ fn a_search_checked_in_mujoco_is_handed_to_the_python_search_as_typed() {
         "the command wrote the run itself"
     );
 
+    // So does a preset that checks in MuJoCo, as typed: the module expands it alike.
+    let walks = ["--preset", "walks", "--seed", "4", "--out", "run"];
+    let out = Command::new(env!("CARGO_BIN_EXE_nao-cpg"))
+        .arg("evolve")
+        .args(walks)
+        .current_dir(dir.path())
+        .env("NAO_CPG_PYTHON", &python)
+        .env("FAKE_VERSION", version)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(3), "{out:?}");
+    let expected: Vec<&str> = ["-m", "nao_cpg.evolve"].into_iter().chain(walks).collect();
+    assert_eq!(asked().lines().collect::<Vec<_>>(), expected);
+
     // A run begun with the check resumes with it.
     let cp = r#"{"generation": 3}"#;
     let done = dir.path().join("done");
@@ -1030,4 +1044,54 @@ fn a_spec_file_runs_the_search_its_flags_describe() {
     )
     .unwrap();
     common::fails(dir.path(), &["evolve", "--spec", "bad.json"], "populaton");
+}
+
+#[test]
+fn the_paper_preset_is_the_default_search_and_typed_options_override_a_preset() {
+    let dir = tempfile::tempdir().unwrap();
+    let spec = |args: &[&str]| {
+        let mut all = vec!["evolve", "--print-spec"];
+        all.extend(args);
+        serde_json::from_str::<serde_json::Value>(&ok(dir.path(), &all)).unwrap()
+    };
+    assert_eq!(spec(&["--preset", "paper"]), spec(&[]));
+    assert_eq!(
+        spec(&["--seed", "2", "--preset=paper", "--generations", "7"]),
+        spec(&["--seed", "2", "--generations", "7"])
+    );
+    // The walks preset's Rapier side, as the Python search receives it.
+    let walks = spec(&[
+        "--generations",
+        "60",
+        "--elites",
+        "10",
+        "--keep-pushes",
+        "6",
+        "--keep-by",
+        "steps",
+        "--gamma",
+        "20",
+        "--closed-loop",
+        "--no-phase-reset",
+        "--no-pose-control",
+        "--gyro",
+        "0.06",
+    ]);
+    assert_eq!(walks["search"]["ga"]["generations"], 60);
+    assert_eq!(walks["walk"]["feedback"]["gyro"], 0.06);
+    assert_eq!(walks["walk"]["feedback"]["phase_reset"], false);
+    assert_eq!(walks["search"]["fitness"]["keep_by"], "steps");
+    for (args, named) in [
+        (
+            &["evolve", "--preset", "fast"][..],
+            "the presets are paper, walks",
+        ),
+        (&["evolve", "--preset", "walks", "--live"], "no --live"),
+        (
+            &["evolve", "--preset", "paper", "--resume", "x"],
+            "--resume runs its own",
+        ),
+    ] {
+        assert_eq!(common::fails(dir.path(), args, named), Some(2));
+    }
 }

@@ -90,11 +90,13 @@ pub enum Command {
     ///
     /// Examples:
     ///   nao-cpg evolve                                  # the paper's run: 200 × 50, seed 0
+    ///   nao-cpg evolve --preset walks --seed 2          # a search for walks MuJoCo believes
     ///   nao-cpg evolve --population 40 --generations 10 --seed 7 --out quick
     ///   nao-cpg evolve --resume quick                   # continue a killed run
     ///   nao-cpg evolve --seed 3 --print-spec > s.json && nao-cpg evolve --spec s.json
     ///   nao-cpg evolve --live 127.0.0.1:8765            # watch it in Foxglove
-    #[command(verbatim_doc_comment)]
+    // A preset stands for options typed before the user's, which override them.
+    #[command(verbatim_doc_comment, args_override_self = true)]
     Evolve(EvolveArgs),
     /// Walk one gait open loop and closed loop over the same seeded obstacle courses.
     ///
@@ -428,6 +430,15 @@ fn parse_plot_path(text: &str) -> Result<PathBuf, String> {
 #[derive(Debug, Args)]
 #[command(allow_negative_numbers = true)]
 pub struct EvolveArgs {
+    /// A named search, whose options any typed after it override: paper (the paper's, the
+    /// default) or walks (60 generations, gyro feedback, ten elites kept only if they step
+    /// and stand through six pushes in Rapier and pass MuJoCo's verdict over the same seven
+    /// runs: --generations 60 --elites 10 --keep-pushes 6 --keep-by steps --gamma 20
+    /// --closed-loop --no-phase-reset --no-pose-control --gyro 0.06 --transfer-kept
+    /// --transfer-runs 7).
+    // Replaced by its options before parsing (crate::preset), so never set here.
+    #[arg(long, value_name = "paper|walks")]
+    pub preset: Option<String>,
     /// Individuals per generation.
     #[arg(long, default_value_t = 200, value_name = "N")]
     pub population: usize,

@@ -6,5 +6,6 @@ mod body;
 pub mod commands;
 mod live;
 mod params_file;
+pub mod preset;
 pub mod to_spec;
 mod workers;

@@ -4,10 +4,17 @@ use std::process::ExitCode;
 
 use clap::parser::ValueSource;
 use clap::{CommandFactory, FromArgMatches};
-use nao_cpg_cli::{args, commands};
+use nao_cpg_cli::{args, commands, preset};
 
 fn main() -> ExitCode {
-    let matches = args::Cli::command().get_matches();
+    let argv = match preset::expand_command_line(std::env::args_os().collect()) {
+        Ok(argv) => argv,
+        Err(err) => {
+            eprintln!("error: {err}");
+            return ExitCode::from(2);
+        }
+    };
+    let matches = args::Cli::command().get_matches_from(argv);
     let mut args = match args::Cli::from_arg_matches(&matches) {
         Ok(args) => args,
         Err(e) => e.exit(),

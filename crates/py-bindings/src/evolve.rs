@@ -20,7 +20,7 @@ type Candidate = (usize, Vec<f64>, u64);
 
 /// The command line of `evolve` as the Python module takes it.
 #[derive(Debug, Parser)]
-#[command(name = "python -m nao_cpg.evolve", no_binary_name = true)]
+#[command(name = "python -m nao_cpg.evolve", no_binary_name = true, args_override_self = true)]
 struct Command {
     #[command(flatten)]
     args: EvolveArgs,
@@ -53,6 +53,18 @@ pub(crate) fn job_error(py: Python<'_>, err: &anyhow::Error) -> PyErr {
     errors::raise(py, kind, message, None)
 }
 
+/// `nao-cpg evolve`'s options (`args`) with `--preset NAME` replaced by the options it stands
+/// for, which come first.
+#[pyfunction]
+pub fn evolve_argv(args: Vec<String>) -> PyResult<Vec<String>> {
+    let args: Vec<std::ffi::OsString> = args.into_iter().map(Into::into).collect();
+    let expanded = nao_cpg_cli::preset::expand(&args).map_err(PyValueError::new_err)?;
+    Ok(expanded
+        .into_iter()
+        .map(|a| a.to_string_lossy().into_owned())
+        .collect())
+}
+
 /// The help of `python -m nao_cpg.evolve`'s options: those of `nao-cpg evolve`, without the
 /// MuJoCo check's, which the module lists as its own.
 #[pyfunction]
@@ -78,6 +90,7 @@ pub struct PyEvolveJob {
 impl PyEvolveJob {
     #[new]
     fn new(py: Python<'_>, argv: Vec<String>) -> PyResult<Self> {
+        let argv = evolve_argv(argv)?;
         let command = Command::try_parse_from(&argv)
             .map_err(|e| PyValueError::new_err(e.render().to_string()))?;
         if command.args.live.live.is_some() {

@@ -88,6 +88,7 @@ fn _nao_cpg(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<evolve::PyEvolveJob>()?;
     m.add_class::<evolve::PyEvolveFitness>()?;
     m.add_function(wrap_pyfunction!(evolve::evolve_help, m)?)?;
+    m.add_function(wrap_pyfunction!(evolve::evolve_argv, m)?)?;
     m.add_class::<robustness::PyRobustnessJob>()?;
     m.add_function(wrap_pyfunction!(robustness::robustness_help, m)?)?;
     m.add_function(wrap_pyfunction!(network::_bench_rust_loop, m)?)?;

@@ -209,6 +209,10 @@ def test_the_job_refuses_misuse_with_named_errors(tmp_path: pathlib.Path) -> Non
         nao_cpg.EvolveJob(["--live", "--out", str(tmp_path / "a")])
     with pytest.raises(ValueError, match="options of `python -m nao_cpg.evolve`"):
         nao_cpg.EvolveJob(["--transfer-kept", "--keep-pushes", "1", "--out", str(tmp_path / "a")])
+    with pytest.raises(ValueError, match="options of `python -m nao_cpg.evolve`"):
+        nao_cpg.EvolveJob(["--preset", "walks", "--out", str(tmp_path / "a")])
+    with pytest.raises(ValueError, match="the presets are paper, walks"):
+        nao_cpg.EvolveJob(["--preset", "fast", "--out", str(tmp_path / "a")])
     job = nao_cpg.EvolveJob(["--population", "4", "--generations", "2", "--seconds", "1", "--out", str(tmp_path / "b")])
     asked = job.ask()
     assert asked is not None

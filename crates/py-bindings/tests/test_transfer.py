@@ -187,6 +187,26 @@ def test_a_run_checking_what_it_keeps_reports_a_genome_mujoco_walks(tmp_path: pa
     assert best["fitness"] > 0
 
 
+def test_the_walks_preset_is_its_options_and_typed_ones_override_it(tmp_path: pathlib.Path) -> None:
+    out = tmp_path / "run"
+    evolve(out, "--preset", "walks", "--population", "12", "--generations", "1", "--seconds", "1",
+           "--transfer-runs", "3", "--quiet")
+    assert json.loads((out / transfer.SETTINGS_FILE).read_text()) == {
+        "best": 0, "contact": "rigid", "kept": True, "runs": 3}
+    spec = json.loads((out / "evolve.json").read_text())
+    assert spec["search"]["ga"]["generations"] == 1 and spec["search"]["ga"]["elites"] == 10
+    assert spec["search"]["fitness"]["keep_pushes"] == 6
+    assert spec["search"]["fitness"]["keep_by"] == "steps"
+    assert spec["search"]["fitness"]["gamma"] == 20.0
+    assert spec["walk"]["feedback"]["gyro"] == 0.06
+    assert not spec["walk"]["feedback"]["phase_reset"]
+    assert not spec["walk"]["feedback"]["pose_control"]
+    assert nao_cpg._nao_cpg.evolve_argv(["--seed", "3", "--preset", "paper"]) == ["--seed", "3"]
+    bad = subprocess.run([sys.executable, "-m", "nao_cpg.evolve", "--preset", "walks", "--resume",
+                          str(out)], capture_output=True, text=True, timeout=120)
+    assert bad.returncode == 2 and "--resume runs its own settings" in bad.stderr, bad.stderr
+
+
 def test_the_mujoco_score_is_eq_6_with_the_searchs_gamma_and_fall_credit() -> None:
     assert transfer.mujoco_score(walked(False, 0.1, 0.02), 100.0) == pytest.approx(8.0 - 2.0)
     assert transfer.mujoco_score(walked(False, 0.1, 0.02), 10.0) == pytest.approx(8.0 - 0.2)

@@ -44,6 +44,9 @@ impl EvolveJob {
     /// The job of `args`: a fresh run in `--out` (its settings written there), or the run
     /// checkpointed in `--resume`, which evaluates as the run it continues.
     pub fn new(args: &EvolveArgs) -> Result<Self> {
+        if let Some(name) = &args.preset {
+            bail!("--preset {name} is expanded before parsing (nao_cpg_cli::preset::expand)");
+        }
         let (model, urdf) = body::model_and_urdf(&args.body)?;
         let out = args.resume.clone().unwrap_or_else(|| args.out.clone());
         // The spec lives beside the checkpoint, so that a resumed run evaluates as the run it

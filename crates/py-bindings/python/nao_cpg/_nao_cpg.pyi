@@ -55,6 +55,7 @@ __all__ = [
     "TerrainError",
     "WalkResult",
     "_bench_rust_loop",
+    "evolve_argv",
     "evolve_help",
     "ga_evaluate_population",
     "ga_evaluation_seed",
@@ -644,6 +645,7 @@ class EvolveFitness:
     def __new__(cls, settings: str, urdf: str | None = None) -> EvolveFitness: ...
     def evaluate(self, genes: npt.ArrayLike, *, threads: int = 1, keep: bool = False) -> list[float]: ...
 
+def evolve_argv(args: Sequence[str]) -> list[str]: ...
 def evolve_help() -> str: ...
 @final
 class RobustnessJob:

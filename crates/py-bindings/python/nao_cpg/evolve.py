@@ -237,7 +237,14 @@ def _run(own: argparse.Namespace, rest: list[str]) -> None:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """The command line; returns the exit status (2 for bad options or a failed run)."""
-    return _ray.command("evolve", argv, _nao_cpg.evolve_help, _run, OPTIONS)
+    args = list(sys.argv[1:] if argv is None else argv)
+    try:
+        # A preset's options go first, so that the module's own take their value from it too.
+        args = _nao_cpg.evolve_argv(args)
+    except ValueError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    return _ray.command("evolve", args, _nao_cpg.evolve_help, _run, OPTIONS)
 
 
 if __name__ == "__main__":
