@@ -414,7 +414,7 @@ fn a_run_killed_with_sigkill_and_resumed_ends_as_an_uninterrupted_run() {
     let mut args = vec!["evolve", "--quiet", "--out", "killed", "--threads", "2"];
     args.extend(SMALL);
     let mut child = Command::new(env!("CARGO_BIN_EXE_nao-cpg"))
-        .args(&args)
+        .args(common::paper_unless_named(&args))
         .current_dir(dir.path())
         .stdout(Stdio::null())
         .stderr(Stdio::null())
@@ -721,19 +721,27 @@ fn a_search_checked_in_mujoco_is_handed_to_the_python_search_as_typed() {
         "the command wrote the run itself"
     );
 
-    // So does a preset that checks in MuJoCo, as typed: the module expands it alike.
-    let walks = ["--preset", "walks", "--seed", "4", "--out", "run"];
-    let out = Command::new(env!("CARGO_BIN_EXE_nao-cpg"))
-        .arg("evolve")
-        .args(walks)
-        .current_dir(dir.path())
-        .env("NAO_CPG_PYTHON", &python)
-        .env("FAKE_VERSION", version)
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(3), "{out:?}");
-    let expected: Vec<&str> = ["-m", "nao_cpg.evolve"].into_iter().chain(walks).collect();
-    assert_eq!(asked().lines().collect::<Vec<_>>(), expected);
+    // So does a preset that checks in MuJoCo, named or the default, as typed: the module
+    // expands it alike.
+    for walks in [
+        &["--preset", "walks", "--seed", "4", "--out", "run"][..],
+        &["--seed", "4", "--out", "run"],
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_nao-cpg"))
+            .arg("evolve")
+            .args(walks)
+            .current_dir(dir.path())
+            .env("NAO_CPG_PYTHON", &python)
+            .env("FAKE_VERSION", version)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(3), "{out:?}");
+        let expected: Vec<&str> = ["-m", "nao_cpg.evolve"]
+            .into_iter()
+            .chain(walks.iter().copied())
+            .collect();
+        assert_eq!(asked().lines().collect::<Vec<_>>(), expected);
+    }
 
     // A run begun with the check resumes with it.
     let cp = r#"{"generation": 3}"#;
@@ -778,8 +786,10 @@ fn a_search_checked_in_mujoco_is_handed_to_the_python_search_as_typed() {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{stderr}");
     assert!(stderr.contains("cannot stream --live"), "{stderr}");
+    // A spec is printed here, and says that the check is not part of it.
     let out = evolve_with_python(dir.path(), &python, &["--transfer-kept", "--print-spec"]);
-    assert_eq!(out.status.code(), Some(2));
+    assert!(out.status.success(), "{out:?}");
+    assert!(String::from_utf8_lossy(&out.stderr).contains("its MuJoCo check is not part"));
     assert!(!dir.path().join("asked").exists(), "Python was run");
 }
 
@@ -1047,46 +1057,65 @@ fn a_spec_file_runs_the_search_its_flags_describe() {
 }
 
 #[test]
-fn the_paper_preset_is_the_default_search_and_typed_options_override_a_preset() {
+fn the_default_search_is_the_walks_preset_and_typed_options_override_a_preset() {
     let dir = tempfile::tempdir().unwrap();
+    // As typed, without the tests' own --preset paper.
     let spec = |args: &[&str]| {
-        let mut all = vec!["evolve", "--print-spec"];
-        all.extend(args);
-        serde_json::from_str::<serde_json::Value>(&ok(dir.path(), &all)).unwrap()
+        let out = Command::new(env!("CARGO_BIN_EXE_nao-cpg"))
+            .args(["evolve", "--print-spec"])
+            .args(args)
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{out:?}");
+        let note = String::from_utf8_lossy(&out.stderr).contains("its MuJoCo check is not part");
+        let spec: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        (spec, note)
     };
-    assert_eq!(spec(&["--preset", "paper"]), spec(&[]));
-    assert_eq!(
-        spec(&["--seed", "2", "--preset=paper", "--generations", "7"]),
-        spec(&["--seed", "2", "--generations", "7"])
+    let (walks, noted) = spec(&[]);
+    assert!(
+        noted,
+        "the spec of a MuJoCo-checked search was printed without saying so"
     );
-    // The walks preset's Rapier side, as the Python search receives it.
-    let walks = spec(&[
-        "--generations",
-        "60",
-        "--elites",
-        "10",
-        "--keep-pushes",
-        "6",
-        "--keep-by",
-        "steps",
-        "--gamma",
-        "20",
-        "--closed-loop",
-        "--no-phase-reset",
-        "--no-pose-control",
-        "--gyro",
-        "0.06",
-    ]);
+    assert_eq!(spec(&["--preset", "walks"]), (walks.clone(), true));
     assert_eq!(walks["search"]["ga"]["generations"], 60);
+    assert_eq!(walks["search"]["ga"]["elites"], 10);
+    assert_eq!(walks["search"]["fitness"]["keep_pushes"], 6);
+    assert_eq!(walks["search"]["fitness"]["keep_by"], "steps");
+    assert_eq!(walks["search"]["fitness"]["gamma"], 20.0);
     assert_eq!(walks["walk"]["feedback"]["gyro"], 0.06);
     assert_eq!(walks["walk"]["feedback"]["phase_reset"], false);
-    assert_eq!(walks["search"]["fitness"]["keep_by"], "steps");
+    assert_eq!(walks["walk"]["feedback"]["pose_control"], false);
+    // The paper's: open loop, f = 80·vel − 100·dev, 200 × 50, one elite, no keep check.
+    let (paper, noted) = spec(&["--preset", "paper"]);
+    assert!(!noted);
+    assert_eq!(paper["search"]["ga"]["generations"], 50);
+    assert_eq!(paper["search"]["ga"]["population"], 200);
+    assert_eq!(paper["search"]["ga"]["elites"], 1);
+    // No keep check: left out of the spec as its default.
+    let pushes = &paper["search"]["fitness"]["keep_pushes"];
+    assert!(pushes.is_null() || *pushes == 0, "{pushes}");
+    assert_eq!(paper["search"]["fitness"]["gamma"], 100.0);
+    assert_eq!(paper["walk"]["feedback"]["phase_reset"], false);
+    assert_eq!(paper["walk"]["feedback"]["gyro"], 0.0);
+    // Typed options override the preset's, before it or after it.
+    let (mine, _) = spec(&["--gyro", "0.1", "--preset", "walks", "--generations", "7"]);
+    assert_eq!(mine["walk"]["feedback"]["gyro"], 0.1);
+    assert_eq!(mine["search"]["ga"]["generations"], 7);
+    assert_eq!(mine["search"]["ga"]["elites"], 10);
+    let (mine, _) = spec(&["--seed", "2", "--preset=paper", "--generations", "7"]);
+    assert_eq!(mine["search"]["ga"]["generations"], 7);
+    assert_eq!(mine["search"]["ga"]["seed"], 2);
+    assert_eq!(mine["search"]["ga"]["elites"], 1);
     for (args, named) in [
         (
             &["evolve", "--preset", "fast"][..],
             "the presets are paper, walks",
         ),
-        (&["evolve", "--preset", "walks", "--live"], "no --live"),
+        (
+            &["evolve", "--preset", "walks", "--live"],
+            "cannot stream --live",
+        ),
         (
             &["evolve", "--preset", "paper", "--resume", "x"],
             "--resume runs its own",
@@ -1094,4 +1123,13 @@ fn the_paper_preset_is_the_default_search_and_typed_options_override_a_preset() 
     ] {
         assert_eq!(common::fails(dir.path(), args, named), Some(2));
     }
+    // The default search cannot stream either, and says what can.
+    let out = Command::new(env!("CARGO_BIN_EXE_nao-cpg"))
+        .args(["evolve", "--live", "127.0.0.1:0"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("add --preset paper"), "{stderr}");
 }

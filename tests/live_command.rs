@@ -30,7 +30,7 @@ struct Served {
 impl Served {
     fn start(dir: &Path, args: &[&str]) -> Served {
         let mut child = Command::new(env!("CARGO_BIN_EXE_nao-cpg"))
-            .args(args)
+            .args(common::paper_unless_named(args))
             .current_dir(dir)
             .stdout(Stdio::piped())
             .stderr(Stdio::piped())

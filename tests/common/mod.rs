@@ -4,10 +4,26 @@
 use std::path::Path;
 use std::process::{Command, Output};
 
-/// Runs `nao-cpg` with `args` in `dir`.
+/// `args` as the tests mean them: an `evolve` that names no preset, and runs no settings of
+/// its own (--spec, --resume), is the paper's search, Rapier's alone; the command's default
+/// search, checked in MuJoCo by the Python package, is tested where it is named or meant.
+pub fn paper_unless_named<'a>(args: &[&'a str]) -> Vec<&'a str> {
+    let typed = |flag: &str| {
+        args.iter()
+            .any(|a| *a == flag || a.starts_with(&format!("{flag}=")))
+    };
+    let mut all = args.to_vec();
+    if args.first() == Some(&"evolve") && !["--preset", "--spec", "--resume"].into_iter().any(typed)
+    {
+        all.splice(1..1, ["--preset", "paper"]);
+    }
+    all
+}
+
+/// Runs `nao-cpg` with `args` (an `evolve` of the paper's search unless said) in `dir`.
 pub fn nao_cpg(dir: &Path, args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_nao-cpg"))
-        .args(args)
+        .args(paper_unless_named(args))
         .current_dir(dir)
         .output()
         .expect("the nao-cpg binary runs")

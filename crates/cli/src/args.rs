@@ -78,23 +78,31 @@ pub enum Command {
     Walk(WalkArgs),
     /// Search the CPG's 11 genes with the paper's genetic algorithm.
     ///
-    /// Each individual walks 16 s open loop on flat ground and scores f = 80·vel − 100·dev (0 if
-    /// it falls or strongly oscillates). Writes to --out: evolve.json (the run's spec, which
-    /// --spec runs again), best.json (the gait with its spec and provenance, for walk --params),
-    /// history.csv, fitness.png and fitness.svg (Fig. 6), and checkpoint.json after every
-    /// generation.
+    /// By default (--preset walks) for walks that both engines believe: each individual walks
+    /// 16 s on flat ground with gyro feedback and scores f = 80·vel − 20·dev (0 if it falls or
+    /// strongly oscillates); an elite is kept only if it steps and stands through six pushes
+    /// in Rapier and then passes MuJoCo's verdict over the same seven runs. MuJoCo runs in the
+    /// nao_cpg Python package, so this search is handed to `python -m nao_cpg.evolve` (its
+    /// interpreter: $NAO_CPG_PYTHON, the virtualenv, the checkout's .venv, python3); about 45
+    /// minutes on 2 cores. --preset paper is the paper's search: open loop, f = 80·vel −
+    /// 100·dev, 200 × 50, Rapier alone.
+    ///
+    /// Writes to --out: evolve.json (the run's spec, which --spec runs again), best.json (the
+    /// gait with its spec and provenance, for walk --params), history.csv, fitness.png and
+    /// fitness.svg (Fig. 6), and checkpoint.json after every generation; a search checked in
+    /// MuJoCo adds transfer.json and transfer.csv.
     ///
     /// --live serves /evolve/fitness (each generation's best and mean, with the history) and
     /// the best gait so far walking, replayed at --speed on a thread of its own while a client
     /// is subscribed, with the topics of `walk --record`.
     ///
     /// Examples:
-    ///   nao-cpg evolve                                  # the paper's run: 200 × 50, seed 0
-    ///   nao-cpg evolve --preset walks --seed 2          # a search for walks MuJoCo believes
-    ///   nao-cpg evolve --population 40 --generations 10 --seed 7 --out quick
+    ///   nao-cpg evolve                                  # a search for walks, seed 0
+    ///   nao-cpg evolve --preset paper                   # the paper's run: 200 × 50, seed 0
+    ///   nao-cpg evolve --preset paper --population 40 --generations 10 --seed 7 --out quick
     ///   nao-cpg evolve --resume quick                   # continue a killed run
-    ///   nao-cpg evolve --seed 3 --print-spec > s.json && nao-cpg evolve --spec s.json
-    ///   nao-cpg evolve --live 127.0.0.1:8765            # watch it in Foxglove
+    ///   nao-cpg evolve --preset paper --seed 3 --print-spec > s.json && nao-cpg evolve --spec s.json
+    ///   nao-cpg evolve --preset paper --live 127.0.0.1:8765  # watch it in Foxglove
     // A preset stands for options typed before the user's, which override them.
     #[command(verbatim_doc_comment, args_override_self = true)]
     Evolve(EvolveArgs),
@@ -430,12 +438,13 @@ fn parse_plot_path(text: &str) -> Result<PathBuf, String> {
 #[derive(Debug, Args)]
 #[command(allow_negative_numbers = true)]
 pub struct EvolveArgs {
-    /// A named search, whose options any typed after it override: paper (the paper's, the
-    /// default) or walks (60 generations, gyro feedback, ten elites kept only if they step
-    /// and stand through six pushes in Rapier and pass MuJoCo's verdict over the same seven
-    /// runs: --generations 60 --elites 10 --keep-pushes 6 --keep-by steps --gamma 20
-    /// --closed-loop --no-phase-reset --no-pose-control --gyro 0.06 --transfer-kept
-    /// --transfer-runs 7).
+    /// A named search, whose options any typed besides it override: walks (the default: 60
+    /// generations, gyro feedback, ten elites kept only if they step and stand through six
+    /// pushes in Rapier and pass MuJoCo's verdict over the same seven runs; it stands for
+    /// --generations 60 --elites 10 --keep-pushes 6 --keep-by steps --gamma 20 --closed-loop
+    /// --no-phase-reset --no-pose-control --gyro 0.06 --transfer-kept --transfer-runs 7) or
+    /// paper (the paper's search: each option's own default). --spec and --resume runs keep
+    /// their own settings.
     // Replaced by its options before parsing (crate::preset), so never set here.
     #[arg(long, value_name = "paper|walks")]
     pub preset: Option<String>,
@@ -621,18 +630,18 @@ pub struct EvolveArgs {
 pub struct MujocoCheckArgs {
     /// Walk each generation's best N again in MuJoCo, each keeping the lower of the two
     /// engines' scores.
-    #[arg(long, value_name = "N", conflicts_with_all = ["print_spec", "live"])]
+    #[arg(long, value_name = "N", conflicts_with = "live")]
     pub transfer: Option<usize>,
     /// With --keep-pushes: walk each genome that held its pushed walks again in MuJoCo and
     /// keep it only if MuJoCo agrees (by the keep rule).
-    #[arg(long, conflicts_with_all = ["print_spec", "live"])]
+    #[arg(long, conflicts_with = "live")]
     pub transfer_kept: bool,
     /// With --transfer-kept and --keep-by falls or steps: judge the kept over MuJoCo's
     /// nominal walk and pushed runs 1 to R-1, as the cross-check does (default 1).
-    #[arg(long, value_name = "R", conflicts_with_all = ["print_spec", "live"])]
+    #[arg(long, value_name = "R", conflicts_with = "live")]
     pub transfer_runs: Option<usize>,
     /// MuJoCo's contact for the check: soft, stiff or rigid (default rigid).
-    #[arg(long, value_name = "CONTACT", conflicts_with_all = ["print_spec", "live"])]
+    #[arg(long, value_name = "CONTACT", conflicts_with = "live")]
     pub transfer_contact: Option<String>,
 }
 

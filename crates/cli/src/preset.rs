@@ -17,6 +17,9 @@ pub enum SearchPreset {
 impl SearchPreset {
     pub const ALL: [Self; 2] = [Self::Paper, Self::Walks];
 
+    /// The command's search when none is named (and no --spec or --resume given).
+    pub const DEFAULT: Self = Self::Walks;
+
     pub fn name(self) -> &'static str {
         match self {
             Self::Paper => "paper",
@@ -70,10 +73,10 @@ impl SearchPreset {
     }
 }
 
-/// `evolve`'s options (what followed `evolve`) with `--preset NAME` replaced by the options it
-/// stands for, put first. A run of `--spec` or `--resume` has its settings already: a preset
-/// beside them is refused.
-pub fn expand(args: &[OsString]) -> Result<Vec<OsString>, String> {
+/// `evolve`'s options (what followed `evolve`) with `--preset NAME` (or, if none is named,
+/// `default`) replaced by the options it stands for, put first. A run of `--spec` or
+/// `--resume` has its settings already: it takes no default, and a preset beside it is refused.
+pub fn expand(args: &[OsString], default: Option<SearchPreset>) -> Result<Vec<OsString>, String> {
     let mut preset = None;
     let mut rest = Vec::with_capacity(args.len());
     let mut it = args.iter();
@@ -93,33 +96,37 @@ pub fn expand(args: &[OsString]) -> Result<Vec<OsString>, String> {
         }
         preset = Some(SearchPreset::parse(&name)?);
     }
-    let Some(preset) = preset else {
-        return Ok(rest);
-    };
     let typed = |flag: &str| {
         rest.iter().any(|a| {
             let a = a.to_string_lossy();
             a == flag || a.starts_with(&format!("{flag}="))
         })
     };
-    for own in ["--spec", "--resume"] {
-        if typed(own) {
+    let own_settings = ["--spec", "--resume"].into_iter().find(|own| typed(own));
+    let (preset, named) = match (preset, own_settings) {
+        (Some(preset), Some(own)) => {
             return Err(format!(
                 "--preset {} and {own} both set the search: {own} runs its own settings",
                 preset.name()
             ));
         }
-    }
-    if preset.checks_in_mujoco() {
-        for flag in ["--live", "--print-spec"] {
-            if typed(flag) {
-                return Err(format!(
-                    "--preset {} checks its gaits in MuJoCo, in the Python search, which has \
-                     no {flag}",
-                    preset.name()
-                ));
-            }
-        }
+        (None, Some(_)) => return Ok(rest),
+        (Some(preset), None) => (preset, true),
+        (None, None) => match default {
+            Some(preset) => (preset, false),
+            None => return Ok(rest),
+        },
+    };
+    if preset.checks_in_mujoco() && typed("--live") {
+        let which = if named {
+            format!("--preset {}", preset.name())
+        } else {
+            format!("the default search (--preset {})", preset.name())
+        };
+        return Err(format!(
+            "{which} checks its gaits in MuJoCo, in the Python search, which cannot stream \
+             --live: add --preset paper to watch the paper's search"
+        ));
     }
     Ok(preset
         .options()
@@ -134,7 +141,7 @@ pub fn expand_command_line(argv: Vec<OsString>) -> Result<Vec<OsString>, String>
     match argv.get(1) {
         Some(command) if command == "evolve" => {
             let mut expanded = argv[..2].to_vec();
-            expanded.extend(expand(&argv[2..])?);
+            expanded.extend(expand(&argv[2..], Some(SearchPreset::DEFAULT))?);
             Ok(expanded)
         }
         _ => Ok(argv),
@@ -151,15 +158,44 @@ mod tests {
 
     #[test]
     fn a_preset_goes_first_and_typed_options_come_after_it() {
-        let got = expand(&os(&["--seed", "3", "--preset", "walks", "--gyro", "0.1"])).unwrap();
+        let typed = os(&["--seed", "3", "--preset", "walks", "--gyro", "0.1"]);
         let mut want = os(SearchPreset::Walks.options());
         want.extend(os(&["--seed", "3", "--gyro", "0.1"]));
-        assert_eq!(got, want);
+        assert_eq!(expand(&typed, None).unwrap(), want);
+        assert_eq!(expand(&typed, Some(SearchPreset::Paper)).unwrap(), want);
+        for default in [None, Some(SearchPreset::Walks)] {
+            assert_eq!(
+                expand(&os(&["--preset=paper", "--seed", "3"]), default).unwrap(),
+                os(&["--seed", "3"])
+            );
+        }
+    }
+
+    #[test]
+    fn the_default_goes_where_no_preset_is_named_and_no_run_has_its_own_settings() {
+        let mut want = os(SearchPreset::Walks.options());
+        want.extend(os(&["--seed", "3"]));
         assert_eq!(
-            expand(&os(&["--preset=paper", "--seed", "3"])).unwrap(),
+            expand(&os(&["--seed", "3"]), Some(SearchPreset::Walks)).unwrap(),
+            want
+        );
+        assert_eq!(
+            expand(&os(&["--seed", "3"]), None).unwrap(),
             os(&["--seed", "3"])
         );
-        assert_eq!(expand(&os(&["--seed", "3"])).unwrap(), os(&["--seed", "3"]));
+        for own in [
+            &["--resume", "d"][..],
+            &["--spec=s.json"],
+            &["--spec", "s.json"],
+        ] {
+            assert_eq!(
+                expand(&os(own), Some(SearchPreset::Walks)).unwrap(),
+                os(own)
+            );
+        }
+        let err = expand(&os(&["--live"]), Some(SearchPreset::Walks)).unwrap_err();
+        assert!(err.contains("the default search (--preset walks)"), "{err}");
+        assert!(err.contains("add --preset paper"), "{err}");
     }
 
     #[test]
@@ -179,10 +215,9 @@ mod tests {
                 &["--spec=s.json", "--preset", "walks"],
                 "--spec runs its own settings",
             ),
-            (&["--preset", "walks", "--live"], "no --live"),
-            (&["--preset", "walks", "--print-spec"], "no --print-spec"),
+            (&["--preset", "walks", "--live"], "cannot stream --live"),
         ] {
-            let err = expand(&os(args)).unwrap_err();
+            let err = expand(&os(args), None).unwrap_err();
             assert!(err.contains(named), "{args:?}: {err}");
         }
     }
@@ -195,6 +230,12 @@ mod tests {
         assert_eq!(
             expand_command_line(evolve).unwrap(),
             os(&["nao-cpg", "evolve", "--seed", "1"])
+        );
+        let mut walks = os(&["nao-cpg", "evolve"]);
+        walks.extend(os(SearchPreset::DEFAULT.options()));
+        assert_eq!(
+            expand_command_line(os(&["nao-cpg", "evolve"])).unwrap(),
+            walks
         );
     }
 }

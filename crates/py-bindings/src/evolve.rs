@@ -54,11 +54,15 @@ pub(crate) fn job_error(py: Python<'_>, err: &anyhow::Error) -> PyErr {
 }
 
 /// `nao-cpg evolve`'s options (`args`) with `--preset NAME` replaced by the options it stands
-/// for, which come first.
+/// for, which come first; with `command_default`, the command's default preset where none is
+/// named.
 #[pyfunction]
-pub fn evolve_argv(args: Vec<String>) -> PyResult<Vec<String>> {
+#[pyo3(signature = (args, command_default=false))]
+pub fn evolve_argv(args: Vec<String>, command_default: bool) -> PyResult<Vec<String>> {
+    use nao_cpg_cli::preset::{SearchPreset, expand};
     let args: Vec<std::ffi::OsString> = args.into_iter().map(Into::into).collect();
-    let expanded = nao_cpg_cli::preset::expand(&args).map_err(PyValueError::new_err)?;
+    let default = command_default.then_some(SearchPreset::DEFAULT);
+    let expanded = expand(&args, default).map_err(PyValueError::new_err)?;
     Ok(expanded
         .into_iter()
         .map(|a| a.to_string_lossy().into_owned())
@@ -90,13 +94,18 @@ pub struct PyEvolveJob {
 impl PyEvolveJob {
     #[new]
     fn new(py: Python<'_>, argv: Vec<String>) -> PyResult<Self> {
-        let argv = evolve_argv(argv)?;
+        let argv = evolve_argv(argv, false)?;
         let command = Command::try_parse_from(&argv)
             .map_err(|e| PyValueError::new_err(e.render().to_string()))?;
         if command.args.live.live.is_some() {
             // The stream lives in the command's own loop, which a Python search replaces.
             return Err(PyValueError::new_err(
                 "--live streams from the command only: run `nao-cpg evolve --live`",
+            ));
+        }
+        if command.args.print_spec {
+            return Err(PyValueError::new_err(
+                "--print-spec prints from the command only: run `nao-cpg evolve --print-spec`",
             ));
         }
         if command.args.mujoco.any() {

@@ -10,6 +10,7 @@ import signal
 import subprocess
 import sys
 import time
+from collections.abc import Sequence
 from types import ModuleType
 
 import pytest
@@ -35,9 +36,20 @@ SMALL = ["--population", "8", "--seed", "3", "--quiet"]
 KEEPING = ["--population", "8", "--seed", "10", "--quiet"]
 
 
+def paper_unless_named(args: Sequence[str]) -> list[str]:
+    """`args` as the tests mean them: a search that names no preset, and runs no settings of
+    its own (--spec, --resume), is the paper's, Rapier's alone; the module's default search,
+    checked in MuJoCo, is tested where it is named."""
+    own = ("--preset", "--spec", "--resume")
+    if any(a in own or a.startswith(tuple(f"{o}=" for o in own)) for a in args):
+        return list(args)
+    return ["--preset", "paper", *args]
+
+
 def evolve(out: pathlib.Path, *args: str, ray: str | None = None, wait: bool = True) -> subprocess.Popen[str]:
-    """`python -m nao_cpg.evolve ... --out OUT` (or `--resume OUT` among `args`) in a subprocess."""
-    cmd = [sys.executable, "-m", "nao_cpg.evolve", *args]
+    """`python -m nao_cpg.evolve ... --out OUT` (or `--resume OUT` among `args`) in a subprocess,
+    the paper's search unless `args` name a preset."""
+    cmd = [sys.executable, "-m", "nao_cpg.evolve", *paper_unless_named(args)]
     if "--resume" not in args:
         cmd += ["--out", str(out)]
     if ray is not None:
@@ -189,7 +201,7 @@ def test_bad_options_are_named_and_exit_2(tmp_path: pathlib.Path) -> None:
     ]
     for args, named in cases:
         p = subprocess.run(
-            [sys.executable, "-m", "nao_cpg.evolve", *args, "--out", str(tmp_path / "o")]
+            [sys.executable, "-m", "nao_cpg.evolve", *paper_unless_named(args), "--out", str(tmp_path / "o")]
             if "--resume" not in args
             else [sys.executable, "-m", "nao_cpg.evolve", *args],
             capture_output=True,

@@ -14,7 +14,7 @@ from types import ModuleType
 from typing import Any
 
 import pytest
-from test_evolve import evolve, kill_after_a_checkpoint, ray_address, result
+from test_evolve import evolve, kill_after_a_checkpoint, paper_unless_named, ray_address, result
 
 import nao_cpg
 from nao_cpg import crosscheck, transfer
@@ -202,6 +202,10 @@ def test_the_walks_preset_is_its_options_and_typed_ones_override_it(tmp_path: pa
     assert not spec["walk"]["feedback"]["phase_reset"]
     assert not spec["walk"]["feedback"]["pose_control"]
     assert nao_cpg._nao_cpg.evolve_argv(["--seed", "3", "--preset", "paper"]) == ["--seed", "3"]
+    # The module's search, like the command's, is this preset unless another is named.
+    walks = nao_cpg._nao_cpg.evolve_argv(["--preset", "walks", "--seed", "3"])
+    assert nao_cpg._nao_cpg.evolve_argv(["--seed", "3"], command_default=True) == walks
+    assert nao_cpg._nao_cpg.evolve_argv(["--seed", "3"]) == ["--seed", "3"]
     bad = subprocess.run([sys.executable, "-m", "nao_cpg.evolve", "--preset", "walks", "--resume",
                           str(out)], capture_output=True, text=True, timeout=120)
     assert bad.returncode == 2 and "--resume runs its own settings" in bad.stderr, bad.stderr
@@ -264,7 +268,8 @@ def test_the_command_hands_the_checked_search_and_its_resume_to_python(
         tmp_path: pathlib.Path, whole: pathlib.Path, nao_cpg_command: pathlib.Path) -> None:
     env = {**os.environ, "NAO_CPG_PYTHON": sys.executable}
     killed = tmp_path / "killed"
-    started = subprocess.Popen([nao_cpg_command, "evolve", *FOUR, "--out", str(killed)], env=env,
+    started = subprocess.Popen([nao_cpg_command, "evolve", *paper_unless_named(FOUR), "--out",
+                                str(killed)], env=env,
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     kill_after_a_checkpoint(started, killed)
     resumed = subprocess.run([nao_cpg_command, "evolve", "--resume", str(killed), "--quiet"],
@@ -318,7 +323,8 @@ def test_bad_transfer_options_are_named_and_exit_2(tmp_path: pathlib.Path) -> No
         (["--resume", str(corrupt)], "transfer.json is not a transfer check's settings"),
     ]
     for args, named in cases:
-        cmd = [sys.executable, "-m", "nao_cpg.evolve", *args, "--population", "4", "--seconds", "1"]
+        cmd = [sys.executable, "-m", "nao_cpg.evolve", *paper_unless_named(args), "--population", "4",
+               "--seconds", "1"]
         if "--resume" in args:
             cmd = [sys.executable, "-m", "nao_cpg.evolve", *args]
         else:

@@ -198,6 +198,13 @@ pub fn fitness_of_settings(settings_json: &str, model: RobotModel) -> Result<Wal
 
 pub fn run(args: &EvolveArgs) -> Result<()> {
     if args.print_spec {
+        if args.mujoco.any() {
+            eprintln!(
+                "note: a spec holds the search's Rapier side; its MuJoCo check is not part of \
+                 it: run it with --spec FILE and the check's options (--transfer-kept \
+                 --transfer-runs 7 for --preset walks)"
+            );
+        }
         println!("{}", args.experiment()?.to_json());
         return Ok(());
     }
@@ -216,6 +223,10 @@ pub fn run(args: &EvolveArgs) -> Result<()> {
         );
     }
     if args.mujoco.any() || checked.is_some() {
+        // Bad options are named here, before any interpreter is looked for.
+        if args.resume.is_none() {
+            args.experiment()?;
+        }
         return evolve_mujoco::hand_over(&evolve_mujoco::own_args());
     }
     // Served first, so that an address in use fails before the output folder is touched.

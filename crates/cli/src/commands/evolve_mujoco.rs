@@ -51,8 +51,13 @@ pub fn own_args() -> Vec<OsString> {
         .collect()
 }
 
+/// The checkout this command was built from (its `.venv` and `scripts/`).
+fn checkout() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
 /// The interpreters looked at, in order: `$NAO_CPG_PYTHON` alone if set; else the active
-/// virtualenv's, this checkout's `.venv` (where `scripts/python-test` installs the package),
+/// virtualenv's, this checkout's `.venv` (where `scripts/install-python` puts the package),
 /// and `python3` on the PATH.
 fn candidates() -> Vec<PathBuf> {
     if let Some(python) = std::env::var_os(PYTHON_VAR) {
@@ -62,15 +67,17 @@ fn candidates() -> Vec<PathBuf> {
     if let Some(venv) = std::env::var_os("VIRTUAL_ENV") {
         found.push(Path::new(&venv).join("bin/python"));
     }
-    let checkout = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../.venv/bin/python");
-    if checkout.exists() {
-        found.push(checkout);
+    let venv = checkout().join(".venv/bin/python");
+    if venv.exists() {
+        found.push(venv);
     }
     found.push("python3".into());
     found
 }
 
-/// The first interpreter that can run the search, or an error saying why each could not.
+/// The first interpreter that can run the search. Where none can and none is named, the
+/// checkout's `scripts/install-python` installs the package into its `.venv`, once, so that
+/// the default search runs on a fresh machine; otherwise an error says why each could not.
 fn python() -> Result<PathBuf> {
     let mut why = Vec::new();
     for python in candidates() {
@@ -79,10 +86,32 @@ fn python() -> Result<PathBuf> {
             Err(reason) => why.push(format!("{}: {reason}", python.display())),
         }
     }
+    let install = checkout().join("scripts/install-python");
+    if std::env::var_os(PYTHON_VAR).is_none() && install.is_file() {
+        eprintln!(
+            "nao-cpg: no interpreter has the nao_cpg package with MuJoCo ({}); installing them \
+             into {} with {} (once)",
+            why.join("; "),
+            checkout().join(".venv").display(),
+            install.display()
+        );
+        // Its progress on stderr: stdout is the search's summary.
+        let status = Command::new(&install)
+            .stdout(std::io::stderr())
+            .status()
+            .map_err(|e| anyhow::anyhow!("cannot run {}: {e}", install.display()))?;
+        let venv = checkout().join(".venv/bin/python");
+        match probe(&venv) {
+            Ok(()) if status.success() => return Ok(venv),
+            Ok(()) => why.push(format!("{} failed ({status})", install.display())),
+            Err(reason) => why.push(format!("after {}: {reason}", install.display())),
+        }
+    }
     bail!(
         "MuJoCo's check runs in the nao_cpg Python package {} with `mujoco`, and no \
-         interpreter here has it ({}). Install it (`scripts/python-test` builds it into .venv; \
-         or `pip install ./crates/py-bindings mujoco`), or name one with {PYTHON_VAR}=PATH",
+         interpreter here has it ({}). Install it (`scripts/install-python` builds it into \
+         .venv; or `pip install ./crates/py-bindings mujoco`), name one with {PYTHON_VAR}=PATH, \
+         or run the paper's search, Rapier's alone: --preset paper",
         env!("CARGO_PKG_VERSION"),
         why.join("; ")
     )

@@ -63,7 +63,9 @@ fn table(gaits: &[(PathBuf, GaitFile)]) -> String {
          and what the replay measured (`metrics`: Rapier, 16 s unless said); `crosscheck` says\n\
          whether the replay also walks in MuJoCo, 7 perturbed runs under soft, stiff and rigid\n\
          contacts (written by `python -m nao_cpg.crosscheck FILE --contact all --write`; stiffer\n\
-         contacts than rigid change MuJoCo's walks little, see docs/experiments/fidelity.md).\n\n\
+         contacts than rigid change MuJoCo's walks little, see docs/experiments/fidelity.md).\n\
+         \"evolved by\" is the command as it ran, when `evolve` was the paper's search (today's\n\
+         `--preset paper`); the file's `spec` is that search, whatever the defaults.\n\n\
          | gait | replays | distance, m | velocity, m/s | fell | swings | clearance, mm | forward slip, m | swing advance, m | walks in MuJoCo | evolved by | parents |\n\
          |---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );

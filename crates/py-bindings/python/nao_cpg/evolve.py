@@ -16,6 +16,11 @@ walk's scores (transfer.csv). ``--transfer-kept`` (with ``--keep-pushes``) appli
 to what the search keeps instead: a genome that held its pushed walks is walked in MuJoCo and
 judged by the search's keep rule (:mod:`nao_cpg.transfer`; with ``--transfer N`` too, both
 checks run); ``--transfer-runs R`` widens that verdict to the nominal walk and R - 1 pushed runs.
+
+As the command's, the search is ``--preset walks`` unless another is named (``--preset paper``:
+the paper's, Rapier's alone) or the run has its own settings (``--spec``, ``--resume``): the
+options it stands for, the MuJoCo check's included, come before the typed ones, which override
+them.
 """
 
 from __future__ import annotations
@@ -240,7 +245,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = list(sys.argv[1:] if argv is None else argv)
     try:
         # A preset's options go first, so that the module's own take their value from it too.
-        args = _nao_cpg.evolve_argv(args)
+        args = _nao_cpg.evolve_argv(args, command_default=True)
     except ValueError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
