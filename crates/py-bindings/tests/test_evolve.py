@@ -69,13 +69,33 @@ def result(out: pathlib.Path) -> tuple[str, list[list[str]], list[object]]:
     return (out / "best.json").read_text(), rows, [cp["generation"], cp["population"], cp["best"]]
 
 
-def kill_after_a_checkpoint(p: subprocess.Popen[str], out: pathlib.Path) -> int:
-    """SIGKILLs the run `p` once it has checkpointed a generation after the first in `out`;
-    returns the checkpoint's generation."""
+def children(pid: int) -> list[int]:
+    """The processes `pid` started that still run."""
+    listed = subprocess.run(["ps", "--ppid", str(pid), "-o", "pid="], capture_output=True,
+                            text=True, check=True).stdout
+    return [int(p) for p in listed.split()]
+
+
+def running(pid: int) -> bool:
+    """Whether `pid` runs (a zombie, dead but not yet reaped, does not)."""
+    try:
+        state = pathlib.Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except (FileNotFoundError, IndexError):
+        return False
+    return state != "Z"
+
+
+def kill_after_a_checkpoint(p: subprocess.Popen[str], out: pathlib.Path,
+                            spawned: list[int] | None = None) -> int:
+    """SIGKILLs the run `p` once it has checkpointed a generation after the first in `out`
+    (first noting in `spawned`, if given, the processes it had started); returns the
+    checkpoint's generation."""
     checkpoint = out / "checkpoint.json"
     deadline = time.monotonic() + 300
     while time.monotonic() < deadline and p.poll() is None:
         if checkpoint.is_file() and json.loads(checkpoint.read_text())["generation"] >= 1:
+            if spawned is not None:
+                spawned.extend(children(p.pid))
             p.send_signal(signal.SIGKILL)
             break
         time.sleep(0.02)

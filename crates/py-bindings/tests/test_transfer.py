@@ -10,11 +10,13 @@ import os
 import pathlib
 import subprocess
 import sys
+import time
 from types import ModuleType
 from typing import Any
 
 import pytest
-from test_evolve import evolve, kill_after_a_checkpoint, paper_unless_named, ray_address, result
+from test_evolve import (evolve, kill_after_a_checkpoint, paper_unless_named, ray_address, result,
+                         running)
 
 import nao_cpg
 from nao_cpg import crosscheck, transfer
@@ -258,7 +260,14 @@ def whole(tmp_path_factory: pytest.TempPathFactory) -> pathlib.Path:
 def test_a_killed_run_resumes_to_the_same_result_and_log(tmp_path: pathlib.Path,
                                                          whole: pathlib.Path) -> None:
     killed = tmp_path / "killed"
-    kill_after_a_checkpoint(evolve(killed, *FOUR, wait=False), killed)
+    spawned: list[int] = []
+    kill_after_a_checkpoint(evolve(killed, *FOUR, wait=False), killed, spawned)
+    # Its MuJoCo workers (and their resource tracker) end with it: none is left waiting.
+    assert spawned, "the search had started no MuJoCo worker by its second generation"
+    deadline = time.monotonic() + 30
+    while time.monotonic() < deadline and any(running(p) for p in spawned):
+        time.sleep(0.2)
+    assert not [p for p in spawned if running(p)], "workers outlived the killed search"
     evolve(killed, "--resume", str(killed), "--quiet")
     assert result(killed) == result(whole)
     assert log_rows(killed) == log_rows(whole)
@@ -278,7 +287,8 @@ def test_the_command_hands_the_checked_search_and_its_resume_to_python(
     assert result(killed) == result(whole)
     assert log_rows(killed) == log_rows(whole)
     # Python's refusals are the command's, with their exit status.
-    bad = subprocess.run([nao_cpg_command, "evolve", "--transfer-runs", "2", "--out",
+    bad = subprocess.run([nao_cpg_command, "evolve", "--preset", "paper", "--transfer-runs", "2",
+                          "--out",
                           str(tmp_path / "bad")], env=env, capture_output=True, text=True,
                          timeout=120)
     assert bad.returncode == 2 and "it needs --transfer-kept" in bad.stderr, bad.stderr

@@ -31,6 +31,7 @@ import itertools
 import multiprocessing
 import os
 import sys
+import threading
 import time
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import ExitStack, contextmanager
@@ -152,13 +153,27 @@ def transfer_settings(own: argparse.Namespace, resumed: bool, out: Path
                             runs=1 if own.transfer_runs is None else own.transfer_runs)
 
 
+def _exit_with_parent(parent: int) -> None:
+    """A MuJoCo worker's initializer: the worker ends once the search that spawned it has, even
+    one killed with SIGKILL, whose pool's queues would otherwise keep it waiting for ever."""
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(1.0)
+        os._exit(0)
+
+    threading.Thread(target=watch, name="exit-with-parent", daemon=True).start()
+
+
 @contextmanager
 def _local_walks(spec: tuple[str, str, bool], workers: int) -> Iterator[transfer.Checker]:
     """MuJoCo walks on `workers` processes of this machine (MuJoCo's Python loop holds the
     GIL, so threads would not run them side by side). Spawned, not forked: the Rust side
     already runs threads."""
     context = multiprocessing.get_context("spawn")
-    with concurrent.futures.ProcessPoolExecutor(workers, mp_context=context) as pool:
+    with concurrent.futures.ProcessPoolExecutor(workers, mp_context=context,
+                                                initializer=_exit_with_parent,
+                                                initargs=(os.getpid(),)) as pool:
 
         def walk(jobs: list[transfer.Job]) -> list[dict[str, Any]]:
             parts = pool.map(transfer.walk_chunk, itertools.repeat(spec), [[j] for j in jobs])
