@@ -692,55 +692,44 @@ fn a_search_checked_in_mujoco_is_handed_to_the_python_search_as_typed() {
     use std::os::unix::fs::PermissionsExt;
     std::fs::set_permissions(&python, std::fs::Permissions::from_mode(0o755)).unwrap();
     let version = env!("CARGO_PKG_VERSION");
-    let asked = || std::fs::read_to_string(dir.path().join("asked")).unwrap();
-    let typed = [
-        "--transfer-kept",
-        "--transfer-runs",
-        "7",
-        "--keep-pushes",
-        "6",
-        "--seed",
-        "4",
-        "--out",
-        "run",
-    ];
-    let out = Command::new(env!("CARGO_BIN_EXE_nao-cpg"))
-        .arg("evolve")
-        .args(typed)
-        .current_dir(dir.path())
-        .env("NAO_CPG_PYTHON", &python)
-        .env("FAKE_VERSION", version)
-        .output()
-        .unwrap();
-    // Python's exit status is the command's; the options go over unchanged.
-    assert_eq!(out.status.code(), Some(3), "{out:?}");
-    let expected: Vec<&str> = ["-m", "nao_cpg.evolve"].into_iter().chain(typed).collect();
-    assert_eq!(asked().lines().collect::<Vec<_>>(), expected);
-    assert!(
-        !dir.path().join("run").exists(),
-        "the command wrote the run itself"
-    );
-
-    // So does a preset that checks in MuJoCo, named or the default, as typed: the module
-    // expands it alike.
-    for walks in [
-        &["--preset", "walks", "--seed", "4", "--out", "run"][..],
-        &["--seed", "4", "--out", "run"],
-    ] {
+    // The options it was handed, after the command exited as the stand-in did.
+    let handed = |args: &[&str]| {
         let out = Command::new(env!("CARGO_BIN_EXE_nao-cpg"))
             .arg("evolve")
-            .args(walks)
+            .args(args)
             .current_dir(dir.path())
             .env("NAO_CPG_PYTHON", &python)
             .env("FAKE_VERSION", version)
             .output()
             .unwrap();
-        assert_eq!(out.status.code(), Some(3), "{out:?}");
-        let expected: Vec<&str> = ["-m", "nao_cpg.evolve"]
-            .into_iter()
-            .chain(walks.iter().copied())
-            .collect();
-        assert_eq!(asked().lines().collect::<Vec<_>>(), expected);
+        assert_eq!(out.status.code(), Some(3), "{args:?}: {out:?}");
+        let asked = std::fs::read_to_string(dir.path().join("asked")).unwrap();
+        asked.lines().map(str::to_owned).collect::<Vec<_>>()
+    };
+    let module = ["-m", "nao_cpg.evolve"];
+    // Python's exit status is the command's; the options go over unchanged: the check's, a
+    // preset that checks in MuJoCo (named, or the default), which the module expands alike.
+    for typed in [
+        &[
+            "--transfer-kept",
+            "--transfer-runs",
+            "7",
+            "--keep-pushes",
+            "6",
+            "--seed",
+            "4",
+            "--out",
+            "run",
+        ][..],
+        &["--preset", "walks", "--seed", "4", "--out", "run"],
+        &["--seed", "4", "--out", "run"],
+    ] {
+        let expected: Vec<&str> = module.iter().chain(typed).copied().collect();
+        assert_eq!(handed(typed), expected);
+        assert!(
+            !dir.path().join("run").exists(),
+            "the command wrote the run itself"
+        );
     }
 
     // A run begun with the check resumes with it.
@@ -749,16 +738,8 @@ fn a_search_checked_in_mujoco_is_handed_to_the_python_search_as_typed() {
     std::fs::create_dir(&done).unwrap();
     std::fs::write(done.join("checkpoint.json"), cp).unwrap();
     std::fs::write(done.join("transfer.json"), r#"{"best": 0, "kept": true}"#).unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_nao-cpg"))
-        .args(["evolve", "--resume", "done", "--threads", "2"])
-        .current_dir(dir.path())
-        .env("NAO_CPG_PYTHON", &python)
-        .env("FAKE_VERSION", version)
-        .output()
-        .unwrap();
-    assert_eq!(out.status.code(), Some(3), "{out:?}");
     assert_eq!(
-        asked().lines().collect::<Vec<_>>(),
+        handed(&["--resume", "done", "--threads", "2"]),
         ["-m", "nao_cpg.evolve", "--resume", "done", "--threads", "2"]
     );
     assert_eq!(
@@ -768,6 +749,7 @@ fn a_search_checked_in_mujoco_is_handed_to_the_python_search_as_typed() {
 
     // What cannot run it is named: a package of another version, no interpreter, --live.
     std::fs::remove_file(dir.path().join("asked")).unwrap();
+    let typed = ["--transfer-kept", "--keep-pushes", "6", "--out", "run"];
     let out = evolve_with_python(dir.path(), &python, &typed);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{stderr}");

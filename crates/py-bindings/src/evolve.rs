@@ -122,6 +122,12 @@ impl PyEvolveJob {
         Ok(Self { job })
     }
 
+    /// Adds `options` (the MuJoCo check the Python loop runs) to the command best.json gives
+    /// for this search again.
+    fn add_to_command(&mut self, options: &str) {
+        self.job.add_to_command(options);
+    }
+
     /// The output folder.
     #[getter]
     fn out(&self) -> String {

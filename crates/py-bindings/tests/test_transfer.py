@@ -168,6 +168,10 @@ def test_a_run_checking_what_it_keeps_reports_a_genome_mujoco_walks(tmp_path: pa
            "--transfer-kept", "--transfer-runs", "2", "--transfer-contact", "stiff")
     assert json.loads((out / transfer.SETTINGS_FILE).read_text()) == {
         "best": 0, "contact": "stiff", "kept": True, "runs": 2}
+    # The gait's own search again is this one, its check included.
+    command = json.loads((out / "best.json").read_text())["provenance"]["command"]
+    assert command == ("nao-cpg evolve --spec best.json --transfer-kept --transfer-runs 2"
+                       " --transfer-contact stiff"), command
     rows = log_rows(out)
     assert rows and {r["check"] for r in rows} == {"kept"}
     best = json.loads((out / "best.json").read_text())

@@ -103,6 +103,16 @@ impl EvolveJob {
         })
     }
 
+    /// Adds `options` (a check the caller runs besides the job's own evaluation) to the
+    /// command best.json gives for the run's search again.
+    pub fn add_to_command(&mut self, options: &str) {
+        if let Some(command) = self.provenance.get_mut("command")
+            && let Some(text) = command.as_str().map(str::to_owned)
+        {
+            *command = json!(format!("{text} {options}"));
+        }
+    }
+
     /// The output folder.
     pub fn out(&self) -> &Path {
         &self.out

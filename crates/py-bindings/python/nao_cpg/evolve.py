@@ -196,6 +196,8 @@ def transfer_check(job: EvolveJob, settings: TransferSettings | None, resumed: b
     if settings is None:
         yield None
         return
+    # A gait file's command runs its search again: with the check, or it would run without.
+    job.add_to_command(settings.options())
     from .spec import Experiment, Shaping
 
     try:

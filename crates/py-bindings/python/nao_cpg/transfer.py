@@ -78,6 +78,17 @@ class TransferSettings:
             raise ValueError("--transfer-runs judges what the search keeps: it needs"
                              " --transfer-kept")
 
+    def options(self) -> str:
+        """The options of ``nao-cpg evolve`` that start this check."""
+        parts = [f"--transfer {self.best}"] if self.best > 0 else []
+        if self.kept:
+            parts.append("--transfer-kept")
+        if self.runs > 1:
+            parts.append(f"--transfer-runs {self.runs}")
+        if self.contact != "rigid":
+            parts.append(f"--transfer-contact {self.contact}")
+        return " ".join(parts)
+
     def to_json(self) -> str:
         d: dict[str, Any] = {"best": self.best, "contact": self.contact}
         if self.kept:
