@@ -100,7 +100,7 @@ impl PyEvolveJob {
         if command.args.live.live.is_some() {
             // The stream lives in the command's own loop, which a Python search replaces.
             return Err(PyValueError::new_err(
-                "--live streams from the command only: run `nao-cpg evolve --live`",
+                "--live streams from the command only: run `nao-cpg evolve --preset paper --live`",
             ));
         }
         if command.args.print_spec {
