@@ -764,10 +764,15 @@ fn a_search_checked_in_mujoco_is_handed_to_the_python_search_as_typed() {
         stderr.contains("missing: cannot run it") && stderr.contains("NAO_CPG_PYTHON"),
         "{stderr}"
     );
-    let out = evolve_with_python(dir.path(), &python, &["--resume", "done", "--live"]);
-    let stderr = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{stderr}");
-    assert!(stderr.contains("cannot stream --live"), "{stderr}");
+    for live in [
+        &["--resume", "done", "--live"][..],
+        &["--transfer-kept", "--live"],
+    ] {
+        let out = evolve_with_python(dir.path(), &python, live);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{stderr}");
+        assert!(stderr.contains("cannot stream --live"), "{stderr}");
+    }
     // A spec is printed here, and says that the check is not part of it.
     let out = evolve_with_python(dir.path(), &python, &["--transfer-kept", "--print-spec"]);
     assert!(out.status.success(), "{out:?}");

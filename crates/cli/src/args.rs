@@ -626,26 +626,29 @@ pub struct EvolveArgs {
 /// with any of these (or a resumed one that has them) is run by `python -m nao_cpg.evolve`,
 /// with the same options and folder.
 #[derive(Debug, Args)]
-#[command(next_help_heading = "MuJoCo's check (run by the nao_cpg Python package)")]
+#[command(next_help_heading = MujocoCheckArgs::HEADING)]
 pub struct MujocoCheckArgs {
     /// Walk each generation's best N again in MuJoCo, each keeping the lower of the two
     /// engines' scores.
-    #[arg(long, value_name = "N", conflicts_with = "live")]
+    #[arg(long, value_name = "N")]
     pub transfer: Option<usize>,
     /// With --keep-pushes: walk each genome that held its pushed walks again in MuJoCo and
     /// keep it only if MuJoCo agrees (by the keep rule).
-    #[arg(long, conflicts_with = "live")]
+    #[arg(long)]
     pub transfer_kept: bool,
     /// With --transfer-kept and --keep-by falls or steps: judge the kept over MuJoCo's
     /// nominal walk and pushed runs 1 to R-1, as the cross-check does (default 1).
-    #[arg(long, value_name = "R", conflicts_with = "live")]
+    #[arg(long, value_name = "R")]
     pub transfer_runs: Option<usize>,
     /// MuJoCo's contact for the check: soft, stiff or rigid (default rigid).
-    #[arg(long, value_name = "CONTACT", conflicts_with = "live")]
+    #[arg(long, value_name = "CONTACT")]
     pub transfer_contact: Option<String>,
 }
 
 impl MujocoCheckArgs {
+    /// The help heading its options are listed under.
+    pub const HEADING: &str = "MuJoCo's check (run by the nao_cpg Python package)";
+
     /// Whether any option of the check was given.
     pub fn any(&self) -> bool {
         self.transfer.is_some()

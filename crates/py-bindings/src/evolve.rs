@@ -74,9 +74,16 @@ pub fn evolve_argv(args: Vec<String>, command_default: bool) -> PyResult<Vec<Str
 #[pyfunction]
 pub fn evolve_help() -> String {
     use clap::CommandFactory;
-    ["transfer", "transfer_kept", "transfer_runs", "transfer_contact"]
+    use nao_cpg_cli::args::MujocoCheckArgs;
+    let command = Command::command();
+    let theirs: Vec<_> = command
+        .get_arguments()
+        .filter(|a| a.get_help_heading() == Some(MujocoCheckArgs::HEADING))
+        .map(|a| a.get_id().clone())
+        .collect();
+    theirs
         .into_iter()
-        .fold(Command::command(), |c, id| c.mut_arg(id, |a| a.hide(true)))
+        .fold(command, |c, id| c.mut_arg(id, |a| a.hide(true)))
         .render_help()
         .to_string()
 }

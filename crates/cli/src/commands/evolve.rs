@@ -222,17 +222,14 @@ pub fn run(args: &EvolveArgs) -> Result<()> {
         .resume
         .as_deref()
         .filter(|dir| evolve_mujoco::is_checked_run(dir));
-    if let Some(dir) = checked
-        && args.live.live.is_some()
-    {
-        bail!(
-            "{} is checked in MuJoCo ({}), by the Python search, which cannot stream \
-             --live",
-            dir.display(),
-            evolve_mujoco::TRANSFER_SETTINGS
-        );
-    }
     if args.mujoco.any() || checked.is_some() {
+        if args.live.live.is_some() {
+            let what = match checked {
+                Some(dir) => format!("{} ({})", dir.display(), evolve_mujoco::TRANSFER_SETTINGS),
+                None => "this search (--transfer...)".to_owned(),
+            };
+            bail!("{what} is checked in MuJoCo, by the Python search, which cannot stream --live");
+        }
         // Bad options are named here, before any interpreter is looked for.
         if args.resume.is_none() {
             args.experiment()?;
