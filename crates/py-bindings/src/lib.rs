@@ -29,6 +29,7 @@ mod errors;
 mod evolve;
 mod feedback;
 mod ga;
+mod mujoco_servo;
 mod network;
 mod oscillator;
 mod parallel;
@@ -85,6 +86,8 @@ fn _nao_cpg(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(pilot::perturbations, m)?)?;
     m.add_function(wrap_pyfunction!(walk::ga_run_walk, m)?)?;
     m.add_function(wrap_pyfunction!(walk::ga_resume_walk, m)?)?;
+    m.add_class::<mujoco_servo::PyMujocoServo>()?;
+    m.add_function(wrap_pyfunction!(mujoco_servo::mujoco_servo_callback, m)?)?;
     m.add_class::<evolve::PyEvolveJob>()?;
     m.add_class::<evolve::PyEvolveFitness>()?;
     m.add_function(wrap_pyfunction!(evolve::evolve_help, m)?)?;

@@ -28,6 +28,7 @@ __all__ = [
     "MAX_SLIP_SHARE",
     "MIN_SWING_RATE_HZ",
     "MIN_FINE_SHARE",
+    "MujocoServo",
     "GaResult",
     "GeneError",
     "GenerationStats",
@@ -65,6 +66,7 @@ __all__ = [
     "ga_run",
     "ga_run_walk",
     "locked_joints",
+    "mujoco_servo_callback",
     "nao_urdf",
     "perturbations",
     "robustness_help",
@@ -593,6 +595,23 @@ class Pilot:
     ) -> npt.NDArray[np.float32]: ...
 
 def servo_model(urdf: str | PathLike[str] | None = None) -> list[dict[str, Any]]: ...
+@final
+class MujocoServo:
+    def __new__(
+        cls,
+        kp: _F64,
+        kd: _F64,
+        effort: _F64,
+        stall: _F64,
+        omega: _F64,
+        speed_limited: npt.NDArray[np.bool_],
+    ) -> MujocoServo: ...
+    def torque(self, target: _F64, q: _F64, qd: _F64) -> _F64: ...
+    def bind(self, data: int, qpos: _F64, qvel: _F64, qfrc: _F64, targets: _F64) -> None: ...
+    @staticmethod
+    def unbind(data: int) -> None: ...
+
+def mujoco_servo_callback() -> int: ...
 def locked_joints() -> dict[str, float]: ...
 def stand_pose() -> dict[str, float]: ...
 def perturbations(n: int) -> list[list[tuple[float, tuple[float, float, float]]]]: ...

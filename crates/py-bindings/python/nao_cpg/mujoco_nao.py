@@ -18,9 +18,11 @@ Sensors and walk metrics follow ``nao-sim``'s ``sensors.rs`` and
 
 from __future__ import annotations
 
+import ctypes
 import math
 import xml.etree.ElementTree as ET
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Literal, Protocol, Union
@@ -161,25 +163,37 @@ class ServoArrays:
         )
 
 
-def servo_torque(s: ServoArrays, target: F64, q: F64, qd: F64) -> F64:
-    """The servo torque (N m): ``kp (target - q) - kd qd``, limited by the motor's
-    torque-speed line when it drives with the motion, by the effort when it brakes."""
-    tau = s.kp * (target - q) - s.kd * qd
-    line = np.maximum(0.0, np.minimum(s.effort, s.stall * (1.0 - np.abs(qd) / s.omega)))
-    limit = np.where((tau * qd > 0.0) & s.speed_limited, line, s.effort)
-    # np.clip's dispatch costs more than the arithmetic on 12 joints; the same bits.
-    out: F64 = np.minimum(np.maximum(tau, -limit), limit)
-    return out
+def native_servo(s: ServoArrays) -> nao_cpg._nao_cpg.MujocoServo:
+    """The servo that MuJoCo runs inside ``mj_step`` (:func:`driving`)."""
+    return nao_cpg._nao_cpg.MujocoServo(s.kp, s.kd, s.effort, s.stall, s.omega, s.speed_limited)
 
 
-def apply_servo(data: Any, servo: ServoArrays, targets: F64, qpos_idx: npt.NDArray[np.int_],
-                dof_idx: npt.NDArray[np.int_]) -> None:
-    """Sets the servo's generalized forces for the coming step. The joints' own damping
-    ``kd`` is integrated implicitly by MuJoCo and already gives ``-kd qd``, so the applied
-    force is the limited servo torque plus ``kd qd``."""
-    qd = data.qvel[dof_idx]
-    tau = servo_torque(servo, targets, data.qpos[qpos_idx], qd)
-    data.qfrc_applied[dof_idx] = tau + servo.kd * qd
+# MuJoCo's control callback, ``void (*)(const mjModel*, mjData*)``: native, so MuJoCo calls it
+# without Python in each physics step.
+_CONTROL: Any = None
+
+
+@contextmanager
+def driving(servo: nao_cpg._nao_cpg.MujocoServo, data: Any, targets: F64, qpos: slice,
+            dof: slice) -> Iterator[None]:
+    """Within it, each ``mj_step`` of ``data`` first sets its joints' applied forces, the
+    joints ``qpos``/``dof`` of the data's arrays: the limited servo torque towards
+    ``targets`` plus ``kd qd`` (the joints' damping ``kd``, integrated implicitly by MuJoCo,
+    gives back ``-kd qd``); outside it, ``mj_forward`` leaves them as the last step set them."""
+    global _CONTROL
+    mj = require_mujoco()
+    if _CONTROL is None:
+        signature = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_void_p)
+        _CONTROL = signature(nao_cpg._nao_cpg.mujoco_servo_callback())
+    before = mj.get_mjcb_control()
+    servo.bind(data._address, data.qpos[qpos], data.qvel[dof], data.qfrc_applied[dof],
+               targets)
+    mj.set_mjcb_control(_CONTROL)
+    try:
+        yield
+    finally:
+        mj.set_mjcb_control(before)
+        servo.unbind(data._address)
 
 
 def servo_response(
@@ -198,14 +212,13 @@ def servo_response(
       </body></worldbody></mujoco>"""
     model = mj.MjModel.from_xml_string(xml)
     data = mj.MjData(model)
-    arrays = ServoArrays.of([servo])
-    idx = np.array([0])
     n = round(seconds / dt)
     t, q, qd = np.zeros(n), np.zeros(n), np.zeros(n)
-    for k in range(n):
-        apply_servo(data, arrays, np.array([target]), idx, idx)
-        mj.mj_step(model, data)
-        t[k], q[k], qd[k] = data.time, data.qpos[0], data.qvel[0]
+    joint = slice(0, 1)
+    with driving(native_servo(ServoArrays.of([servo])), data, np.array([target]), joint, joint):
+        for k in range(n):
+            mj.mj_step(model, data)
+            t[k], q[k], qd[k] = data.time, data.qpos[0], data.qvel[0]
     return t, q, qd
 
 
@@ -518,7 +531,7 @@ class NaoMujoco:
     The servo: MuJoCo integrates each walking joint's damping ``kd`` implicitly (the
     ``implicitfast`` integrator), as explicit damping at 1 ms is marginal on the light
     links; each physics step applies the rest of the limited servo torque,
-    ``servo_torque + kd qd``, as a generalized force.
+    ``torque + kd qd``, as a generalized force (:func:`driving`).
     """
 
     def __init__(self, *, contact: Contact = "soft", dt: float | None = None) -> None:
@@ -535,6 +548,7 @@ class NaoMujoco:
         self.robot = parse_urdf(self.urdf_text)
         self.servos = servo_model()
         self.servo = ServoArrays.of(self.servos)
+        self._native = native_servo(self.servo)
         self.xml = build_mjcf(self.urdf_text, walking=self.servos, locked=locked_joints(),
                               contact=contact, dt=dt)
         self.model = mj.MjModel.from_xml_string(self.xml)
@@ -544,6 +558,13 @@ class NaoMujoco:
         ids = [mj.mj_name2id(m, mj.mjtObj.mjOBJ_JOINT, n) for n in self.joint_names]
         self.qpos_idx = np.array([m.jnt_qposadr[i] for i in ids])
         self.dof_idx = np.array([m.jnt_dofadr[i] for i in ids])
+        # The servo writes the joints' slices of MuJoCo's arrays: the joints come in order.
+        n = len(ids)
+        if (list(self.qpos_idx) != list(range(self.qpos_idx[0], self.qpos_idx[0] + n))
+                or list(self.dof_idx) != list(range(self.dof_idx[0], self.dof_idx[0] + n))):
+            raise ValueError("the walking joints' MuJoCo coordinates are not consecutive")
+        self._qpos = slice(int(self.qpos_idx[0]), int(self.qpos_idx[0]) + n)
+        self._dof = slice(int(self.dof_idx[0]), int(self.dof_idx[0]) + n)
         self.torso_id = mj.mj_name2id(m, mj.mjtObj.mjOBJ_BODY, self.robot.root)
         foot_bodies = [mj.mj_name2id(m, mj.mjtObj.mjOBJ_BODY, n) for n in FOOT_LINKS]
         self.foot_bodies = foot_bodies
@@ -613,15 +634,22 @@ class NaoMujoco:
     def step(self, push_n_s: Sequence[float] | None = None) -> None:
         """One physics step; ``push_n_s`` an impulse on the torso's centre of mass (N s,
         world frame) delivered within it."""
+        with driving(self._native, self.data, self.targets, self._qpos, self._dof):
+            self._steps(1, push_n_s)
+
+    def _steps(self, n: int, push_n_s: Sequence[float] | None) -> None:
+        """``n`` physics steps in one call (inside :func:`driving`); a push in the first."""
         mj = mujoco
         d = self.data
-        apply_servo(d, self.servo, self.targets, self.qpos_idx, self.dof_idx)
         if push_n_s is not None:
             d.xfrc_applied[self.torso_id, 0:3] = np.asarray(push_n_s, dtype=np.float64) / self.dt
-        mj.mj_step(self.model, d)
-        if push_n_s is not None:
+            mj.mj_step(self.model, d)
             d.xfrc_applied[self.torso_id, 0:3] = 0.0
-        self.steps += 1
+            self.steps += 1
+            n -= 1
+        if n > 0:
+            mj.mj_step(self.model, d, n)
+            self.steps += n
 
     def sensors(self) -> Sensors:
         """The sensors of the current state: forward dynamics is run first, as ``mj_step``
@@ -669,16 +697,24 @@ class NaoMujoco:
     def step_control(self, pushes: Sequence[Push] = ()) -> Sensors:
         """One control period with the targets held; the pushes whose time falls within a
         physics step are delivered in it. Returns the sensors at its end."""
-        for _ in range(self.substeps):
-            start, end = self.steps * self.dt, (self.steps + 1) * self.dt
+        # The steps that deliver a push; the stretches between them run in one mj_step call.
+        blows: list[tuple[int, list[float]]] = []
+        for k in range(self.substeps if pushes else 0):
+            start, end = (self.steps + k) * self.dt, (self.steps + k + 1) * self.dt
             due = [j for at, j in pushes if start <= at < end]
-            if not due:
-                self.step(None)
-                continue
-            impulse = np.zeros(3)
-            for j in due:
-                impulse += np.asarray(j, dtype=np.float64)
-            self.step(list(impulse) if np.any(impulse) else None)
+            if due:
+                total = np.zeros(3)
+                for j in due:
+                    total += np.asarray(j, dtype=np.float64)
+                if np.any(total):
+                    blows.append((k, list(total)))
+        with driving(self._native, self.data, self.targets, self._qpos, self._dof):
+            done = 0
+            for k, blow in blows:
+                self._steps(k - done, None)
+                self._steps(1, blow)
+                done = k + 1
+            self._steps(self.substeps - done, None)
         return self.sensors()
 
 
