@@ -224,6 +224,19 @@ impl PyEvolveJob {
         )
     }
 
+    /// The distance, m, of Rapier's walk `run` of `genes` (0: the nominal walk, k: pushed run
+    /// k of the keep check) on the search's flat ground, if this process's `evaluate` walked it
+    /// lately; else None (walked elsewhere, long ago, or the search walks courses).
+    fn walked_distance(&self, genes: Vec<f64>, run: usize) -> PyResult<Option<f64>> {
+        let params = nao_walk::params_from_genes(&genes).map_err(errors::invalid)?;
+        let fitness = self.job.fitness();
+        Ok(if fitness.courses.is_empty() {
+            fitness.walked(params, 0, run).map(|m| m.distance_m)
+        } else {
+            None
+        })
+    }
+
     /// After the last generation: replays the best gait and writes best.json with its figures,
     /// history.csv and the fitness plots; prints the command's summary.
     fn finish(&self, py: Python<'_>) -> PyResult<()> {

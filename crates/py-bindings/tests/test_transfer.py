@@ -23,6 +23,8 @@ from nao_cpg import crosscheck, transfer
 from nao_cpg.spec import KeepBy, Shaping
 from nao_cpg.transfer import TransferCheck, TransferSettings
 
+GAITS = pathlib.Path(__file__).resolve().parents[3] / "gaits"
+
 # A small search whose first generation already has walks that score: 8 s walks, seed 10.
 SMALL = ["--population", "16", "--seconds", "8", "--seed", "10", "--quiet",
          "--transfer", "2", "--transfer-contact", "stiff"]
@@ -48,9 +50,9 @@ def test_the_best_n_are_checked_until_the_best_n_are_all_checked(tmp_path: pathl
     asked: list[float] = []
 
     def walk(jobs: list[transfer.Job]) -> list[dict[str, Any]]:
-        assert all(run == 0 for _, run in jobs)
-        asked.extend(g[0] for g, _ in jobs)
-        return [mujoco[g[0]] for g, _ in jobs]
+        assert all(run == 0 and known is None for _, run, known in jobs)
+        asked.extend(g[0] for g, _, _ in jobs)
+        return [mujoco[g[0]] for g, _, _ in jobs]
 
     check = TransferCheck(TransferSettings(best=2), Shaping(), 16.0, walk, tmp_path / "log.csv")
     genes = [[float(i)] * 11 for i in range(6)]
@@ -71,9 +73,9 @@ def test_the_kept_check_walks_only_what_held_and_keeps_the_lower(tmp_path: pathl
     asked: list[float] = []
 
     def walk(jobs: list[transfer.Job]) -> list[dict[str, Any]]:
-        assert all(run == 0 for _, run in jobs)
-        asked.extend(g[0] for g, _ in jobs)
-        return [mujoco[g[0]] for g, _ in jobs]
+        assert all(run == 0 and known is None for _, run, known in jobs)
+        asked.extend(g[0] for g, _, _ in jobs)
+        return [mujoco[g[0]] for g, _, _ in jobs]
 
     check = TransferCheck(TransferSettings(best=0, kept=True), Shaping(), 16.0, walk,
                           tmp_path / "log.csv")
@@ -125,7 +127,7 @@ def test_over_r_runs_the_kept_check_is_the_cross_checks_verdict_over_them(
 
     def walk(jobs: list[transfer.Job]) -> list[dict[str, Any]]:
         asked.append(jobs)
-        return [mujoco[g[0]][run] for g, run in jobs]
+        return [mujoco[g[0]][run] for g, run, _ in jobs]
 
     check = TransferCheck(TransferSettings(best=0, kept=True, runs=4), Shaping(keep_by=keep_by),
                           16.0, walk, tmp_path / "log.csv")
@@ -133,7 +135,7 @@ def test_over_r_runs_the_kept_check_is_the_cross_checks_verdict_over_them(
     assert check.adjust_kept(3, genes, [5.0, 6.0, 7.0, 8.0, 9.0]) == [5.0, 0.0, 0.0, 0.0, 0.0]
     # The nominal walks first, all in one batch; then, in one batch, the pushed runs of the
     # genomes whose nominal walk stood and went 60% of the way.
-    assert [[(g[0], run) for g, run in jobs] for jobs in asked] == [
+    assert [[(g[0], run) for g, run, _ in jobs] for jobs in asked] == [
         [(0.0, 0), (1.0, 0), (2.0, 0), (3.0, 0), (4.0, 0)],
         [(i, k) for i in (0.0, 1.0, 3.0) for k in (1, 2, 3)],
     ]
@@ -188,9 +190,28 @@ def test_a_run_checking_what_it_keeps_reports_a_genome_mujoco_walks(tmp_path: pa
     # Run 1 is the cross-check's first pushed run, in Rapier as in the keep check.
     spec = nao_cpg.spec.Experiment.from_json((out / "evolve.json").read_text()).walk
     runs = crosscheck.rapier_walks(genes, spec, crosscheck.perturbations(2))
-    assert [r["distance_m"] for r in runs] == pytest.approx(
-        [float(nominal["rapier_distance_m"]), float(pushed["rapier_distance_m"])], rel=1e-9)
+    assert [r["distance_m"] for r in runs] == [
+        float(nominal["rapier_distance_m"]), float(pushed["rapier_distance_m"])]
     assert best["fitness"] > 0
+
+
+def test_the_search_gives_the_rapier_walks_it_made_to_the_check(tmp_path: pathlib.Path) -> None:
+    job = nao_cpg.EvolveJob(["--population", "4", "--generations", "1", "--seconds", "2",
+                             "--keep-pushes", "3", "--keep-by", "falls", "--gyro", "0.06",
+                             "--out", str(tmp_path / "run")])
+    genes = nao_cpg.gait_genes(GAITS / "step-credit-gait.json")
+    other = [*genes[:10], genes[10] + 0.01]
+    assert job.walked_distance(genes, 0) is None
+    job.evaluate([genes])
+    assert job.walked_distance(other, 0) is None and job.walked_distance(genes, 1) is None
+    job.evaluate([genes], keep=True)
+    spec = nao_cpg.spec.Experiment.from_json(job.settings).walk
+    runs = crosscheck.rapier_walks(genes, spec, crosscheck.perturbations(4))
+    # The same walks as the check's own, bit for bit: pushed runs 1 to 3 and the nominal walk.
+    assert [job.walked_distance(genes, k) for k in range(4)] == [r["distance_m"] for r in runs]
+    assert job.walked_distance(genes, 4) is None
+    with pytest.raises(nao_cpg.InvalidParameterError, match="3 genes given"):
+        job.walked_distance([0.1, 0.2, 0.3], 0)
 
 
 def test_the_walks_preset_is_its_options_and_typed_ones_override_it(tmp_path: pathlib.Path) -> None:

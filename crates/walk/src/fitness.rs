@@ -3,6 +3,7 @@
 use cpg_core::{CpgParams, GENE_COUNT, Gene};
 use nao_sim::{ObstacleCourse, RobotModel, WalkMetrics};
 
+use crate::memo::{WalkKey, WalkMemo};
 use crate::spec::Shaping;
 use crate::{WalkConfig, walk};
 
@@ -63,6 +64,10 @@ pub struct WalkFitness {
     pub courses: Vec<ObstacleCourse>,
     /// How each walk's metrics become a score (the paper's eq. 6 by default).
     pub shaping: Shaping,
+    /// The walks made lately (by the threads that evaluate this fitness): the keep check walks
+    /// no walk twice, and [`Self::walked`] gives them to a second engine's check. It does not
+    /// know the other fields: set them before the first walk.
+    pub memo: WalkMemo,
 }
 
 /// How [`Shaping::perturbed_runs`] combine into a course's score.
@@ -164,6 +169,7 @@ impl WalkFitness {
             config,
             courses: Vec::new(),
             shaping: Shaping::default(),
+            memo: WalkMemo::default(),
         }
     }
 
@@ -185,14 +191,18 @@ impl WalkFitness {
     /// [`friction_spread`](Shaping::friction_spread)'s walks.
     pub fn per_course(&self, params: CpgParams) -> Result<Vec<f64>, crate::WalkError> {
         let mut config = self.config.clone();
+        let runs = self.shaping.perturbed_runs.max(1);
         self.terrains()
             .iter()
-            .map(|course| {
+            .enumerate()
+            .map(|(i, course)| {
                 config.sim.terrain = course.clone();
                 let mut scores = Vec::new();
-                for c in self.variants(&config) {
-                    let out = walk(&self.model, params, &c, &mut |_| {})?;
-                    scores.push(self.score(&out.metrics) + self.bonus(&out.metrics, course));
+                for (k, c) in self.variants(&config).enumerate() {
+                    // The friction variants come after the perturbed runs and are not kept.
+                    let key = (k < runs).then(|| WalkKey::new(params, i, k, None));
+                    let metrics = self.walk_once(params, &c, key)?;
+                    scores.push(self.score(&metrics) + self.bonus(&metrics, course));
                     if self.shaping.robust.settled(&scores) {
                         break;
                     }
@@ -200,6 +210,30 @@ impl WalkFitness {
                 Ok(self.shaping.robust.combine(&scores))
             })
             .collect()
+    }
+
+    /// Run `run` (0: the nominal walk) of `params` on course `course` (an index of
+    /// [`Self::terrains`]), if this fitness or a clone walked it lately (without its torso path).
+    pub fn walked(&self, params: CpgParams, course: usize, run: usize) -> Option<WalkMetrics> {
+        self.memo.get(&WalkKey::new(params, course, run, None))
+    }
+
+    /// The walk `config` of `params`: the memo's if it holds `key`, else walked (and kept
+    /// under `key`). Without its torso path when it comes from the memo.
+    fn walk_once(
+        &self,
+        params: CpgParams,
+        config: &WalkConfig,
+        key: Option<WalkKey>,
+    ) -> Result<WalkMetrics, crate::WalkError> {
+        if let Some(m) = key.and_then(|k| self.memo.get(&k)) {
+            return Ok(m);
+        }
+        let metrics = walk(&self.model, params, config, &mut |_| {})?.metrics;
+        if let Some(k) = key {
+            self.memo.insert(k, &metrics);
+        }
+        Ok(metrics)
     }
 
     /// The walks that score one course: the perturbed runs, then (with a
@@ -314,10 +348,10 @@ impl ga::Fitness for WalkFitness {
             } else {
                 1
             };
-            for course in terrains {
+            for (i, course) in terrains.iter().enumerate() {
                 let mut nominal_m = 0.0;
                 for k in first..=self.shaping.keep_pushes {
-                    let m = self.keep_walk(params, course, k, None)?;
+                    let m = self.keep_walk(params, i, course, k, None)?;
                     if !holds(&m) {
                         return Ok(0.0);
                     }
@@ -327,7 +361,7 @@ impl ga::Fitness for WalkFitness {
                 }
                 if fine_dt > 0.0 {
                     for k in 0..=self.shaping.keep_pushes {
-                        let m = self.keep_walk(params, course, k, Some(fine_dt as f32))?;
+                        let m = self.keep_walk(params, i, course, k, Some(fine_dt as f32))?;
                         if !holds(&m) || m.distance_m < MIN_FINE_SHARE * nominal_m {
                             return Ok(0.0);
                         }
@@ -337,10 +371,10 @@ impl ga::Fitness for WalkFitness {
             return Ok(f64::MAX);
         }
         let mut total = 0.0;
-        for course in terrains {
+        for (i, course) in terrains.iter().enumerate() {
             let mut worst = f64::INFINITY;
             for metrics in
-                (1..=self.shaping.keep_pushes).map(|k| self.keep_walk(params, course, k, None))
+                (1..=self.shaping.keep_pushes).map(|k| self.keep_walk(params, i, course, k, None))
             {
                 let m = metrics?;
                 worst = worst.min(self.score(&m) + self.bonus(&m, course));
@@ -356,11 +390,12 @@ impl ga::Fitness for WalkFitness {
 
 impl WalkFitness {
     /// Run `k` of [`crate::ensemble::perturbation`] (0: the nominal walk) of `params` on
-    /// `course`, at the physics step `dt` if given, walked one at a time so that a check that
-    /// has decided walks no more.
+    /// `course` (index `i` of the terrains), at the physics step `dt` if given, walked one at a
+    /// time so that a check that has decided walks no more, and only if not walked lately.
     fn keep_walk(
         &self,
         params: CpgParams,
+        i: usize,
         course: &ObstacleCourse,
         k: usize,
         dt: Option<f32>,
@@ -371,8 +406,7 @@ impl WalkFitness {
             config.sim.physics.dt = dt;
         }
         config.pushes.extend(crate::ensemble::perturbation(k));
-        walk(&self.model, params, &config, &mut |_| {})
-            .map(|out| out.metrics)
+        self.walk_once(params, &config, Some(WalkKey::new(params, i, k, dt)))
             .map_err(|e| e.to_string())
     }
 }

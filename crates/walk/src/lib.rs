@@ -22,6 +22,7 @@ pub mod ensemble;
 mod error;
 pub mod firmware;
 mod fitness;
+pub mod memo;
 mod pilot;
 pub mod robustness;
 mod run;

@@ -288,3 +288,57 @@ fn kept_at_a_finer_step_a_gait_that_loses_its_distance_there_is_not_kept() {
         f64::MAX
     );
 }
+
+#[test]
+fn the_keep_check_reuses_the_walks_the_fitness_made_and_gives_them_out_bit_for_bit() {
+    use ga::Fitness;
+    // Seed 0's best under the steps rule, which steps through its pushes.
+    let params = cpg_core::CpgParams::new([
+        0.2403041,
+        0.2374181,
+        0.40615022,
+        0.092341304,
+        0.09085391,
+        0.013923035,
+        0.04188216,
+        -0.7288122,
+        0.8360447,
+        -0.3572232,
+        1.905005,
+    ])
+    .unwrap();
+    let (model, config) = (nao_sim::nao::model().unwrap(), gyro_walks());
+    let genes: Vec<f64> = params.genes().map(f64::from).to_vec();
+    let fitness = || keeping(KeepBy::Steps, 2, &model, &config);
+    let fresh = fitness();
+    let (score, kept) = (
+        fresh.evaluate(&genes, 0).unwrap(),
+        fresh.keep_score(&genes, 0).unwrap(),
+    );
+    // The same figures when the nominal walk comes from the memo: the fitness walked it first.
+    let used = fitness();
+    assert!(used.walked(params, 0, 0).is_none());
+    assert_eq!(used.evaluate(&genes, 0).unwrap().to_bits(), score.to_bits());
+    let nominal = used.walked(params, 0, 0).expect("the nominal walk is kept");
+    assert_eq!(
+        used.keep_score(&genes, 0).unwrap().to_bits(),
+        kept.to_bits()
+    );
+    // What it gives out is each walk made by hand, but its torso path.
+    let by_hand = walked(&used, params, 0..=2);
+    assert_eq!(
+        nao_sim::WalkMetrics {
+            torso_path: Vec::new(),
+            ..by_hand[0].clone()
+        },
+        nominal
+    );
+    assert_eq!(kept, f64::MAX, "it steps through both pushes");
+    for (k, m) in by_hand.iter().enumerate() {
+        let w = used
+            .walked(params, 0, k)
+            .expect("each run the check walked is kept");
+        assert_eq!(w.distance_m.to_bits(), m.distance_m.to_bits(), "run {k}");
+    }
+    assert!(used.walked(params, 1, 0).is_none() && used.walked(params, 0, 3).is_none());
+}

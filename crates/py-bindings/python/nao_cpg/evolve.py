@@ -240,8 +240,9 @@ def transfer_check(job: EvolveJob, settings: TransferSettings | None, resumed: b
             walk = stack.enter_context(_local_walks(spec, os.cpu_count() or 1))
         else:
             walk = _ray.mapper(own.ray, own.ray_retries, 1, spec, transfer.walk_chunk)
+        # Rapier's distances of the walks the keep check made here (not on Ray's workers).
         yield TransferCheck(settings, shaping, experiment.walk.seconds, walk,
-                            out / transfer.LOG_FILE)
+                            out / transfer.LOG_FILE, known=job.walked_distance)
 
 
 def _run(own: argparse.Namespace, rest: list[str]) -> None:

@@ -51,8 +51,9 @@ LOG_HEADER = ["generation", "rapier_fitness", "mujoco_fitness", "mujoco_distance
               "mujoco_lateral_deviation_m", "mujoco_fell", "genes", "check", "rapier_distance_m",
               "run"]
 
-#: A MuJoCo walk to take: the genes and the perturbed run (0: the nominal walk).
-Job = tuple[list[float], int]
+#: A MuJoCo walk to take: the genes, the perturbed run (0: the nominal walk) and the distance
+#: of the same walk in Rapier if the search walked it (else the worker walks it).
+Job = tuple[list[float], int, float | None]
 Checker = Callable[[list[Job]], list[dict[str, Any]]]
 
 
@@ -174,25 +175,32 @@ def walk_chunk(spec: tuple[str, str, bool], jobs: list[Job]) -> list[dict[str, A
         _SIM[key] = (Experiment.from_json(settings).walk,
                      mujoco_nao.NaoMujoco(contact=c, dt=mujoco_nao.step_for(c)))
     walk, sim = _SIM[key]
-    runs = perturbations(1 + max((k for _, k in jobs), default=0))
-    walks = [mujoco_nao.walk_mujoco(g, spec=walk, pushes=runs[k], sim=sim) for g, k in jobs]
+    runs = perturbations(1 + max((k for _, k, _ in jobs), default=0))
+    walks = [mujoco_nao.walk_mujoco(g, spec=walk, pushes=runs[k], sim=sim) for g, k, _ in jobs]
     if with_rapier:
-        for (g, k), m in zip(jobs, walks):
-            m["rapier_distance_m"] = float(rapier_walks(g, walk, [runs[k]])[0]["distance_m"])
+        for (g, k, known), m in zip(jobs, walks):
+            m["rapier_distance_m"] = (known if known is not None
+                                      else float(rapier_walks(g, walk, [runs[k]])[0]["distance_m"]))
     return walks
+
+
+def _unknown(genes: list[float], run: int) -> float | None:
+    return None
 
 
 @dataclass
 class TransferCheck:
     """The check of one run: its settings, the search's fitness shaping (γ and a fall's credit
     apply to the MuJoCo walk too) and walk duration, the function that walks genomes in MuJoCo
-    (here or on a cluster) and the log it appends to."""
+    (here or on a cluster), the log it appends to, and the distance of a Rapier walk (genes,
+    run) the search already made, or None (``EvolveJob.walked_distance``)."""
 
     settings: TransferSettings
     shaping: Shaping
     seconds: float
     walk: Checker
     log: Path | None = None
+    known: Callable[[list[float], int], float | None] = _unknown
     checked: int = field(default=0, init=False)
 
     def adjust(self, generation: int, genes: Sequence[Sequence[float]],
@@ -237,7 +245,9 @@ class TransferCheck:
         the order of ``todo``."""
         if not todo:
             return []
-        walks = self.walk([(list(map(float, genes[i])), run) for i, run in todo])
+        jobs = [(g, run, self.known(g, run))
+                for g, run in ((list(map(float, genes[i])), run) for i, run in todo)]
+        walks = self.walk(jobs)
         out = []
         rows = []
         for (i, run), m in zip(todo, walks):

@@ -317,6 +317,7 @@ impl SearchSpec {
             config,
             courses,
             shaping: self.fitness,
+            memo: Default::default(),
         })
     }
 }
