@@ -84,7 +84,6 @@ def test_a_control_period_in_one_call_is_one_step_at_a_time_bit_for_bit(contact:
                 k, name)
         assert (a.foot_n, a.torso, a.pitch) == (b.foot_n, b.torso, b.pitch)
     assert native.steps == python.steps == 50 * native.substeps
-    assert mujoco.get_mjcb_control() is None
 
 
 def test_the_servo_drives_only_the_data_it_is_bound_to() -> None:
@@ -96,14 +95,26 @@ def test_the_servo_drives_only_the_data_it_is_bound_to() -> None:
         assert other.data.qfrc_applied.tobytes() == before.tobytes()
         mujoco.mj_step(bound.model, bound.data)
         assert np.any(bound.data.qfrc_applied != 0.0)
-    # Unbound, even with the callback installed by hand, it leaves forces alone.
+    # Unbound, the callback (still installed) leaves its forces alone.
+    assert mujoco.get_mjcb_control() is mujoco_nao._CONTROL
     forces = bound.data.qfrc_applied.copy()
-    mujoco.set_mjcb_control(mujoco_nao._CONTROL)
+    mujoco.mj_step(bound.model, bound.data)
+    assert bound.data.qfrc_applied.tobytes() == forces.tobytes()
+
+
+def test_another_control_callback_is_not_replaced() -> None:
+    nao = mujoco_nao.NaoMujoco(contact="stiff")
+    calls: list[int] = []
+    mujoco.set_mjcb_control(lambda m, d: calls.append(1))
     try:
-        mujoco.mj_step(bound.model, bound.data)
+        with pytest.raises(RuntimeError, match="another one is installed"):
+            nao.step_control()
+        mujoco.mj_step(nao.model, nao.data)
+        assert calls, "the user's callback was replaced"
     finally:
         mujoco.set_mjcb_control(None)
-    assert bound.data.qfrc_applied.tobytes() == forces.tobytes()
+    nao.step_control()
+    assert mujoco.get_mjcb_control() is mujoco_nao._CONTROL
 
 
 def test_bad_arrays_are_refused_naming_the_problem() -> None:

@@ -169,7 +169,8 @@ def native_servo(s: ServoArrays) -> nao_cpg._nao_cpg.MujocoServo:
 
 
 # MuJoCo's control callback, ``void (*)(const mjModel*, mjData*)``: native, so MuJoCo calls it
-# without Python in each physics step.
+# without Python in each physics step. Once installed it stays: it leaves unbound data alone,
+# and so a thread's stepping never finds it gone while another's is still bound.
 _CONTROL: Any = None
 
 
@@ -179,20 +180,24 @@ def driving(servo: nao_cpg._nao_cpg.MujocoServo, data: Any, targets: F64, qpos: 
     """Within it, each ``mj_step`` of ``data`` first sets its joints' applied forces, the
     joints ``qpos``/``dof`` of the data's arrays: the limited servo torque towards
     ``targets`` plus ``kd qd`` (the joints' damping ``kd``, integrated implicitly by MuJoCo,
-    gives back ``-kd qd``); outside it, ``mj_forward`` leaves them as the last step set them."""
+    gives back ``-kd qd``); outside it, ``mj_forward`` leaves them as the last step set them.
+    Raises ``RuntimeError`` if another control callback is installed (MuJoCo has one)."""
     global _CONTROL
     mj = require_mujoco()
     if _CONTROL is None:
         signature = ctypes.CFUNCTYPE(None, ctypes.c_void_p, ctypes.c_void_p)
         _CONTROL = signature(nao_cpg._nao_cpg.mujoco_servo_callback())
-    before = mj.get_mjcb_control()
+    installed = mj.get_mjcb_control()
+    if installed is None:
+        mj.set_mjcb_control(_CONTROL)
+    elif installed is not _CONTROL:
+        raise RuntimeError("the MuJoCo robot's servo is MuJoCo's control callback, and another"
+                           " one is installed (mujoco.set_mjcb_control)")
     servo.bind(data._address, data.qpos[qpos], data.qvel[dof], data.qfrc_applied[dof],
                targets)
-    mj.set_mjcb_control(_CONTROL)
     try:
         yield
     finally:
-        mj.set_mjcb_control(before)
         servo.unbind(data._address)
 
 
