@@ -213,7 +213,7 @@ impl WalkFitness {
     }
 
     /// Run `run` (0: the nominal walk) of `params` on course `course` (an index of
-    /// [`Self::terrains`]), if this fitness or a clone walked it lately (without its torso path).
+    /// [`Self::terrains`]), if this fitness walked it lately (without its torso path).
     pub fn walked(&self, params: CpgParams, course: usize, run: usize) -> Option<WalkMetrics> {
         self.memo.get(&WalkKey::new(params, course, run, None))
     }

@@ -30,6 +30,21 @@ fn gyro_walks() -> WalkConfig {
     .unwrap()
 }
 
+/// A search's best under the steps rule (gyro 0.06, γ = 20, seed 0).
+const SEED_0_BEST: [f32; 11] = [
+    0.2403041,
+    0.2374181,
+    0.40615022,
+    0.092341304,
+    0.09085391,
+    0.013923035,
+    0.04188216,
+    -0.7288122,
+    0.8360447,
+    -0.3572232,
+    1.905005,
+];
+
 /// The metrics of `params` walked with each of the perturbations `runs`, one by one.
 fn walked(
     fitness: &WalkFitness,
@@ -231,19 +246,7 @@ fn kept_at_a_finer_step_a_gait_that_loses_its_distance_there_is_not_kept() {
     use ga::Fitness;
     // Two searches' bests under the steps rule (gyro 0.06, γ = 20): seed 0's, which rigid
     // MuJoCo walks 86% as far, and seed 4's, which it walks 58% as far.
-    let believed = [
-        0.2403041,
-        0.2374181,
-        0.40615022,
-        0.092341304,
-        0.09085391,
-        0.013923035,
-        0.04188216,
-        -0.7288122,
-        0.8360447,
-        -0.3572232,
-        1.905005,
-    ];
+    let believed = SEED_0_BEST;
     let dropped = [
         0.35982603,
         0.48230153,
@@ -292,21 +295,8 @@ fn kept_at_a_finer_step_a_gait_that_loses_its_distance_there_is_not_kept() {
 #[test]
 fn the_keep_check_reuses_the_walks_the_fitness_made_and_gives_them_out_bit_for_bit() {
     use ga::Fitness;
-    // Seed 0's best under the steps rule, which steps through its pushes.
-    let params = cpg_core::CpgParams::new([
-        0.2403041,
-        0.2374181,
-        0.40615022,
-        0.092341304,
-        0.09085391,
-        0.013923035,
-        0.04188216,
-        -0.7288122,
-        0.8360447,
-        -0.3572232,
-        1.905005,
-    ])
-    .unwrap();
+    // It steps through its pushes.
+    let params = cpg_core::CpgParams::new(SEED_0_BEST).unwrap();
     let (model, config) = (nao_sim::nao::model().unwrap(), gyro_walks());
     let genes: Vec<f64> = params.genes().map(f64::from).to_vec();
     let fitness = || keeping(KeepBy::Steps, 2, &model, &config);
