@@ -5,8 +5,8 @@
 //! MuJoCo's callback gets only its model and data, so what it needs lives here, keyed by the
 //! `mjData`'s address: the servo's parameters, the held targets and the joints' slices of
 //! `qpos`, `qvel` and `qfrc_applied`, from `MujocoServo.bind` until `MujocoServo.unbind`.
-//! Python binds around its `mj_step` calls only (`nao_cpg.mujoco_nao`), holding the data (which
-//! owns those buffers) meanwhile; the callback does nothing for data that is not bound.
+//! Python binds around its `mj_step` calls only (`nao_cpg.mujoco_nao`); a binding holds the
+//! arrays (and so the data's buffers) alive, and the callback does nothing for unbound data.
 #![allow(unsafe_code)]
 
 use std::ffi::c_void;
@@ -71,12 +71,33 @@ struct Binding {
     qpos: *const f64,
     qvel: *const f64,
     qfrc: *mut f64,
+    /// The arrays the pointers are into, held so that their memory (the data's, which numpy's
+    /// views keep alive) outlives the binding.
+    _arrays: [Py<PyArray1<f64>>; 3],
 }
 
-// The pointers are only dereferenced under BINDINGS' lock, while Python holds the data.
+// The pointers are into memory `_arrays` keeps alive, dereferenced only under BINDINGS' lock.
 unsafe impl Send for Binding {}
 
 static BINDINGS: Mutex<Vec<Binding>> = Mutex::new(Vec::new());
+
+/// Unbinds `data` and binds it to `binding` if given; what is unbound is dropped after the
+/// lock is released (dropping an array may run Python code).
+fn rebind(data: usize, binding: Option<Binding>) -> PyResult<()> {
+    let unbound: Vec<Binding> = {
+        let mut bindings = BINDINGS
+            .lock()
+            .map_err(|_| errors::invalid("the MuJoCo servo's lock is poisoned"))?;
+        let (unbound, kept) = std::mem::take(&mut *bindings)
+            .into_iter()
+            .partition(|b| b.data == data);
+        *bindings = kept;
+        bindings.extend(binding);
+        unbound
+    };
+    drop(unbound);
+    Ok(())
+}
 
 /// MuJoCo's control callback: the bound data's applied forces, the limited servo torque plus
 /// `kd q̇` (the joints' damping `kd`, integrated implicitly by MuJoCo, gives back `−kd q̇`).
@@ -89,7 +110,7 @@ extern "C" fn control(_model: *const c_void, data: *mut c_void) {
     };
     for (i, &target) in b.targets.iter().enumerate() {
         // SAFETY: `bind` checked that each slice holds `targets.len()` values from these
-        // pointers, and the data that owns them stays alive until `unbind`.
+        // pointers, and the binding holds the arrays they are into.
         unsafe {
             let (q, qd) = (*b.qpos.add(i), *b.qvel.add(i));
             *b.qfrc.add(i) = b.servo.torque(i, target, q, qd) + b.servo.kd[i] * qd;
@@ -220,19 +241,15 @@ impl PyMujocoServo {
             qpos: qpos.data(),
             qvel: qvel.data(),
             qfrc: qfrc.data(),
+            _arrays: [qpos, qvel, qfrc].map(|a| a.clone().unbind()),
         };
-        let mut bindings = BINDINGS.lock().map_err(|_| errors::invalid("servo lock poisoned"))?;
-        bindings.retain(|b| b.data != data);
-        bindings.push(binding);
-        Ok(())
+        rebind(data, Some(binding))
     }
 
     /// Stops driving `data` (its address): the callback leaves its forces as they are.
     #[staticmethod]
     fn unbind(data: usize) -> PyResult<()> {
-        let mut bindings = BINDINGS.lock().map_err(|_| errors::invalid("servo lock poisoned"))?;
-        bindings.retain(|b| b.data != data);
-        Ok(())
+        rebind(data, None)
     }
 }
 

@@ -3,6 +3,9 @@ torque is the numpy formula's bit for bit, a control period stepped in one call 
 same state, bit for bit, as one Python-driven physics step at a time, it drives only the data
 it is bound to, and bad arrays are refused naming the problem."""
 
+import gc
+import weakref
+
 import numpy as np
 import numpy.typing as npt
 import pytest
@@ -144,3 +147,23 @@ def test_bad_arrays_are_refused_naming_the_problem() -> None:
                                      a.speed_limited)
     with pytest.raises(TypeError):
         nao_cpg._nao_cpg.MujocoServo(a.kp, a.kd, a.effort, a.stall, a.omega, a.kp)
+
+
+def test_a_binding_holds_its_arrays_until_unbound() -> None:
+    nao = mujoco_nao.NaoMujoco(contact="stiff")
+    d = nao.data
+    with mujoco_nao.driving(nao._native, d, nao.targets, nao._qpos, nao._dof):
+        pass  # installs the callback
+    forces = np.zeros(12)
+    held = weakref.ref(forces)
+    nao._native.bind(d._address, d.qpos[nao._qpos], d.qvel[nao._dof], forces, nao.targets + 0.2)
+    del forces
+    gc.collect()
+    written = held()
+    assert written is not None, "the binding let go of the array it writes to"
+    mujoco.mj_step(nao.model, d)
+    assert np.any(written != 0.0), "bound, it did not write"
+    nao._native.unbind(d._address)
+    del written
+    gc.collect()
+    assert held() is None
