@@ -83,7 +83,7 @@ pub enum Command {
     /// strongly oscillates); an elite is kept only if it steps and stands through six pushes
     /// in Rapier and then passes MuJoCo's verdict over the same seven runs. MuJoCo runs in the
     /// nao_cpg Python package, so this search is handed to `python -m nao_cpg.evolve` (its
-    /// interpreter: $NAO_CPG_PYTHON, the virtualenv, the checkout's .venv, python3); 40 to 70
+    /// interpreter: $NAO_CPG_PYTHON, the virtualenv, the checkout's .venv, python3); about 35
     /// minutes on 2 cores. --preset paper is the paper's search: open loop, f = 80·vel −
     /// 100·dev, 200 × 50, Rapier alone.
     ///

@@ -218,8 +218,8 @@ impl WalkFitness {
         self.memo.get(&WalkKey::new(params, course, run, None))
     }
 
-    /// The walk `config` of `params`: the memo's if it holds `key`, else walked (and kept
-    /// under `key`). Without its torso path when it comes from the memo.
+    /// The walk `config` of `params`, without its torso path (no score reads it): the memo's if
+    /// it holds `key`, else walked (and kept under `key`).
     fn walk_once(
         &self,
         params: CpgParams,
@@ -229,9 +229,10 @@ impl WalkFitness {
         if let Some(m) = key.and_then(|k| self.memo.get(&k)) {
             return Ok(m);
         }
-        let metrics = walk(&self.model, params, config, &mut |_| {})?.metrics;
+        let mut metrics = walk(&self.model, params, config, &mut |_| {})?.metrics;
+        metrics.torso_path = Vec::new();
         if let Some(k) = key {
-            self.memo.insert(k, &metrics);
+            self.memo.insert(k, metrics.clone());
         }
         Ok(metrics)
     }
@@ -412,7 +413,7 @@ impl WalkFitness {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     /// The paper's search with `shaping` instead of eq. 6 alone.
@@ -423,7 +424,7 @@ mod tests {
         }
     }
 
-    fn metrics(clearance_m: f64, swings: usize) -> WalkMetrics {
+    pub(crate) fn metrics(clearance_m: f64, swings: usize) -> WalkMetrics {
         WalkMetrics {
             distance_m: 1.6,
             velocity_mps: 0.1,

@@ -62,15 +62,12 @@ impl WalkMemo {
     }
 
     /// Keeps the metrics of the walk `key`, but its torso path.
-    pub fn insert(&self, key: WalkKey, metrics: &WalkMetrics) {
-        let kept = WalkMetrics {
-            torso_path: Vec::new(),
-            ..metrics.clone()
-        };
+    pub fn insert(&self, key: WalkKey, mut metrics: WalkMetrics) {
+        metrics.torso_path = Vec::new();
         let Ok(mut walks) = self.0.lock() else {
             return;
         };
-        if walks.metrics.insert(key, kept).is_none() {
+        if walks.metrics.insert(key, metrics).is_none() {
             walks.order.push_back(key);
         }
         while walks.order.len() > MEMO_CAPACITY {
@@ -88,20 +85,8 @@ mod tests {
     fn metrics(distance_m: f64) -> WalkMetrics {
         WalkMetrics {
             distance_m,
-            velocity_mps: 0.0,
-            lateral_deviation_m: 0.0,
-            max_lateral_deviation_m: 0.0,
-            duration_s: 16.0,
-            fell: false,
-            fall_time_s: None,
-            strongly_oscillates: false,
-            rms_trunk_rate: 0.0,
-            rms_trunk_tilt: 0.0,
-            swing_clearance_m: 0.0,
-            swings: 0,
-            forward_slip_m: 0.0,
-            swing_advance_m: 0.0,
             torso_path: vec![[0.0; 4]; 1600],
+            ..crate::fitness::tests::metrics(0.0, 0)
         }
     }
 
@@ -110,8 +95,8 @@ mod tests {
         let memo = WalkMemo::default();
         let params = CpgParams::TABLE_4;
         let key = |run, dt| WalkKey::new(params, 0, run, dt);
-        memo.insert(key(0, None), &metrics(1.0));
-        memo.insert(key(0, Some(0.001)), &metrics(2.0));
+        memo.insert(key(0, None), metrics(1.0));
+        memo.insert(key(0, Some(0.001)), metrics(2.0));
         let found = memo.get(&key(0, None)).unwrap();
         assert_eq!(found.distance_m, 1.0);
         assert!(found.torso_path.is_empty(), "the path is not kept");
@@ -123,7 +108,7 @@ mod tests {
         let other = CpgParams::new(genes).unwrap();
         assert!(memo.get(&WalkKey::new(other, 0, 0, None)).is_none());
         for run in 1..=MEMO_CAPACITY {
-            memo.insert(key(run, None), &metrics(run as f64));
+            memo.insert(key(run, None), metrics(run as f64));
         }
         assert!(memo.get(&key(0, None)).is_none(), "the oldest is forgotten");
         assert!(memo.get(&key(0, Some(0.001))).is_none());
